@@ -1,0 +1,161 @@
+// Problem, settings, status and result types of stride's convex QP solvers.
+//
+// Every problem has the form
+//
+//   minimize    ½ xᵀ P x + qᵀ x
+//   subject to  A x = b                      (n_eq rows)
+//               l ≤ G x ≤ u                  (n_ineq rows, one- or two-sided, ±inf allowed)
+//               x_lower ≤ x ≤ x_upper        (n entries, ±inf allowed; empty vectors mean
+//               unbounded)
+//
+// with P symmetric positive semidefinite (both triangles stored). Multipliers follow the
+// Lagrangian L = ½xᵀPx + qᵀx + yᵀ(Ax − b) + zᵀGx + z_boundᵀx, so at a solution
+//
+//   P x + q + Aᵀ y + Gᵀ z + z_bound = 0,
+//   z_i ≥ 0 where the upper side u_i is active, z_i ≤ 0 where the lower side l_i is active, 0
+//   otherwise.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <string_view>
+
+namespace stride::qp {
+
+/// Use for an absent side of a bound: l_i = -kInf, u_i = kInf.
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Sizes of a problem: n variables, n_eq equality rows, n_ineq rows of G.
+struct QpDimensions {
+  int n{};
+  int n_eq{};
+  int n_ineq{};
+  bool operator==(const QpDimensions&) const = default;
+};
+
+/// A QP with dense matrices, for small problems such as the ~48-variable task-space QP.
+struct DenseQpProblem {
+  Eigen::MatrixXd P;        // (n x n) symmetric PSD, both triangles stored
+  Eigen::VectorXd q;        // (n)
+  Eigen::MatrixXd A;        // (n_eq x n)
+  Eigen::VectorXd b;        // (n_eq)
+  Eigen::MatrixXd G;        // (n_ineq x n)
+  Eigen::VectorXd l;        // (n_ineq) lower side of G x, -kInf where absent
+  Eigen::VectorXd u;        // (n_ineq) upper side of G x, +kInf where absent
+  Eigen::VectorXd x_lower;  // (n) or empty (no lower bounds)
+  Eigen::VectorXd x_upper;  // (n) or empty (no upper bounds)
+
+  DenseQpProblem() = default;
+  /// All-zero matrices and vectors of the given sizes, l = x_lower = -inf, u = x_upper = +inf.
+  explicit DenseQpProblem(const QpDimensions& dims);
+  [[nodiscard]] QpDimensions dimensions() const {
+    return {static_cast<int>(q.size()), static_cast<int>(b.size()), static_cast<int>(l.size())};
+  }
+};
+
+/// A QP with sparse (column-major) matrices, for the MPC's stage-wise problem.
+struct SparseQpProblem {
+  Eigen::SparseMatrix<double> P;  // (n x n) symmetric PSD, both triangles stored
+  Eigen::VectorXd q;              // (n)
+  Eigen::SparseMatrix<double> A;  // (n_eq x n)
+  Eigen::VectorXd b;              // (n_eq)
+  Eigen::SparseMatrix<double> G;  // (n_ineq x n)
+  Eigen::VectorXd l;              // (n_ineq), -kInf where absent
+  Eigen::VectorXd u;              // (n_ineq), +kInf where absent
+  Eigen::VectorXd x_lower;        // (n) or empty
+  Eigen::VectorXd x_upper;        // (n) or empty
+
+  SparseQpProblem() = default;
+  /// Empty (all-zero) matrices of the given sizes, l = x_lower = -inf, u = x_upper = +inf.
+  explicit SparseQpProblem(const QpDimensions& dims);
+  [[nodiscard]] QpDimensions dimensions() const {
+    return {static_cast<int>(q.size()), static_cast<int>(b.size()), static_cast<int>(l.size())};
+  }
+};
+
+/// Conversions between the two forms (exact zeros are dropped going to sparse).
+[[nodiscard]] SparseQpProblem toSparse(const DenseQpProblem& problem);
+[[nodiscard]] DenseQpProblem toDense(const SparseQpProblem& problem);
+
+/// Solver settings. The defaults give relative residuals ≤ 1e-6 (see QpResult for the definitions).
+struct QpSettings {
+  int max_iterations{60};
+  double primal_tolerance{1e-6};  // relative primal residual at which a problem is solved
+  double dual_tolerance{1e-6};    // relative dual residual at which a problem is solved
+  double gap_tolerance{1e-6};     // relative complementarity gap at which a problem is solved
+  // A problem is declared primal (dual) infeasible when a certificate of infeasibility holds to
+  // this relative tolerance; it is never declared solved unless the three tolerances above are met.
+  double infeasibility_tolerance{1e-8};
+  // Start from the previous solve's primal and dual point (same dimensions), or from the point
+  // given by setWarmStart().
+  bool warm_start{false};
+  // Check that P is positive semidefinite before solving (an LDLᵀ of P + εI, cost O(n³) dense);
+  // input size, NaN and l ≤ u checks are always done.
+  bool check_convexity{true};
+  // Primal and dual regularization of the KKT system (keeps it quasi-definite for redundant
+  // equalities and a zero Hessian); the residuals are always those of the unregularized problem.
+  double primal_regularization{1e-9};
+  double dual_regularization{1e-9};
+};
+
+/// What a solve ended with. Only kSolved means the tolerances were met.
+enum class QpStatus : std::uint8_t {
+  kSolved,            // all residuals within tolerance
+  kMaxIterations,     // iteration limit reached, x is the last iterate (not a solution)
+  kPrimalInfeasible,  // no x satisfies the constraints (certificate in the multipliers)
+  kDualInfeasible,    // the objective is unbounded below on the feasible set
+  kNumericalError,    // factorization failed or iterates became non-finite
+  kInvalidInput,      // the problem failed validation, see QpResult::message
+};
+
+[[nodiscard]] std::string_view toString(QpStatus status);
+
+/// The answer of a solve, with the KKT residuals that justify its status.
+///
+///   primal_residual     = max(‖Ax − b‖∞, ‖dist(Gx, [l, u])‖∞, ‖dist(x, [x_lower, x_upper])‖∞)
+///   dual_residual       = ‖Px + q + Aᵀy + Gᵀz + z_bound‖∞
+///   complementarity_gap = Σ over active bound sides of |multiplier · slack|
+/// The relative residuals divide by 1 + the largest ∞-norm of the terms that make up each residual
+/// (e.g. ‖Ax‖, ‖b‖, ‖Gx‖ for the primal one; ‖Px‖, ‖q‖, ‖Aᵀy‖, ‖Gᵀz‖ for the dual one; 1 +
+/// |objective| for the gap).
+struct QpResult {
+  QpStatus status{QpStatus::kInvalidInput};
+  Eigen::VectorXd x;        // (n) the solution, or the last iterate when not solved
+  Eigen::VectorXd y_eq;     // (n_eq) multipliers of A x = b
+  Eigen::VectorXd z_ineq;   // (n_ineq) multipliers of l ≤ G x ≤ u (sign convention above)
+  Eigen::VectorXd z_bound;  // (n) multipliers of x_lower ≤ x ≤ x_upper
+  double objective{};       // ½xᵀPx + qᵀx at x
+  double primal_residual{};
+  double dual_residual{};
+  double complementarity_gap{};
+  double relative_primal_residual{};
+  double relative_dual_residual{};
+  double relative_gap{};
+  int iterations{};
+  double solve_time_s{};  // wall time of solve(), validation included
+  std::string message;    // why the problem is invalid or unsolved; empty when solved
+};
+
+/// Outcome of validate(): ok, or a message naming the field, index and value at fault.
+struct ValidationReport {
+  bool ok{true};
+  std::string message;
+  explicit operator bool() const { return ok; }
+};
+
+/// Checks sizes, finiteness (NaN/inf in P, q, A, b, G; NaN in bounds), l ≤ u, x_lower ≤ x_upper,
+/// symmetry of P and, when check_convexity, that P is positive semidefinite.
+[[nodiscard]] ValidationReport validate(const DenseQpProblem& problem, bool check_convexity = true);
+[[nodiscard]] ValidationReport validate(const SparseQpProblem& problem,
+                                        bool check_convexity = true);
+
+/// The residuals and objective of a candidate primal-dual point (fills every field of result except
+/// status, iterations, solve_time_s and message). Used by the solvers and by tests as the KKT
+/// check.
+void evaluateKkt(const DenseQpProblem& problem, QpResult& result);
+void evaluateKkt(const SparseQpProblem& problem, QpResult& result);
+
+}  // namespace stride::qp
