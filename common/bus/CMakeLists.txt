@@ -14,3 +14,4 @@ target_link_libraries(stride_bus PUBLIC stride::msg Threads::Threads
 target_compile_definitions(stride_bus PRIVATE
   STRIDE_DEFAULT_PROFILE_DIR="${STRIDE_SOURCE_DIR}/deploy/profiles")
 
+add_subdirectory(tools)
