@@ -32,8 +32,8 @@ class RobotData {
   Eigen::VectorXd nle;  // (nv) C(q, q̇) incl. gravity, nonlinearEffects
   Eigen::VectorXd g;    // (nv) gravity term alone, computeGeneralizedGravity
   Eigen::VectorXd tau;  // (nv) generalized forces, rnea (base rows: the wrench on the base)
-  std::vector<Matrix6d> composite_inertias;    // crba: composite inertia of subtree i, body axes
-  std::vector<Vector6d> body_accelerations;    // rnea: spatial acceleration, body axes
+  std::vector<SpatialInertia> composite_inertias;  // crba: inertia of subtree i, body axes
+  std::vector<Vector6d> body_accelerations;        // rnea: spatial acceleration, body axes
   std::vector<Vector6d> body_forces;           // rnea: force transmitted across joint i, body axes
   std::vector<Vector6d> body_external_forces;  // rnea: external wrench on body i, body axes
 
@@ -49,9 +49,9 @@ class RobotData {
   Matrix3d I_com{Matrix3d::Zero()};   // its rotational part: inertia about the CoM, world axes
 
   // scratch (do not rely on their contents)
-  std::vector<Matrix6d> body_spatial_inertia_world;  // (num_bodies)
-  std::vector<Vector6d> scratch_forces;              // (num_bodies)
-  Eigen::VectorXd scratch_v;                         // (nv)
+  std::vector<SpatialInertia> composite_inertias_world;  // subtree i about W, world axes
+  std::vector<Vector6d> scratch_forces;                  // (num_bodies)
+  Eigen::VectorXd scratch_v;                             // (nv)
 };
 
 }  // namespace stride::model

@@ -5,6 +5,8 @@
 //   v = [v_B  linear velocity of the base origin, in base (body) axes (3),
 //        ω_B  angular velocity of the base, in base (body) axes (3),
 //        joint velocities (n_j)]                                                    nv = 6 + n_j
+//   v̇ (the "a" of rnea) is the time derivative of v; for the base that is the derivative of the
+//   body-frame twist, so the classical acceleration of the base origin is R_WB (v̇_B + ω_B × v_B).
 // For the MIT Humanoid n_j = 18, nq = 25, nv = 24. Joint order is the order of the <joint> elements
 // in the file (actuated joints only): right leg, left leg, right arm, left arm.
 // Spatial quantities (Jacobian rows, wrenches, momentum) are ordered [linear; angular].
@@ -143,9 +145,8 @@ class RobotModel {
   double totalMass() const { return total_mass_; }
   /// Gravity in the world frame, m/s^2: (0, 0, -9.81).
   const Vector3d& gravity() const { return gravity_; }
-  /// Spatial inertia of each body about its own frame origin, in body axes (6x6, [linear;
-  /// angular]).
-  const Matrix6d& bodySpatialInertia(int index) const {
+  /// Spatial inertia of each body about its own frame origin, in body axes.
+  const SpatialInertia& bodySpatialInertia(int index) const {
     return spatial_inertia_.at(static_cast<std::size_t>(index));
   }
 
@@ -167,7 +168,7 @@ class RobotModel {
   int nq_{7};
   int nv_{6};
   std::vector<Body> bodies_;
-  std::vector<Matrix6d> spatial_inertia_;
+  std::vector<SpatialInertia> spatial_inertia_;
   std::vector<std::string> joint_names_;
   std::vector<int> joint_body_;
   Eigen::VectorXd joint_lower_;

@@ -1,0 +1,1 @@
+# stride-model tool (added below)
