@@ -1,0 +1,188 @@
+// Dense path: the reduced KKT system by Schur complement. H = P + GᵀD_G G + D_b + ρI is factorized
+// by Cholesky (H = LLᵀ), then S = A H⁻¹ Aᵀ + δI = VᵀV + δI with V = L⁻¹Aᵀ by a second Cholesky.
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <chrono>
+#include <string>
+
+#include "interior_point.hpp"
+#include "stride/qp/solver.hpp"
+#include "validation.hpp"
+
+namespace stride::qp {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using VecRef = Eigen::Ref<VectorXd>;
+using ConstVecRef = Eigen::Ref<const VectorXd>;
+
+class DenseBackend {
+ public:
+  void resize(const QpDimensions& d) {
+    h_.setZero(d.n, d.n);
+    scaled_g_.setZero(d.n_ineq, d.n);
+    v_.setZero(d.n, d.n_eq);
+    s_.setZero(d.n_eq, d.n_eq);
+    sqrt_d_.setZero(d.n_ineq);
+    t_.setZero(d.n);
+    w_.setZero(d.n_eq);
+  }
+  void bind(const DenseQpProblem& p) { p_ = &p; }
+
+  void multiplyP(ConstVecRef x, VecRef out) const { out.noalias() = p_->P * x; }
+  void multiplyA(ConstVecRef x, VecRef out) const {
+    if (out.size()) out.noalias() = p_->A * x;
+  }
+  void multiplyAt(ConstVecRef y, VecRef out) const {
+    if (y.size())
+      out.noalias() = p_->A.transpose() * y;
+    else
+      out.setZero();
+  }
+  void multiplyG(ConstVecRef x, VecRef out) const {
+    if (out.size()) out.noalias() = p_->G * x;
+  }
+  void multiplyGt(ConstVecRef z, VecRef out) const {
+    if (z.size())
+      out.noalias() = p_->G.transpose() * z;
+    else
+      out.setZero();
+  }
+
+  // P + εI is positive definite (Cholesky succeeds) iff P has no eigenvalue below −ε; returns the
+  // failing column or −1
+  Eigen::Index convexityFailure() {
+    const Eigen::Index n = h_.rows();
+    if (n == 0) return -1;
+    const double eps = 1e-9 * std::max(1.0, p_->P.cwiseAbs().maxCoeff());
+    h_.triangularView<Eigen::Lower>() = p_->P;
+    h_.diagonal().array() += eps;
+    return Eigen::internal::llt_inplace<double, Eigen::Lower>::blocked(h_);
+  }
+
+  bool factor(ConstVecRef d_ineq, ConstVecRef d_bound, double rho, double delta) {
+    const Eigen::Index n = h_.rows(), me = s_.rows();
+    h_.triangularView<Eigen::Lower>() = p_->P;
+    if (d_ineq.size()) {
+      sqrt_d_ = d_ineq.cwiseSqrt();
+      scaled_g_.noalias() = sqrt_d_.asDiagonal() * p_->G;
+      h_.selfadjointView<Eigen::Lower>().rankUpdate(scaled_g_.transpose());
+    }
+    h_.diagonal() += d_bound;
+    h_.diagonal().array() += rho;
+    if (n > 0 && Eigen::internal::llt_inplace<double, Eigen::Lower>::blocked(h_) >= 0) return false;
+    if (me > 0) {
+      v_ = p_->A.transpose();
+      h_.triangularView<Eigen::Lower>().solveInPlace(v_);
+      s_.setZero();
+      s_.diagonal().setConstant(delta);
+      s_.selfadjointView<Eigen::Lower>().rankUpdate(v_.transpose());
+      if (Eigen::internal::llt_inplace<double, Eigen::Lower>::blocked(s_) >= 0) return false;
+    }
+    return true;
+  }
+
+  // [H Aᵀ; A −δI][dx; dy] = [rx; ry]:  S dy = A H⁻¹ rx − ry,  dx = H⁻¹(rx − Aᵀdy)
+  void solve(VecRef rx, VecRef ry) {
+    t_ = rx;
+    h_.triangularView<Eigen::Lower>().solveInPlace(t_);
+    if (s_.rows() > 0) {
+      w_.noalias() = v_.transpose() * t_;
+      w_ -= ry;
+      s_.triangularView<Eigen::Lower>().solveInPlace(w_);
+      s_.triangularView<Eigen::Lower>().transpose().solveInPlace(w_);
+      ry = w_;
+      t_.noalias() -= v_ * w_;
+    }
+    h_.triangularView<Eigen::Lower>().transpose().solveInPlace(t_);
+    rx = t_;
+  }
+
+ private:
+  const DenseQpProblem* p_{};
+  MatrixXd h_, scaled_g_, v_, s_;
+  VectorXd sqrt_d_, t_, w_;
+};
+
+}  // namespace
+
+struct DenseQpSolver::Impl {
+  QpSettings settings;
+  QpDimensions dims;
+  DenseBackend backend;
+  detail::InteriorPoint<DenseBackend> ipm;
+  QpResult result;
+
+  void resize(const QpDimensions& d) {
+    dims = d;
+    backend.resize(d);
+    ipm.resize(d);
+    result.x.setZero(d.n);
+    result.y_eq.setZero(d.n_eq);
+    result.z_ineq.setZero(d.n_ineq);
+    result.z_bound.setZero(d.n);
+    result.message.reserve(256);
+  }
+};
+
+DenseQpSolver::DenseQpSolver(const QpDimensions& dims, const QpSettings& settings)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->settings = settings;
+  impl_->resize(dims);
+}
+DenseQpSolver::~DenseQpSolver() = default;
+DenseQpSolver::DenseQpSolver(DenseQpSolver&&) noexcept = default;
+DenseQpSolver& DenseQpSolver::operator=(DenseQpSolver&&) noexcept = default;
+
+QpStatus DenseQpSolver::solve(const DenseQpProblem& problem) {
+  const auto start = std::chrono::steady_clock::now();
+  Impl& s = *impl_;
+  QpResult& r = s.result;
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  const ValidationReport report = detail::checkShapesAndValues(problem);
+  if (!report) {
+    r.status = QpStatus::kInvalidInput;
+    r.message = report.message;
+    r.iterations = 0;
+    r.solve_time_s = elapsed();
+    return r.status;
+  }
+  if (!(problem.dimensions() == s.dims)) s.resize(problem.dimensions());
+  s.backend.bind(problem);
+  if (s.settings.check_convexity) {
+    const Eigen::Index column = s.backend.convexityFailure();
+    if (column >= 0) {
+      r.status = QpStatus::kInvalidInput;
+      r.message = "P is not positive semidefinite (Cholesky of P + eps I fails at column " +
+                  std::to_string(column) + ")";
+      r.iterations = 0;
+      r.solve_time_s = elapsed();
+      return r.status;
+    }
+  }
+  const detail::ProblemVectors pv{&problem.q, &problem.b,       &problem.l,
+                                  &problem.u, &problem.x_lower, &problem.x_upper};
+  s.ipm.run(s.backend, pv, s.settings, r);
+  r.solve_time_s = elapsed();
+  return r.status;
+}
+
+void DenseQpSolver::setWarmStart(const Eigen::VectorXd& x, const Eigen::VectorXd& y_eq,
+                                 const Eigen::VectorXd& z_ineq, const Eigen::VectorXd& z_bound) {
+  impl_->ipm.setWarmStart(x, y_eq, z_ineq, z_bound);
+}
+const QpResult& DenseQpSolver::result() const { return impl_->result; }
+const QpSettings& DenseQpSolver::settings() const { return impl_->settings; }
+QpSettings& DenseQpSolver::settings() { return impl_->settings; }
+const QpDimensions& DenseQpSolver::dimensions() const { return impl_->dims; }
+
+QpResult solveQp(const DenseQpProblem& problem, const QpSettings& settings) {
+  DenseQpSolver solver(problem.dimensions(), settings);
+  (void)solver.solve(problem);
+  return solver.result();
+}
+
+}  // namespace stride::qp

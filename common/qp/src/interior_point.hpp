@@ -1,0 +1,479 @@
+// Primal-dual interior-point core with Mehrotra's predictor-corrector, shared by the dense and the
+// sparse solver; the linear algebra is a Backend (dense Schur complement or sparse LDLᵀ).
+//
+// Each side of a two-sided row gets a slack and a multiplier (Nocedal & Wright 2006, §16.6):
+//   upper side:  c x + s_u = up,   lower side:  c x − s_l = lo,   s, λ ≥ 0,  s∘λ → 0,
+// where the rows c are the rows of G followed by the identity (the bounds on x). Eliminating the
+// slacks and multipliers from the Newton system leaves the quasi-definite reduced KKT system
+//   [P + Cᵀ D C + ρI   Aᵀ ] [Δx]   [r_x]
+//   [A                 −δI] [Δy] = [r_y],   D = λ_u/s_u + λ_l/s_l,
+// which the Backend factorizes once per iteration and solves twice (predictor and corrector).
+//
+// Backend interface:
+//   void multiplyP(const VectorXd& x, VectorXd& out);   out = P x
+//   void multiplyA(x, out); multiplyAt(y, out); multiplyG(x, out); multiplyGt(z, out)
+//   bool factor(const VectorXd& d_ineq, const VectorXd& d_bound, double rho, double delta)
+//   void solve(VectorXd& rx, VectorXd& ry)               overwrites the right-hand side with Δx, Δy
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "stride/qp/types.hpp"
+
+namespace stride::qp::detail {
+
+/// The problem's vectors, pointed to for one solve.
+struct ProblemVectors {
+  const Eigen::VectorXd* q{};
+  const Eigen::VectorXd* b{};
+  const Eigen::VectorXd* l{};
+  const Eigen::VectorXd* u{};
+  const Eigen::VectorXd* x_lower{};  // may be empty
+  const Eigen::VectorXd* x_upper{};  // may be empty
+};
+
+template <class Backend>
+class InteriorPoint {
+ public:
+  void resize(const QpDimensions& dims) {
+    dims_ = dims;
+    const int n = dims.n, me = dims.n_eq, mi = dims.n_ineq, m = mi + n;
+    x_.setZero(n);
+    y_.setZero(me);
+    lo_.setZero(m);
+    up_.setZero(m);
+    has_lo_.setZero(m);
+    has_up_.setZero(m);
+    s_lo_.setZero(m);
+    s_up_.setZero(m);
+    lam_lo_.setZero(m);
+    lam_up_.setZero(m);
+    cx_.setZero(m);
+    dcx_.setZero(m);
+    ds_lo_.setZero(m);
+    ds_up_.setZero(m);
+    dlam_lo_.setZero(m);
+    dlam_up_.setZero(m);
+    r_lo_.setZero(m);
+    r_up_.setZero(m);
+    d_.setZero(m);
+    e_.setZero(m);
+    z_net_.setZero(m);
+    px_.setZero(n);
+    ax_.setZero(me);
+    aty_.setZero(n);
+    ctz_.setZero(n);
+    tmp_n_.setZero(n);
+    r_dual_.setZero(n);
+    r_eq_.setZero(me);
+    rx_.setZero(n);
+    ry_.setZero(me);
+    dx_.setZero(n);
+    d_comp_up_.setZero(m);
+    d_comp_lo_.setZero(m);
+    have_previous_ = false;
+  }
+
+  const QpDimensions& dimensions() const { return dims_; }
+
+  /// Warm start from a primal point and net multipliers (empty: no dual guess).
+  void setWarmStart(const Eigen::VectorXd& x, const Eigen::VectorXd& y, const Eigen::VectorXd& z,
+                    const Eigen::VectorXd& zb) {
+    const int n = dims_.n, mi = dims_.n_ineq;
+    if (x.size() != n) return;
+    x_ = x;
+    if (y.size() == dims_.n_eq)
+      y_ = y;
+    else
+      y_.setZero();
+    for (int i = 0; i < mi + n; ++i) {
+      const double zi =
+          i < mi ? (z.size() == mi ? z[i] : 0.0) : (zb.size() == n ? zb[i - mi] : 0.0);
+      lam_up_[i] = std::max(zi, 0.0);
+      lam_lo_[i] = std::max(-zi, 0.0);
+    }
+    have_previous_ = true;
+    warm_from_user_ = true;
+  }
+
+  /// Runs the method; fills result (status, x, multipliers, residuals, iterations).
+  void run(Backend& backend, const ProblemVectors& pv, const QpSettings& settings,
+           QpResult& result) {
+    const int n = dims_.n, mi = dims_.n_ineq, m = mi + n;
+    // sides of every row: G rows first, then the bounds on x
+    for (int i = 0; i < m; ++i) {
+      double lo, up;
+      if (i < mi) {
+        lo = (*pv.l)[i];
+        up = (*pv.u)[i];
+      } else {
+        lo = pv.x_lower->size() ? (*pv.x_lower)[i - mi] : -kInf;
+        up = pv.x_upper->size() ? (*pv.x_upper)[i - mi] : kInf;
+      }
+      has_lo_[i] = std::isfinite(lo) ? 1.0 : 0.0;
+      has_up_[i] = std::isfinite(up) ? 1.0 : 0.0;
+      lo_[i] = std::isfinite(lo) ? lo : 0.0;
+      up_[i] = std::isfinite(up) ? up : 0.0;
+    }
+    num_sides_ = static_cast<int>(has_lo_.sum() + has_up_.sum());
+    const double rho = settings.primal_regularization;
+    const double delta = settings.dual_regularization;
+
+    const bool warm = settings.warm_start && have_previous_;
+    if (!initialize(backend, pv, rho, delta, warm)) {
+      finish(result, QpStatus::kNumericalError, 0,
+             "factorization of the initial KKT system failed");
+      return;
+    }
+    warm_from_user_ = false;
+
+    QpStatus status = QpStatus::kMaxIterations;
+    const char* message = "iteration limit reached";
+    int iter = 0;
+    for (;; ++iter) {
+      computeResiduals(backend, pv);
+      if (!std::isfinite(r_dual_norm_) || !std::isfinite(primal_norm_) || !std::isfinite(gap_)) {
+        status = QpStatus::kNumericalError;
+        message = "iterates became non-finite";
+        break;
+      }
+      if (rel_primal_ <= settings.primal_tolerance && rel_dual_ <= settings.dual_tolerance &&
+          rel_gap_ <= settings.gap_tolerance) {
+        status = QpStatus::kSolved;
+        message = "";
+        break;
+      }
+      if (iter > 0 && primalInfeasible(pv, settings.infeasibility_tolerance)) {
+        status = QpStatus::kPrimalInfeasible;
+        message = "a Farkas certificate of primal infeasibility holds";
+        break;
+      }
+      if (iter > 0 && dualInfeasible(backend, pv, settings.infeasibility_tolerance)) {
+        status = QpStatus::kDualInfeasible;
+        message = "a direction of unbounded descent exists";
+        break;
+      }
+      if (iter >= settings.max_iterations) break;
+
+      // complementarity measure and the scaling D of the reduced system
+      double mu = 0.0;
+      for (int i = 0; i < m; ++i) {
+        double d = 0.0;
+        if (has_up_[i] != 0.0) {
+          mu += s_up_[i] * lam_up_[i];
+          d += lam_up_[i] / s_up_[i];
+        }
+        if (has_lo_[i] != 0.0) {
+          mu += s_lo_[i] * lam_lo_[i];
+          d += lam_lo_[i] / s_lo_[i];
+        }
+        d_[i] = d;
+      }
+      mu = num_sides_ > 0 ? mu / num_sides_ : 0.0;
+      if (!backend.factor(d_.head(mi), d_.tail(n), rho, delta)) {
+        status = QpStatus::kNumericalError;
+        message = "KKT factorization failed";
+        break;
+      }
+      // predictor (affine scaling) direction: target s∘λ = 0
+      computeDirection(backend, 0.0, false);
+      const double alpha_aff = maxStep();
+      double mu_aff = 0.0;
+      for (int i = 0; i < m; ++i) {
+        mu_aff += has_up_[i] * (s_up_[i] + alpha_aff * ds_up_[i]) *
+                      (lam_up_[i] + alpha_aff * dlam_up_[i]) +
+                  has_lo_[i] * (s_lo_[i] + alpha_aff * ds_lo_[i]) *
+                      (lam_lo_[i] + alpha_aff * dlam_lo_[i]);
+      }
+      mu_aff = num_sides_ > 0 ? mu_aff / num_sides_ : 0.0;
+      const double ratio = mu > 0.0 ? mu_aff / mu : 0.0;
+      const double sigma = std::clamp(ratio * ratio * ratio, 0.0, 1.0);
+      // corrector: centring σμ plus the second-order term Δs_aff∘Δλ_aff
+      computeDirection(backend, sigma * mu, true);
+      const double alpha = std::min(1.0, kStepFraction * maxStep());
+      if (!(alpha > 0.0)) {
+        status = QpStatus::kNumericalError;
+        message = "zero step length";
+        break;
+      }
+      x_ += alpha * dx_;
+      y_ += alpha * ry_;
+      for (int i = 0; i < m; ++i) {
+        if (has_up_[i] != 0.0) {
+          s_up_[i] = std::max(s_up_[i] + alpha * ds_up_[i], kTiny);
+          lam_up_[i] = std::max(lam_up_[i] + alpha * dlam_up_[i], kTiny);
+        }
+        if (has_lo_[i] != 0.0) {
+          s_lo_[i] = std::max(s_lo_[i] + alpha * ds_lo_[i], kTiny);
+          lam_lo_[i] = std::max(lam_lo_[i] + alpha * dlam_lo_[i], kTiny);
+        }
+      }
+      last_dx_scale_ = alpha;
+    }
+    have_previous_ = true;
+    finish(result, status, iter, message);
+  }
+
+ private:
+  static constexpr double kStepFraction = 0.995;
+  static constexpr double kTiny = 1e-300;
+
+  bool initialize(Backend& backend, const ProblemVectors& pv, double rho, double delta, bool warm) {
+    const int n = dims_.n, mi = dims_.n_ineq, m = mi + n;
+    if (warm) {
+      // keep x, y and the multipliers; push slacks and multipliers into the interior
+      backend.multiplyG(x_, cx_.head(mi));
+      cx_.tail(n) = x_;
+      for (int i = 0; i < m; ++i) {
+        s_up_[i] = has_up_[i] * std::max(up_[i] - cx_[i], kWarmFloor);
+        s_lo_[i] = has_lo_[i] * std::max(cx_[i] - lo_[i], kWarmFloor);
+        lam_up_[i] = has_up_[i] * std::max(lam_up_[i], kWarmFloor);
+        lam_lo_[i] = has_lo_[i] * std::max(lam_lo_[i], kWarmFloor);
+      }
+      return true;
+    }
+    // Mehrotra-style start: least-squares point with D = 1, i.e. minimize
+    // ½xᵀPx + qᵀx + ½‖slack‖² subject to Ax = b, then shift slacks and multipliers inside.
+    for (int i = 0; i < m; ++i) d_[i] = has_up_[i] + has_lo_[i];
+    if (!backend.factor(d_.head(mi), d_.tail(n), rho, delta)) return false;
+    for (int i = 0; i < m; ++i) e_[i] = has_up_[i] * up_[i] + has_lo_[i] * lo_[i];
+    backend.multiplyGt(e_.head(mi), rx_);
+    rx_ += e_.tail(n) - *pv.q;
+    ry_ = *pv.b;
+    backend.solve(rx_, ry_);
+    x_ = rx_;
+    y_ = ry_;
+    backend.multiplyG(x_, cx_.head(mi));
+    cx_.tail(n) = x_;
+    double min_s = kInf;
+    for (int i = 0; i < m; ++i) {
+      s_up_[i] = has_up_[i] * (up_[i] - cx_[i]);
+      s_lo_[i] = has_lo_[i] * (cx_[i] - lo_[i]);
+      if (has_up_[i] != 0.0) min_s = std::min(min_s, s_up_[i]);
+      if (has_lo_[i] != 0.0) min_s = std::min(min_s, s_lo_[i]);
+    }
+    if (num_sides_ == 0) return true;
+    // slacks and multipliers start at the same values (λ = −raw residual of cvxopt's start would
+    // also do); shift so both are positive, then balance them (Nocedal & Wright, §14.2)
+    const double shift = std::max(-1.5 * min_s, 0.0);
+    double dot = 0.0, sum = 0.0;
+    for (int i = 0; i < m; ++i) {
+      if (has_up_[i] != 0.0) {
+        s_up_[i] += shift;
+        lam_up_[i] = 1.0;
+        dot += s_up_[i];
+        sum += 1.0;
+      }
+      if (has_lo_[i] != 0.0) {
+        s_lo_[i] += shift;
+        lam_lo_[i] = 1.0;
+        dot += s_lo_[i];
+        sum += 1.0;
+      }
+    }
+    const double s_mean = std::max(dot / sum, 1.0);
+    for (int i = 0; i < m; ++i) {
+      if (has_up_[i] != 0.0) {
+        s_up_[i] = std::max(s_up_[i], 1e-2 * s_mean);
+        lam_up_[i] = 1.0;
+      } else {
+        s_up_[i] = lam_up_[i] = 0.0;
+      }
+      if (has_lo_[i] != 0.0) {
+        s_lo_[i] = std::max(s_lo_[i], 1e-2 * s_mean);
+        lam_lo_[i] = 1.0;
+      } else {
+        s_lo_[i] = lam_lo_[i] = 0.0;
+      }
+    }
+    return true;
+  }
+
+  // residuals of the current iterate and the honest KKT measures of types.hpp
+  void computeResiduals(Backend& backend, const ProblemVectors& pv) {
+    const int n = dims_.n, mi = dims_.n_ineq, m = mi + n;
+    backend.multiplyP(x_, px_);
+    backend.multiplyA(x_, ax_);
+    backend.multiplyAt(y_, aty_);
+    backend.multiplyG(x_, cx_.head(mi));
+    cx_.tail(n) = x_;
+    z_net_ = lam_up_ - lam_lo_;
+    backend.multiplyGt(z_net_.head(mi), ctz_);
+    r_dual_ = px_ + *pv.q + aty_ + ctz_ + z_net_.tail(n);
+    r_eq_ = ax_ - *pv.b;
+    double primal = r_eq_.size() ? r_eq_.lpNorm<Eigen::Infinity>() : 0.0;
+    double gap = 0.0;
+    for (int i = 0; i < m; ++i) {
+      r_up_[i] = has_up_[i] * (cx_[i] + s_up_[i] - up_[i]);
+      r_lo_[i] = has_lo_[i] * (cx_[i] - s_lo_[i] - lo_[i]);
+      if (has_up_[i] != 0.0) primal = std::max(primal, cx_[i] - up_[i]);
+      if (has_lo_[i] != 0.0) primal = std::max(primal, lo_[i] - cx_[i]);
+      const double z = z_net_[i];
+      if (z > 0.0 && has_up_[i] != 0.0) gap += z * std::abs(up_[i] - cx_[i]);
+      if (z < 0.0 && has_lo_[i] != 0.0) gap += -z * std::abs(cx_[i] - lo_[i]);
+    }
+    const auto inf_norm = [](const auto& v) {
+      return v.size() ? v.template lpNorm<Eigen::Infinity>() : 0.0;
+    };
+    r_dual_norm_ = inf_norm(r_dual_);
+    primal_norm_ = primal;
+    gap_ = gap;
+    objective_ = 0.5 * x_.dot(px_) + pv.q->dot(x_);
+    const double primal_scale =
+        1.0 + std::max({inf_norm(ax_), inf_norm(*pv.b), inf_norm(cx_.head(mi)), inf_norm(x_)});
+    const double dual_scale = 1.0 + std::max({inf_norm(px_), inf_norm(*pv.q), inf_norm(aty_),
+                                              inf_norm(ctz_), inf_norm(z_net_.tail(n))});
+    rel_primal_ = primal_norm_ / primal_scale;
+    rel_dual_ = r_dual_norm_ / dual_scale;
+    rel_gap_ = gap_ / (1.0 + std::abs(objective_));
+  }
+
+  // Newton direction for complementarity target `target` (σμ); with `corrector`, the predictor's
+  // Δs∘Δλ enters the complementarity residual (Mehrotra's second-order correction)
+  void computeDirection(Backend& backend, double target, bool corrector) {
+    const int n = dims_.n, mi = dims_.n_ineq, m = mi + n;
+    for (int i = 0; i < m; ++i) {
+      double e = 0.0;
+      if (has_up_[i] != 0.0) {
+        const double rc =
+            s_up_[i] * lam_up_[i] - target + (corrector ? ds_up_[i] * dlam_up_[i] : 0.0);
+        comp_up_tmp(i) = rc;
+        e += (lam_up_[i] * r_up_[i] - rc) / s_up_[i];
+      }
+      if (has_lo_[i] != 0.0) {
+        const double rc =
+            s_lo_[i] * lam_lo_[i] - target + (corrector ? ds_lo_[i] * dlam_lo_[i] : 0.0);
+        comp_lo_tmp(i) = rc;
+        // lower side row is −c: its slack residual is −r_lo
+        e -= (lam_lo_[i] * (-r_lo_[i]) - rc) / s_lo_[i];
+      }
+      e_[i] = e;
+    }
+    backend.multiplyGt(e_.head(mi), rx_);
+    rx_ = -r_dual_ - rx_ - e_.tail(n);
+    ry_ = -r_eq_;
+    backend.solve(rx_, ry_);
+    dx_ = rx_;
+    backend.multiplyG(dx_, dcx_.head(mi));
+    dcx_.tail(n) = dx_;
+    for (int i = 0; i < m; ++i) {
+      if (has_up_[i] != 0.0) {
+        ds_up_[i] = -r_up_[i] - dcx_[i];
+        dlam_up_[i] = (-comp_up_tmp(i) - lam_up_[i] * ds_up_[i]) / s_up_[i];
+      } else {
+        ds_up_[i] = dlam_up_[i] = 0.0;
+      }
+      if (has_lo_[i] != 0.0) {
+        ds_lo_[i] = r_lo_[i] + dcx_[i];
+        dlam_lo_[i] = (-comp_lo_tmp(i) - lam_lo_[i] * ds_lo_[i]) / s_lo_[i];
+      } else {
+        ds_lo_[i] = dlam_lo_[i] = 0.0;
+      }
+    }
+  }
+
+  double& comp_up_tmp(int i) { return d_comp_up_[i]; }
+  double& comp_lo_tmp(int i) { return d_comp_lo_[i]; }
+
+  // largest α ≤ 1 keeping every slack and multiplier non-negative
+  double maxStep() const {
+    double alpha = 1.0;
+    const int m = dims_.n_ineq + dims_.n;
+    for (int i = 0; i < m; ++i) {
+      if (has_up_[i] != 0.0) {
+        if (ds_up_[i] < 0.0) alpha = std::min(alpha, -s_up_[i] / ds_up_[i]);
+        if (dlam_up_[i] < 0.0) alpha = std::min(alpha, -lam_up_[i] / dlam_up_[i]);
+      }
+      if (has_lo_[i] != 0.0) {
+        if (ds_lo_[i] < 0.0) alpha = std::min(alpha, -s_lo_[i] / ds_lo_[i]);
+        if (dlam_lo_[i] < 0.0) alpha = std::min(alpha, -lam_lo_[i] / dlam_lo_[i]);
+      }
+    }
+    return alpha;
+  }
+
+  // Farkas: Aᵀy + Cᵀ(λ_u − λ_l) = 0 with bᵀy + upᵀλ_u − loᵀλ_l < 0, tested on the current
+  // multipliers scaled to unit ∞-norm
+  bool primalInfeasible(const ProblemVectors& pv, double tol) const {
+    const int n = dims_.n, mi = dims_.n_ineq;
+    double scale = y_.size() ? y_.lpNorm<Eigen::Infinity>() : 0.0;
+    scale = std::max(scale, lam_up_.size() ? lam_up_.lpNorm<Eigen::Infinity>() : 0.0);
+    scale = std::max(scale, lam_lo_.size() ? lam_lo_.lpNorm<Eigen::Infinity>() : 0.0);
+    if (!(scale > 0.0)) return false;
+    // ‖Aᵀy + Gᵀz + z_b‖ / scale
+    double residual = 0.0;
+    for (int j = 0; j < n; ++j) {
+      residual = std::max(residual, std::abs(aty_[j] + ctz_[j] + z_net_[mi + j]));
+    }
+    double support = pv.b->dot(y_);
+    for (int i = 0; i < mi + n; ++i) {
+      support += has_up_[i] * up_[i] * lam_up_[i] - has_lo_[i] * lo_[i] * lam_lo_[i];
+    }
+    return residual <= tol * scale && support < -tol * scale * kCertificateMargin;
+  }
+
+  // unbounded direction: the last step Δx with PΔx = 0, AΔx = 0, CΔx within the open sides, qᵀΔx <
+  // 0
+  template <class B>
+  bool dualInfeasible(B& backend, const ProblemVectors& pv, double tol) {
+    const int n = dims_.n, mi = dims_.n_ineq;
+    const double scale = dx_.size() ? dx_.lpNorm<Eigen::Infinity>() : 0.0;
+    if (!(scale > 0.0)) return false;
+    if (!(pv.q->dot(dx_) < -tol * scale * kCertificateMargin)) return false;
+    backend.multiplyP(dx_, tmp_n_);
+    if (tmp_n_.lpNorm<Eigen::Infinity>() > tol * scale) return false;
+    if (dims_.n_eq > 0) {
+      backend.multiplyA(dx_, ry_);
+      if (ry_.lpNorm<Eigen::Infinity>() > tol * scale) return false;
+    }
+    backend.multiplyG(dx_, dcx_.head(mi));
+    dcx_.tail(n) = dx_;
+    for (int i = 0; i < mi + n; ++i) {
+      if (has_up_[i] != 0.0 && dcx_[i] > tol * scale) return false;
+      if (has_lo_[i] != 0.0 && dcx_[i] < -tol * scale) return false;
+    }
+    return true;
+  }
+
+  void finish(QpResult& result, QpStatus status, int iterations, const char* message) {
+    const int n = dims_.n, mi = dims_.n_ineq;
+    result.status = status;
+    result.x = x_;
+    result.y_eq = y_;
+    z_net_ = lam_up_ - lam_lo_;
+    result.z_ineq = z_net_.head(mi);
+    result.z_bound = z_net_.tail(n);
+    result.objective = objective_;
+    result.primal_residual = primal_norm_;
+    result.dual_residual = r_dual_norm_;
+    result.complementarity_gap = gap_;
+    result.relative_primal_residual = rel_primal_;
+    result.relative_dual_residual = rel_dual_;
+    result.relative_gap = rel_gap_;
+    result.iterations = iterations;
+    result.message.assign(message);
+  }
+
+  static constexpr double kWarmFloor = 1e-4;
+  static constexpr double kCertificateMargin = 1.0;
+
+  QpDimensions dims_{};
+  int num_sides_{};
+  bool have_previous_{false};
+  bool warm_from_user_{false};
+  double last_dx_scale_{};
+  Eigen::VectorXd x_, y_;
+  Eigen::VectorXd lo_, up_, has_lo_, has_up_;  // (n_ineq + n) sides, 0 where absent
+  Eigen::VectorXd s_lo_, s_up_, lam_lo_, lam_up_;
+  Eigen::VectorXd cx_, dcx_, ds_lo_, ds_up_, dlam_lo_, dlam_up_, r_lo_, r_up_;
+  Eigen::VectorXd d_, e_, z_net_;
+  Eigen::VectorXd d_comp_up_, d_comp_lo_;
+  Eigen::VectorXd px_, ax_, aty_, ctz_, tmp_n_, r_dual_, r_eq_, rx_, ry_, dx_;
+  double r_dual_norm_{}, primal_norm_{}, gap_{}, objective_{};
+  double rel_primal_{}, rel_dual_{}, rel_gap_{};
+};
+
+}  // namespace stride::qp::detail
