@@ -1,0 +1,85 @@
+// MpcSettings: every constant of the MPC, with the paper's Table I as defaults.
+//
+// Loaded from deploy/config/mpc.yaml; keys are the paper's symbols (T_s, N, N_le, T_st, Q_p, ...).
+#pragma once
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "stride/mpc/types.hpp"
+
+namespace stride::mpc {
+
+/// A bad config file or value; what() names the file, the key and the value.
+class MpcConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Which stepping controller provides the foothold reference c^d of eq. (cost_function).
+enum class FootholdReference {
+  kCapturePoint,  // LIP capture point with the periodic-gait offset (default)
+  kHlip,          // H-LIP step-to-step dynamics with the deadbeat gain (Xiong & Ames 2022)
+};
+
+struct MpcSettings {
+  // horizon and gait (Table I)
+  double T_s{0.04};   // prediction time step, s
+  int N{14};          // horizon length
+  int N_le{3};        // stages with the leg-extension constraint (eq. leg_extension)
+  double T_st{0.38};  // stance duration of the fixed-timing single-support gait, s
+
+  // state weights, with one decay rate γ per group (Table I, decay rates in parentheses)
+  Vec3 Q_p{8e2, 2e3, 3e4};
+  double gamma_p{1.0};
+  Vec3 Q_v{5e2, 5e3, 5e2};  // ṗ_c
+  double gamma_v{0.9};
+  Vec3 Q_Theta{750.0, 75.0, 1250.0};
+  double gamma_Theta{0.8};
+  Vec3 Q_Theta_dot{8e2, 2e3, 3e4};
+  double gamma_Theta_dot{0.8};
+  // control weights
+  Vec3 R_F{0.01, 0.01, 0.1};
+  double gamma_F{0.7};
+  Vec3 R_m{0.1, 0.1, 0.1};
+  double gamma_m{0.5};
+  // foothold weights R_c of ||c^d - c - δc||, in the landing foot's yaw frame (no decay)
+  Vec3 R_c{1e5, 1e6, 0.0};
+
+  // kinematic constraints (eq. step_size, eq. leg_extension)
+  Vec2 dc_max{0.5, 0.4};  // |δc^{x/y}| in the stance foot's yaw frame, m
+  double dc_max_z{0.3};   // |δc^z|, m (the terrain plane fixes it in practice)
+  Vec2 r_max{0.4, 0.3};   // |r^{x/y}| at a touchdown stage, landing foot's yaw frame, m
+  double M_b{10.0};       // big-M of eq. (leg_extension), m
+  double w_min{0.08};     // leg-crossing guard: lateral clearance of the landing foot, m
+
+  // line-foot contact (eq. CWC1); l_t and l_h come from the model
+  double mu{0.5};
+  double F_z_max{1000.0};  // N
+
+  // references
+  double h_c{0.0};         // CoM height above the terrain, m; 0 = the model's nominal height
+  double step_width{0.2};  // nominal lateral distance between the feet, m
+  FootholdReference foothold_reference{FootholdReference::kCapturePoint};
+
+  // solver
+  int qp_max_iterations{50};
+  double qp_tolerance{1e-6};
+  bool warm_start{true};
+  std::string failure_dump_dir{};  // where failed QPs are written ("" = the temp directory)
+  int max_failure_dumps{5};
+
+  // service
+  double rate_hz{50.0};         // plan publishing rate
+  double input_timeout_s{0.1};  // RobotState older than this makes the service degraded
+};
+
+/// Reads a YAML file; keys absent from the file keep their defaults. Unknown keys and bad values
+/// throw MpcConfigError naming the file, key and value.
+[[nodiscard]] MpcSettings loadMpcSettings(const std::filesystem::path& path);
+
+/// Throws MpcConfigError when a value is out of range (source names the file or "settings").
+void validateMpcSettings(const MpcSettings& settings, const std::string& source = "settings");
+
+}  // namespace stride::mpc
