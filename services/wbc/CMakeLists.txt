@@ -1,0 +1,25 @@
+# stride::wbc — the whole-body task-space controller (plain logic, no DDS) and the stride-wbc service.
+if(NOT TARGET stride::model OR NOT TARGET stride::qp OR NOT TARGET stride::msg)
+  message(STATUS "services/wbc: stride::model, stride::qp or stride::msg not available, skipped")
+  return()
+endif()
+
+add_library(stride_wbc
+  src/settings.cpp
+  src/contact_wrench_cone.cpp
+  src/swing_trajectory.cpp
+  src/tsc.cpp
+  src/plan_reference.cpp
+  src/service.cpp)
+add_library(stride::wbc ALIAS stride_wbc)
+target_include_directories(stride_wbc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(stride_wbc PUBLIC stride::model stride::qp stride::math stride::msg
+                                        Eigen3::Eigen
+                                 PRIVATE yaml-cpp)
+
+# the service: a thin main over stride::bus
+if(TARGET stride::bus)
+  add_executable(stride-wbc src/main.cpp)
+  target_link_libraries(stride-wbc PRIVATE stride::wbc stride::bus)
+  target_compile_definitions(stride-wbc PRIVATE STRIDE_SOURCE_DIR="${STRIDE_SOURCE_DIR}")
+endif()

@@ -1,0 +1,96 @@
+// Settings of the task-space controller (the paper's Section III-H and Table II).
+//
+// TscSettings is immutable once loaded: the controller keeps a const copy and every mutable
+// quantity lives in TscWorkspace. Names follow the paper's symbols (K_P_t is K_P^t, Q_sw is Q_sw,
+// ...).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <stdexcept>
+#include <string>
+
+namespace stride::wbc {
+
+inline constexpr int kNumJoints = 18;
+inline constexpr int kTorsoTaskDim = 6;  // [CoM position (3); torso orientation (3)]
+inline constexpr int kSwingTaskDim = 5;  // [foot position (3); foot pitch, foot yaw]
+
+/// A settings file problem: the message names the file, the key and the offending value.
+class SettingsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Line-foot contact geometry and friction (the paper's eq. (CWC1)).
+struct ContactSettings {
+  double mu{0.6};         // friction coefficient μ
+  double l_h{0.05};       // origin of {F} to heel (m); the controller takes it from the model
+  double l_t{0.085};      // origin of {F} to toe (m); the controller takes it from the model
+  double F_z_max{500.0};  // maximum normal force F_z^max (N)
+};
+
+/// Swing-foot trajectory shape (not in the paper's tables).
+struct SwingSettings {
+  double height{0.08};  // apex height above the straight lift-off → touchdown line (m)
+};
+
+/// What the service does when its inputs go away.
+struct SafetySettings {
+  double state_stale_s{0.05};       // RobotState older than this (wall clock) → joint damping
+  double damping_kd{2.0};           // joint damping of the safe command (Nm s/rad)
+  std::string qp_dump_dir{"/tmp"};  // failed QPs are written here (empty: no dump)
+  int max_qp_dumps{5};              // keep the disk bounded under repeated failures
+};
+
+struct TscSettings {
+  // PD task gains, eq. (PD_task_command). Torso rows: [CoM x, y, z; torso roll, pitch, yaw].
+  Eigen::Matrix<double, kTorsoTaskDim, 1> K_P_t{};
+  Eigen::Matrix<double, kTorsoTaskDim, 1> K_D_t{};
+  // Swing rows: [foot x, y, z; foot pitch, foot yaw].
+  Eigen::Matrix<double, kSwingTaskDim, 1> K_P_sw{};
+  Eigen::Matrix<double, kSwingTaskDim, 1> K_D_sw{};
+  double K_P_q{1.0};  // joint posture
+  double K_D_q{0.2};
+  double K_D_CM{3.0};  // centroidal angular momentum damping, k̇_G = −K_D k_G
+  // Objective weights of eq. (TSC).
+  double Q_t{1.0};
+  double Q_sw{0.7};
+  double Q_q{0.02};
+  double Q_qdd{0.005};
+  double Q_CM{0.3};
+  double R_tau{1e-8};
+  double R_u{0.01};
+  double qdd_max{200.0};  // |q̈| bound (rad/s², m/s² for the base)
+
+  ContactSettings contact{};
+  SwingSettings swing{};
+  SafetySettings safety{};
+
+  // Joint posture reference (URDF order) and the arm-swing heuristic: shoulder pitch =
+  // nominal + arm_swing_gain · (opposite hip pitch − its nominal).
+  // Unless the settings file gives q_nominal, the controller takes the model's nominal posture.
+  Eigen::Matrix<double, kNumJoints, 1> q_nominal{};
+  bool q_nominal_from_model{true};
+  double arm_swing_gain{1.0};
+  // Standing reference: CoM height above the mean foot height; ≤ 0 latches the current height.
+  double standing_com_height{0.0};
+
+  // QP solver limits.
+  int qp_max_iterations{200};
+  double qp_tolerance{1e-8};
+
+  /// Table II of the paper, the contact geometry of the heel-toe MIT Humanoid and a bent-knee
+  /// stance.
+  static TscSettings paperDefaults();
+};
+
+/// Loads a TscSettings from a YAML file. Keys absent from the file keep paperDefaults().
+/// Throws SettingsError naming the file, the key and the value on a malformed or out-of-range
+/// entry.
+[[nodiscard]] TscSettings loadTscSettings(const std::string& path);
+
+/// Same, from YAML text; `origin` names the source in error messages.
+[[nodiscard]] TscSettings parseTscSettings(const std::string& yaml_text, const std::string& origin);
+
+}  // namespace stride::wbc
