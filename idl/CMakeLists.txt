@@ -14,7 +14,8 @@ set(gen_outputs
   ${gen_dir}/include/stride/msg/messages.hpp
   ${gen_dir}/src/messages.cpp
   ${gen_dir}/include/stride/msg/fastdds_convert.hpp
-  ${gen_dir}/include/stride/msg/cyclone_convert.hpp)
+  ${gen_dir}/include/stride/msg/cyclone_convert.hpp
+  ${gen_dir}/include/stride/msg/test_pattern.hpp)
 add_custom_command(
   OUTPUT ${gen_outputs}
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/gen_messages.py ${STRIDE_IDL} ${gen_dir}

@@ -7,6 +7,7 @@ One parser, several outputs, so the IDL stays the single source of truth:
   src/messages.cpp                     JSON printer and non-finite field finder
   include/stride/msg/fastdds_convert.hpp   plain <-> fastddsgen classes (::stride::X)
   include/stride/msg/cyclone_convert.hpp   plain <-> idlc C structs (stride_X)
+  include/stride/msg/test_pattern.hpp      fillPattern/makePattern: a distinct value in every field
 
 Only the IDL subset stride uses is accepted (one module, @final structs, enums, fixed 1-D arrays,
 bounded strings, primitive types); anything else is an error naming the line.
@@ -641,6 +642,47 @@ def gen_cyclone(p):
     return "".join(o)
 
 
+def gen_test_pattern(p):
+    """fillPattern(m, seed): a distinct, deterministic value in every field, for round-trip and
+    conformance tests (every field of every type must arrive intact)."""
+    o = [HEADER_BANNER, "#pragma once\n\n#include <string>\n\n#include \"stride/msg/messages.hpp\"\n\n"]
+    o.append("namespace stride::msg {\n\n")
+    o.append("// k counts the scalars filled so far, so that every scalar of a message differs.\n")
+    for s in p.structs:
+        o.append(f"void fillPattern({s.name}& m, std::uint32_t seed, std::uint32_t& k);\n")
+    o.append("\n")
+    enum_count = {e.name: len(e.values) for e in p.enums}
+
+    def scalar(f, expr):
+        if f.kind == "prim":
+            kind = PRIMITIVES[f.type_name][1]
+            if kind == "float":
+                return f"{expr} = static_cast<{PRIMITIVES[f.type_name][0]}>(seed * 1000.0 + k++ + 0.25);"
+            if kind == "bool":
+                return f"{expr} = ((seed + k++) % 2) == 1;"
+            return f"{expr} = static_cast<{cpp_type(Field('', 'prim', f.type_name))}>(seed * 1000u + k++);"
+        if f.kind == "enum":
+            return f"{expr} = static_cast<{f.type_name}>((seed + k++) % {enum_count[f.type_name]}u);"
+        if f.kind == "string":
+            return f'{expr}.assign("s" + std::to_string(seed) + "_" + std::to_string(k++));'
+        return f"fillPattern({expr}, seed, k);"
+
+    for s in p.structs:
+        o.append(f"inline void fillPattern({s.name}& m, std::uint32_t seed, std::uint32_t& k) {{\n")
+        for f in s.fields:
+            if f.array:
+                o.append(f"  for (auto& x : m.{f.name}) {{\n    {scalar(f, 'x')}\n  }}\n")
+            else:
+                o.append(f"  {scalar(f, f'm.{f.name}')}\n")
+        if not s.fields:
+            o.append("  (void)m; (void)seed; (void)k;\n")
+        o.append("}\n\n")
+    o.append("template <class T>\nT makePattern(std::uint32_t seed) {\n  T m{};\n  std::uint32_t k = 0;\n")
+    o.append("  fillPattern(m, seed, k);\n  return m;\n}\n\n")
+    o.append("}  // namespace stride::msg\n")
+    return "".join(o)
+
+
 def write_if_changed(path, text):
     path.parent.mkdir(parents=True, exist_ok=True)
     if path.exists() and path.read_text() == text:
@@ -663,6 +705,7 @@ def main(argv):
     write_if_changed(out / "src/messages.cpp", gen_messages_cpp(parser))
     write_if_changed(out / "include/stride/msg/fastdds_convert.hpp", gen_fastdds(parser))
     write_if_changed(out / "include/stride/msg/cyclone_convert.hpp", gen_cyclone(parser))
+    write_if_changed(out / "include/stride/msg/test_pattern.hpp", gen_test_pattern(parser))
     return 0
 
 

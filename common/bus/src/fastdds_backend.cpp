@@ -59,6 +59,9 @@ void applyQos(const QosProfile& profile, Qos& qos) {
   qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = profile.history_depth;
   qos.deadline().period = toDuration(profile.deadline);
+  // no data-sharing through /dev/shm (Fast DDS turns it on for bounded types on one host): it
+  // takes a path Cyclone peers do not, and stale segments make it lose samples between processes
+  qos.data_sharing().off();
   // XCDR1 only: what Cyclone DDS 0.10 sends and expects for @final types
   if constexpr (requires { qos.representation(); }) {
     qos.representation().m_value.clear();
@@ -89,6 +92,12 @@ const char* policyName(dds::QosPolicyId_t id) {
 class FastContext {
  public:
   FastContext(const ParticipantOptions& options, const std::string& profile) {
+    // Fast DDS keeps profiles process-wide, so check that this very file defines ours
+    if (readProfileFile(profile).find(std::string("profile_name=\"") + kParticipantProfile +
+                                      "\"") == std::string::npos) {
+      throw BusError("stride::bus: Fast DDS profile file '" + profile +
+                     "' has no participant profile '" + kParticipantProfile + "'");
+    }
     loadProfileOnce(profile);
     auto* factory = dds::DomainParticipantFactory::get_instance();
     dds::DomainParticipantQos qos;

@@ -1,0 +1,8 @@
+# stride::bus and the generated stride::msg code. The DDS tests use real UDP loopback sockets, on a
+# domain id derived from the process id so that parallel ctest runs do not cross-talk.
+stride_add_test(NAME test_bus_messages SOURCES test_messages.cpp
+                LIBS stride::msg stride_idl_fastdds stride_idl_cyclone nlohmann_json::nlohmann_json
+                KIND unit AREA bus TIMEOUT 60)
+stride_add_test(NAME test_bus SOURCES test_bus.cpp LIBS stride::bus KIND unit AREA bus TIMEOUT 180)
+stride_add_test(NAME test_bus_bad_input SOURCES test_bad_input.cpp
+                LIBS stride::bus stride_idl_cyclone KIND unit AREA bus TIMEOUT 120)
