@@ -20,6 +20,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "stride/qp/types.hpp"
 
@@ -139,6 +141,11 @@ class InteriorPoint {
         status = QpStatus::kNumericalError;
         message = "iterates became non-finite";
         break;
+      }
+      if (std::getenv("STRIDE_QP_TRACE") != nullptr) {
+        std::fprintf(
+            stderr, "it %2d  obj %+.6e  pres %.2e  dres %.2e  gap %.2e  (rel %.1e %.1e %.1e)\n",
+            iter, objective_, primal_norm_, r_dual_norm_, gap_, rel_primal_, rel_dual_, rel_gap_);
       }
       if (rel_primal_ <= settings.primal_tolerance && rel_dual_ <= settings.dual_tolerance &&
           rel_gap_ <= settings.gap_tolerance) {

@@ -30,19 +30,17 @@ void SparseLdl::analyze(int n, const std::vector<int>& col_ptr, const std::vecto
   for (int k = 0; k < n; ++k) l_ptr_[k + 1] = l_ptr_[k] + l_nz_[k];
   l_idx_.assign(l_ptr_[n], 0);
   l_val_.assign(l_ptr_[n], 0.0);
-}
-
-bool SparseLdl::factor(const double* values, const double* expected_sign, double pivot_floor) {
-  regularized_ = 0;
-  for (int k = 0; k < n_; ++k) {
-    // scatter column k of the upper triangle into y and find the pattern of row k of L
-    y_[k] = 0.0;
-    int top = n_;
+  // the row patterns of L in a topological order (Davis's ereach), stored once so that factor()
+  // does not walk the tree
+  row_ptr_.assign(n + 1, 0);
+  row_pattern_.clear();
+  row_pattern_.reserve(l_ptr_[n]);
+  std::fill(flag_.begin(), flag_.end(), -1);
+  for (int k = 0; k < n; ++k) {
+    int top = n;
     flag_[k] = k;
-    l_nz_[k] = 0;
-    for (int p = col_ptr_[k]; p < col_ptr_[k + 1]; ++p) {
-      int i = row_idx_[p];
-      y_[i] += values[p];
+    for (int p = col_ptr[k]; p < col_ptr[k + 1]; ++p) {
+      int i = row_idx[p];
       int len = 0;
       for (; flag_[i] != k; i = parent_[i]) {
         pattern_[len++] = i;
@@ -50,11 +48,22 @@ bool SparseLdl::factor(const double* values, const double* expected_sign, double
       }
       while (len > 0) pattern_[--top] = pattern_[--len];
     }
-    // sparse triangular solve for row k of L, and the pivot d_k
+    for (; top < n; ++top) row_pattern_.push_back(pattern_[top]);
+    row_ptr_[k + 1] = static_cast<int>(row_pattern_.size());
+  }
+}
+
+bool SparseLdl::factor(const double* values, const double* expected_sign, double pivot_floor) {
+  regularized_ = 0;
+  for (int k = 0; k < n_; ++k) {
+    // scatter column k of the upper triangle into y
+    l_nz_[k] = 0;
+    for (int p = col_ptr_[k]; p < col_ptr_[k + 1]; ++p) y_[row_idx_[p]] += values[p];
+    // sparse triangular solve for row k of L (its pattern is known), and the pivot d_k
     double dk = y_[k];
     y_[k] = 0.0;
-    for (; top < n_; ++top) {
-      const int i = pattern_[top];
+    for (int t = row_ptr_[k]; t < row_ptr_[k + 1]; ++t) {
+      const int i = row_pattern_[t];
       const double yi = y_[i];
       y_[i] = 0.0;
       const int end = l_ptr_[i] + l_nz_[i];

@@ -37,7 +37,7 @@ class SparseLdl {
   int n_{};
   int regularized_{};
   std::vector<int> col_ptr_, row_idx_;
-  std::vector<int> parent_, l_nz_, flag_, pattern_, l_ptr_, l_idx_;
+  std::vector<int> parent_, l_nz_, flag_, pattern_, l_ptr_, l_idx_, row_ptr_, row_pattern_;
   std::vector<double> l_val_, d_, y_;
 };
 

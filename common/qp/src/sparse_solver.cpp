@@ -5,6 +5,8 @@
 #include <Eigen/OrderingMethods>
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -150,6 +152,10 @@ class SparseBackend {
     }
     values_.assign(keys.size(), 0.0);
     ldl_.analyze(N, col_ptr, row_idx);
+    if (std::getenv("STRIDE_QP_TRACE") != nullptr) {
+      std::fprintf(stderr, "sparse KKT: %d x %d, nnz(upper K) = %zu, nnz(L) = %d\n", N, N,
+                   keys.size(), ldl_.nonZerosL());
+    }
     rhs_.assign(N, 0.0);
     sol_.assign(N, 0.0);
     res_.assign(N, 0.0);
@@ -249,8 +255,9 @@ class SparseBackend {
     for (int i = 0; i < me_; ++i) rhs_[new_index_[n_ + i]] = ry[i];
     sol_ = rhs_;
     ldl_.solveInPlace(sol_.data());
-    // one step of iterative refinement against K
-    for (int step = 0; step < kRefinementSteps; ++step) {
+    // iterative refinement against K when a pivot had to be regularized
+    const int steps = ldl_.regularizedPivots() > 0 ? kRefinementSteps : 0;
+    for (int step = 0; step < steps; ++step) {
       ldl_.multiply(values_.data(), sol_.data(), res_.data());
       for (int k = 0; k < N; ++k) res_[k] = rhs_[k] - res_[k];
       ldl_.solveInPlace(res_.data());

@@ -1,0 +1,104 @@
+// Solve times of the two committed benchmark problems (tests/data/qp_*.json), read from the files.
+// Each benchmark also reports the median and the 99th percentile of the per-solve wall time
+// (QpResult::solve_time_s, validation included) as counters median_us and p99_us.
+//
+//   build/bin/bench_qp --benchmark_min_time=2
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "stride/qp/qp.hpp"
+
+namespace {
+
+using namespace stride::qp;
+
+const ProblemFile& mpcFile() {
+  static const ProblemFile f =
+      readProblemFile(std::string(STRIDE_SOURCE_DIR) + "/tests/data/qp_mpc_midstance.json");
+  return f;
+}
+const ProblemFile& tscFile() {
+  static const ProblemFile f =
+      readProblemFile(std::string(STRIDE_SOURCE_DIR) + "/tests/data/qp_tsc_double_support.json");
+  return f;
+}
+
+void report(benchmark::State& state, std::vector<double>& times, const QpResult& r) {
+  std::sort(times.begin(), times.end());
+  if (times.empty()) return;
+  state.counters["median_us"] = 1e6 * times[times.size() / 2];
+  state.counters["p99_us"] = 1e6 * times[std::min(times.size() - 1, times.size() * 99 / 100)];
+  state.counters["iterations"] = r.iterations;
+  if (r.status != QpStatus::kSolved) state.SkipWithError(std::string(toString(r.status)).c_str());
+}
+
+template <class Solver, class Problem>
+void run(benchmark::State& state, Solver& solver, const Problem& problem) {
+  std::vector<double> times;
+  times.reserve(1 << 16);
+  for (auto _ : state) {
+    const QpStatus status = solver.solve(problem);
+    benchmark::DoNotOptimize(status);
+    times.push_back(solver.result().solve_time_s);
+  }
+  report(state, times, solver.result());
+}
+
+// the MPC QP on the structure-exploiting path (cold start every solve, as the MPC runs it)
+void BM_MpcSparse(benchmark::State& state) {
+  SparseQpSolver solver(mpcFile().problem);
+  run(state, solver, mpcFile().problem);
+}
+BENCHMARK(BM_MpcSparse)->Unit(benchmark::kMicrosecond);
+
+// baseline: the same MPC QP on the dense path
+void BM_MpcDense(benchmark::State& state) {
+  const DenseQpProblem p = toDense(mpcFile().problem);
+  DenseQpSolver solver(p.dimensions());
+  run(state, solver, p);
+}
+BENCHMARK(BM_MpcDense)->Unit(benchmark::kMicrosecond);
+
+// the task-space QP on the dense path, cold start, with and without the O(n³) convexity check
+void BM_TscDense(benchmark::State& state) {
+  const DenseQpProblem p = toDense(tscFile().problem);
+  DenseQpSolver solver(p.dimensions());
+  solver.settings().check_convexity = state.range(0) != 0;
+  run(state, solver, p);
+}
+BENCHMARK(BM_TscDense)->Arg(1)->Arg(0)->ArgName("check_convexity")->Unit(benchmark::kMicrosecond);
+
+// the task-space QP warm-started from the previous tick's answer, with the linear term changing
+// slightly from tick to tick as the task references do at 1 kHz
+void BM_TscDenseWarm(benchmark::State& state) {
+  DenseQpProblem p = toDense(tscFile().problem);
+  const Eigen::VectorXd q0 = p.q;
+  DenseQpSolver solver(p.dimensions());
+  solver.settings().check_convexity = false;
+  (void)solver.solve(p);
+  solver.settings().warm_start = true;
+  std::vector<double> times;
+  times.reserve(1 << 16);
+  int tick = 0;
+  for (auto _ : state) {
+    p.q = q0 * (1.0 + 1e-3 * ((tick++ % 2) ? 1.0 : -1.0));
+    const QpStatus status = solver.solve(p);
+    benchmark::DoNotOptimize(status);
+    times.push_back(solver.result().solve_time_s);
+  }
+  report(state, times, solver.result());
+}
+BENCHMARK(BM_TscDenseWarm)->Unit(benchmark::kMicrosecond);
+
+// the task-space QP on the sparse path, for comparison
+void BM_TscSparse(benchmark::State& state) {
+  SparseQpSolver solver(tscFile().problem);
+  solver.settings().check_convexity = false;
+  run(state, solver, tscFile().problem);
+}
+BENCHMARK(BM_TscSparse)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
