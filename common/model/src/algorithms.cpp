@@ -3,10 +3,10 @@
 // Notation: X_parent[i] = X_λi is the pose of body i in its parent λ(i); S_i is the motion
 // subspace of joint i in body i's frame; v_i, a_i, f_i are body i's twist, spatial acceleration
 // and the force it transmits to its parent, all in body i's frame.
+#include "stride/model/algorithms.hpp"
+
 #include <stdexcept>
 #include <string>
-
-#include "stride/model/algorithms.hpp"
 
 namespace stride::model {
 
@@ -146,7 +146,8 @@ void fillJointJacobians(const RobotModel& model, RobotData& data) {
   data.J.block<3, 3>(0, 3).noalias() = skew(X_WB.translation) * X_WB.rotation;
   data.J.block<3, 3>(3, 3) = X_WB.rotation;
   for (std::size_t i = 1; i < bodies.size(); ++i) {
-    data.J.col(bodies[i].idx_v) = motionToParent(data.body_placements[i], jointMotion(bodies[i], 1.0));
+    data.J.col(bodies[i].idx_v) =
+        motionToParent(data.body_placements[i], jointMotion(bodies[i], 1.0));
   }
 }
 
@@ -263,7 +264,8 @@ void fillCentroidal(const RobotModel& model, RobotData& data) {
   for (int c = 0; c < 6; ++c) data.A_G.col(c) = total.apply(data.J.col(c));
   for (int i = 1; i < n; ++i) {
     const int c = bodies[static_cast<std::size_t>(i)].idx_v;
-    data.A_G.col(c) = data.composite_inertias_world[static_cast<std::size_t>(i)].apply(data.J.col(c));
+    data.A_G.col(c) =
+        data.composite_inertias_world[static_cast<std::size_t>(i)].apply(data.J.col(c));
   }
   for (int c = 0; c < model.nv(); ++c) {
     data.A_G.col(c).tail<3>() -= data.com.cross(data.A_G.col(c).head<3>());
@@ -435,9 +437,14 @@ void getFrameJacobian(const RobotModel& model, const RobotData& data, int frame,
   }
   for (int c = 0; c < 6; ++c) setColumn(c);
   if (reference == ReferenceFrame::kLocal) {
+    // column by column: fixed-size temporaries only
     const Matrix3d Rt = X_WF.rotation.transpose();
-    J.topRows<3>() = Rt * J.topRows<3>().eval();
-    J.bottomRows<3>() = Rt * J.bottomRows<3>().eval();
+    for (int c = 0; c < J.cols(); ++c) {
+      const Vector3d lin = Rt * J.col(c).head<3>();
+      const Vector3d ang = Rt * J.col(c).tail<3>();
+      J.col(c).head<3>() = lin;
+      J.col(c).tail<3>() = ang;
+    }
   }
 }
 
@@ -527,7 +534,8 @@ const Matrix3d& compositeInertiaAboutCom(const RobotModel& model, RobotData& dat
   kinematicsPositions(model, data, q);
   SpatialInertia total;
   for (int i = 0; i < model.numBodies(); ++i) {
-    total += model.bodySpatialInertia(i).expressedIn(data.body_placements[static_cast<std::size_t>(i)]);
+    total +=
+        model.bodySpatialInertia(i).expressedIn(data.body_placements[static_cast<std::size_t>(i)]);
   }
   data.com = total.com();
   data.I_com = total.rotationalAboutCom();
@@ -615,7 +623,8 @@ void difference(const RobotModel& model, const ConstVectorRef& q0, const ConstVe
   if (dq.w() < 0.0) dq.coeffs() = -dq.coeffs();  // the shorter rotation
   const double sin_half = dq.vec().norm();
   const double theta = 2.0 * std::atan2(sin_half, dq.w());
-  const Vector3d w = sin_half < 1e-12 ? Vector3d(2.0 * dq.vec()) : Vector3d(dq.vec() * (theta / sin_half));
+  const Vector3d w =
+      sin_half < 1e-12 ? Vector3d(2.0 * dq.vec()) : Vector3d(dq.vec() * (theta / sin_half));
   const Vector3d p_rel = quat0.toRotationMatrix().transpose() * (q1.head<3>() - q0.head<3>());
   double a = 0, b = 0;
   se3Coefficients(theta, a, b);

@@ -3,12 +3,13 @@
 // Two passes over the file: our own TinyXML pass checks what urdfdom would silently drop or
 // report without context (numbers with stray characters, joints that name a missing link, the
 // file order of the joints, stride's nominal posture), then urdfdom builds the tree we convert.
+#include <console_bridge/console.h>
 #include <tinyxml.h>
+#include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Eigenvalues>
 #include <charconv>
 #include <cmath>
-#include <console_bridge/console.h>
 #include <cstdlib>
 #include <fstream>
 #include <functional>
@@ -16,7 +17,6 @@
 #include <map>
 #include <set>
 #include <sstream>
-#include <urdf_parser/urdf_parser.h>
 
 #include "stride/model/algorithms.hpp"
 #include "stride/model/robot_data.hpp"
@@ -119,9 +119,9 @@ XmlFacts checkXml(const std::string& text, const XmlChecker& check) {
   TiXmlDocument doc;
   doc.Parse(text.c_str());
   if (doc.Error()) {
-    check.fail("line " + std::to_string(doc.ErrorRow()) + ", column " +
-                   std::to_string(doc.ErrorCol()),
-               std::string("malformed XML: ") + doc.ErrorDesc());
+    check.fail(
+        "line " + std::to_string(doc.ErrorRow()) + ", column " + std::to_string(doc.ErrorCol()),
+        std::string("malformed XML: ") + doc.ErrorDesc());
   }
   const TiXmlElement* robot = doc.FirstChildElement("robot");
   if (robot == nullptr) check.fail("document", "no <robot> element");
@@ -194,8 +194,8 @@ XmlFacts checkXml(const std::string& text, const XmlChecker& check) {
          j = j->NextSiblingElement("joint")) {
       const char* name = j->Attribute("name");
       if (name == nullptr) check.fail("<stride_nominal_posture><joint>", "missing 'name'");
-      const std::string where = std::string("<stride_nominal_posture><joint name=") +
-                                quoted(name) + ">";
+      const std::string where =
+          std::string("<stride_nominal_posture><joint name=") + quoted(name) + ">";
       check.checkScalar(j, "position", where, true);
       facts.nominal.emplace_back(name, j->Attribute("position"));
     }
@@ -255,8 +255,7 @@ RobotModel RobotModelBuilder::build(const std::string& text, const std::string& 
   console_bridge::restorePreviousOutputHandler();
   if (!urdf_model) {
     check.fail("urdfdom", "rejected the file" +
-                              (capture.messages.empty() ? std::string()
-                                                        : ": " + capture.messages));
+                              (capture.messages.empty() ? std::string() : ": " + capture.messages));
   }
   const urdf::LinkConstSharedPtr root = urdf_model->getRoot();
   if (!root) check.fail("urdfdom", "no root link");
@@ -292,8 +291,9 @@ RobotModel RobotModelBuilder::build(const std::string& text, const std::string& 
       case urdf::Joint::FIXED:
         break;
       default:
-        check.fail(where, "joint type not supported (use revolute, continuous, prismatic or "
-                          "fixed; the floating base is implicit)");
+        check.fail(where,
+                   "joint type not supported (use revolute, continuous, prismatic or "
+                   "fixed; the floating base is implicit)");
     }
   }
   std::map<std::string, int> joint_index_of;
@@ -336,9 +336,9 @@ RobotModel RobotModelBuilder::build(const std::string& text, const std::string& 
     body.idx_v = 6 + body.joint_index;
     const Vector3d axis(joint->axis.x, joint->axis.y, joint->axis.z);
     if (!(axis.norm() > 1e-9)) {
-      check.fail(where + " <axis xyz=...>",
-                 "zero axis (" + formatNumber(axis.x()) + " " + formatNumber(axis.y()) + " " +
-                     formatNumber(axis.z()) + ")");
+      check.fail(where + " <axis xyz=...>", "zero axis (" + formatNumber(axis.x()) + " " +
+                                                formatNumber(axis.y()) + " " +
+                                                formatNumber(axis.z()) + ")");
     }
     body.joint_axis = axis.normalized();
     body.X_PJ = X_PJ;
@@ -380,8 +380,8 @@ RobotModel RobotModelBuilder::build(const std::string& text, const std::string& 
     model.joint_effort_[j] = joint->limits ? joint->limits->effort : inf;
     model.joint_velocity_[j] = joint->limits ? joint->limits->velocity : inf;
     if (!(model.joint_effort_[j] > 0.0)) {
-      check.fail(where, "effort=" + quoted(formatNumber(model.joint_effort_[j])) +
-                            " must be positive");
+      check.fail(where,
+                 "effort=" + quoted(formatNumber(model.joint_effort_[j])) + " must be positive");
     }
     if (!(model.joint_velocity_[j] > 0.0)) {
       check.fail(where, "velocity=" + quoted(formatNumber(model.joint_velocity_[j])) +
@@ -413,16 +413,14 @@ RobotModel RobotModelBuilder::build(const std::string& text, const std::string& 
     I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
     const Eigen::SelfAdjointEigenSolver<Matrix3d> eig(I);
     const Vector3d ev = eig.eigenvalues();  // ascending
-    const std::string inertia_text = "<inertia ixx=" + quoted(formatNumber(in.ixx)) +
-                                     " ixy=" + quoted(formatNumber(in.ixy)) +
-                                     " ixz=" + quoted(formatNumber(in.ixz)) +
-                                     " iyy=" + quoted(formatNumber(in.iyy)) +
-                                     " iyz=" + quoted(formatNumber(in.iyz)) +
-                                     " izz=" + quoted(formatNumber(in.izz)) + ">";
+    const std::string inertia_text =
+        "<inertia ixx=" + quoted(formatNumber(in.ixx)) + " ixy=" + quoted(formatNumber(in.ixy)) +
+        " ixz=" + quoted(formatNumber(in.ixz)) + " iyy=" + quoted(formatNumber(in.iyy)) +
+        " iyz=" + quoted(formatNumber(in.iyz)) + " izz=" + quoted(formatNumber(in.izz)) + ">";
     if (!(ev(0) > 0.0)) {
       check.fail(where + inertia_text, "inertia is not positive definite (eigenvalues " +
-                                           formatNumber(ev(0)) + ", " + formatNumber(ev(1)) +
-                                           ", " + formatNumber(ev(2)) + ")");
+                                           formatNumber(ev(0)) + ", " + formatNumber(ev(1)) + ", " +
+                                           formatNumber(ev(2)) + ")");
     }
     // principal moments of a real body satisfy the triangle inequality
     if (ev(0) + ev(1) < ev(2) * (1.0 - 1e-9)) {
@@ -500,8 +498,10 @@ RobotModel RobotModelBuilder::build(const std::string& text, const std::string& 
     const std::string side = sides[f];
     auto need = [&](const std::string& name) {
       const auto idx = model.findFrame(name);
-      if (!idx) check.fail("link " + quoted(name), "missing: stride needs the foot frames "
-                                                   "<side>_foot, <side>_toe and <side>_heel");
+      if (!idx)
+        check.fail("link " + quoted(name),
+                   "missing: stride needs the foot frames "
+                   "<side>_foot, <side>_toe and <side>_heel");
       return *idx;
     };
     ff.sole = need(side + "_foot");
@@ -516,9 +516,8 @@ RobotModel RobotModelBuilder::build(const std::string& text, const std::string& 
       const Vector3d p_F = sole.X_BF.inverse().act(pf.X_BF.translation);
       if (std::abs(p_F.y()) > 1e-9 || std::abs(p_F.z()) > 1e-9) {
         check.fail("link " + quoted(pf.name),
-                   "must lie on the x axis of " + sole.name + " (offset " +
-                       formatNumber(p_F.x()) + " " + formatNumber(p_F.y()) + " " +
-                       formatNumber(p_F.z()) + ")");
+                   "must lie on the x axis of " + sole.name + " (offset " + formatNumber(p_F.x()) +
+                       " " + formatNumber(p_F.y()) + " " + formatNumber(p_F.z()) + ")");
       }
       if (point == ff.toe) ff.l_toe = p_F.x();
       if (point == ff.heel) ff.l_heel = -p_F.x();
@@ -599,7 +598,8 @@ int RobotModel::bodyIndex(std::string_view name) const {
   throw ModelError(source_path_ + ": no body named " + quoted(name));
 }
 std::optional<int> RobotModel::findJoint(std::string_view name) const {
-  return findByName(joint_names_, name, [](const std::string& s) -> const std::string& { return s; });
+  return findByName(joint_names_, name,
+                    [](const std::string& s) -> const std::string& { return s; });
 }
 int RobotModel::jointIndex(std::string_view name) const {
   if (auto i = findJoint(name)) return *i;
