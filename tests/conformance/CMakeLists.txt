@@ -1,0 +1,73 @@
+# tests/conformance: the bus conformance suite (modelled on the OMG DDS-RTPS interoperability
+# tests) and the per-service interface-contract harness. See docs/conformance.md.
+#
+#   stride_conformance       the cases (pub and sub side of each) and the IDL-generated fillers
+#   stride-conformance-app   one side of one case in one process: --dds --role --case --domain
+#   conformance.<case>.<pub>_to_<sub>   ctest: the two sides as two processes, every vendor pair
+#   test_conformance_inproc  ctest: every case on the in-process backend, both sides in one process
+#   stride_contract          the interface-contract harness library (stride::contract)
+#
+# Domain ids: this folder uses 10..99 (stride::bus unit tests use 100..220), one or two per test,
+# so that ctest -j runs tests in parallel without cross-talk.
+
+if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+set(fill_hpp ${CMAKE_CURRENT_BINARY_DIR}/gen/include/stride/conformance/fill.hpp)
+add_custom_command(
+  OUTPUT ${fill_hpp}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/gen/include/stride/conformance
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/gen_fill.py ${STRIDE_SOURCE_DIR}/idl/stride.idl ${fill_hpp}
+  DEPENDS ${STRIDE_SOURCE_DIR}/idl/stride.idl ${CMAKE_CURRENT_SOURCE_DIR}/gen_fill.py
+  COMMENT "Generating the conformance fillers from stride.idl"
+  VERBATIM)
+add_custom_target(stride_conformance_generate DEPENDS ${fill_hpp})
+
+add_library(stride_conformance STATIC src/cases.cpp src/fill_check.cpp)
+add_dependencies(stride_conformance stride_conformance_generate)
+target_include_directories(stride_conformance PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/gen/include)
+target_link_libraries(stride_conformance PUBLIC stride::bus PRIVATE nlohmann_json::nlohmann_json)
+
+add_executable(stride-conformance-app src/conformance_app.cpp)
+target_link_libraries(stride-conformance-app PRIVATE stride_conformance)
+
+# Every case x {fast, cyclone} x {fast, cyclone}, as two processes. Keep in step with allCases()
+# (test_conformance_inproc fails when a case is missing here).
+set(conformance_cases fields deadline_compatible deadline_incompatible deadline_missed late_joiner
+                      domains unmatch)
+set(conformance_domain 10)
+foreach(case_name IN LISTS conformance_cases)
+  foreach(pub_vendor fast cyclone)
+    foreach(sub_vendor fast cyclone)
+      set(test_name conformance.${case_name}.${pub_vendor}_to_${sub_vendor})
+      set(limit_s 25)
+      # Known interop defect (Fast DDS 2.9.1 reader, Cyclone DDS 0.10.2 writer): deleting the
+      # Cyclone writer never unmatches the Fast DDS reader. Expected to fail, quickly; when a
+      # vendor update fixes it, this test "fails" and the exception must go. docs/conformance.md.
+      set(known_defect OFF)
+      if(case_name STREQUAL "unmatch" AND pub_vendor STREQUAL "cyclone" AND sub_vendor STREQUAL "fast")
+        set(known_defect ON)
+        set(limit_s 9)
+      endif()
+      add_test(NAME ${test_name}
+               COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_pair.sh $<TARGET_FILE:stride-conformance-app>
+                       ${case_name} ${pub_vendor} ${sub_vendor} ${conformance_domain} ${limit_s})
+      stride_label_test(${test_name} conformance bus)
+      set_tests_properties(${test_name} PROPERTIES TIMEOUT 40)
+      if(known_defect)
+        set_tests_properties(${test_name} PROPERTIES WILL_FAIL TRUE
+                             LABELS "conformance;bus;known_interop_defect")
+      endif()
+      math(EXPR conformance_domain "${conformance_domain} + 2")
+    endforeach()
+  endforeach()
+endforeach()
+
+stride_add_test(NAME test_conformance_inproc SOURCES test_conformance_inproc.cpp
+                LIBS stride_conformance KIND conformance AREA bus TIMEOUT 120)
+string(REPLACE ";" "," conformance_cases_csv "${conformance_cases}")
+target_compile_definitions(test_conformance_inproc PRIVATE
+  STRIDE_CONFORMANCE_CASES="${conformance_cases_csv}")
