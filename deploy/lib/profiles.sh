@@ -6,10 +6,10 @@
 #   stride_write_fastdds_profile FILE OWN_ADDRESS PEER...    Fast DDS 2.x XML (default profile)
 #   stride_write_cyclone_profile FILE OWN_ADDRESS PEER...    Cyclone DDS 0.10 XML
 #
-# Point a process at them with
-#   FASTRTPS_DEFAULT_PROFILES_FILE=FILE   (Fast DDS reads it when its participant factory starts)
-#   CYCLONEDDS_URI=file://FILE            (Cyclone reads it when the domain is created)
-# stride_host_env prints those assignments for a profile folder.
+# Point a stride process at them with STRIDE_FASTDDS_PROFILE=FILE and STRIDE_CYCLONEDDS_PROFILE=FILE
+# (stride::bus loads them instead of deploy/profiles/*_loopback.xml; the Fast DDS participant
+# profile is "stride_participant"). Non-stride DDS tools get the vendors' own variables
+# (FASTRTPS_DEFAULT_PROFILES_FILE, CYCLONEDDS_URI). stride_host_env prints all of them.
 
 # Participants per host a peer probes: each probes ports of participant ids 0..N-1 at every peer.
 # A host runs a handful of services (and a test a few more), each with one participant.
@@ -60,7 +60,7 @@ stride_write_fastdds_profile() {
         </interfaceWhiteList>
       </transport_descriptor>
     </transport_descriptors>
-    <participant profile_name="stride_multihost" is_default_profile="true">
+    <participant profile_name="stride_participant" is_default_profile="true">
       <rtps>
         <userTransports>
           <transport_id>stride_unicast_udp</transport_id>
@@ -137,6 +137,8 @@ stride_write_host_profiles() {
 # The environment assignments (one per line, NAME=value) that make a process use the profiles in DIR.
 stride_host_env() {
   local dir="$1"
+  printf 'STRIDE_FASTDDS_PROFILE=%s\n' "$dir/fastdds.xml"
+  printf 'STRIDE_CYCLONEDDS_PROFILE=%s\n' "$dir/cyclonedds.xml"
   printf 'FASTRTPS_DEFAULT_PROFILES_FILE=%s\n' "$dir/fastdds.xml"
   printf 'FASTDDS_DEFAULT_PROFILES_FILE=%s\n' "$dir/fastdds.xml"
   printf 'CYCLONEDDS_URI=file://%s\n' "$dir/cyclonedds.xml"

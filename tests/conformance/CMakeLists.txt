@@ -71,3 +71,10 @@ stride_add_test(NAME test_conformance_inproc SOURCES test_conformance_inproc.cpp
 string(REPLACE ";" "," conformance_cases_csv "${conformance_cases}")
 target_compile_definitions(test_conformance_inproc PRIVATE
   STRIDE_CONFORMANCE_CASES="${conformance_cases_csv}")
+
+# The bus demo services that deploy/run.sh launches until the plant and controllers are ready
+# (build/bin/stride-demo-talker, stride-demo-listener).
+add_executable(stride-demo-talker demo/demo_talker.cpp)
+target_link_libraries(stride-demo-talker PRIVATE stride::bus)
+add_executable(stride-demo-listener demo/demo_listener.cpp)
+target_link_libraries(stride-demo-listener PRIVATE stride::bus)

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# The README's main job: install what is missing, build, and launch the services that are ready.
+#
+#   bash deploy/run.sh [launch.sh options, e.g. --duration 10 --dds cyclone --hosts]
+#
+# Services are added by name to STACK below, in start order. When the plant (the loop's clock) is
+# built, run.sh launches it with every other service of the stack that is built; until then it runs
+# the bus demo (a stand-in plant publishing RobotState at 200 Hz and a listener that reports rate
+# and latency). STRIDE_SERVICES=a,b overrides the choice. Stop with Ctrl-C; logs go to
+# logs/run-<time>/ (or --logs DIR).
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${STRIDE_BUILD_DIR:-$root/build}"
+
+# The closed loop, plant first. A service joins by adding its name (binary build/bin/stride-NAME).
+STACK=(plant perception mpc wbc)
+# What runs while the plant is not built yet.
+DEMO=(demo-talker demo-listener)
+
+"$root/deploy/install-deps.sh"
+"$root/deploy/build.sh"
+
+services="${STRIDE_SERVICES:-}"
+if [[ -z "$services" ]]; then
+  ready=()
+  for name in "${STACK[@]}"; do
+    [[ -x "$build/bin/stride-$name" ]] && ready+=("$name")
+  done
+  if [[ -x "$build/bin/stride-plant" ]]; then
+    services="$(IFS=,; echo "${ready[*]}")"
+  else
+    echo "run: the plant is not built yet (ready: ${ready[*]:-none}); running the bus demo" >&2
+    services="$(IFS=,; echo "${DEMO[*]}")"
+  fi
+fi
+
+args=(--services "$services" --bin "$build/bin")
+case " $* " in
+  *" --logs "*) ;;
+  *) args+=(--logs "$root/logs/run-$(date +%Y%m%d-%H%M%S)") ;;
+esac
+# a default scenario, once one exists, unless the caller names one
+if [[ -f "$root/deploy/scenarios/default.yaml" && " $* " != *" --scenario "* ]]; then
+  args+=(--scenario "$root/deploy/scenarios/default.yaml")
+fi
+exec "$root/deploy/launch.sh" "${args[@]}" "$@"
