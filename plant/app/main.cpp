@@ -1,0 +1,118 @@
+// stride-plant: the plant service. Reads a scenario file, simulates the MIT Humanoid in ODE and
+// speaks only through the bus.
+//
+//   stride-plant --scenario deploy/scenarios/stand_flat.yaml [--dds fast|cyclone|inproc]
+//                [--domain N] [--mode lockstep|realtime] [--log-dir DIR] [--duration S]
+//                [--model URDF] [--quiet]
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+
+#include "service.hpp"
+#include "stride/bus/bus.hpp"
+#include "stride/model/robot_model.hpp"
+#include "stride/plant/scenario.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void onSignal(int) { g_stop.store(true); }
+
+void usage() {
+  std::fprintf(stderr,
+               "usage: stride-plant --scenario FILE [--dds fast|cyclone|inproc] [--domain N]\n"
+               "                    [--mode lockstep|realtime] [--log-dir DIR] [--duration S]\n"
+               "                    [--model URDF] [--quiet]\n");
+}
+
+// --key value or --key=value
+bool option(int argc, char** argv, int& i, const char* key, std::string& value) {
+  const std::string a = argv[i];
+  const std::string k = std::string("--") + key;
+  if (a == k) {
+    if (i + 1 >= argc) throw std::invalid_argument(k + " needs a value");
+    value = argv[++i];
+    return true;
+  }
+  if (a.rfind(k + "=", 0) == 0) {
+    value = a.substr(k.size() + 1);
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace stride;
+  std::string scenario_path, mode, log_dir, duration, model_path, ignored;
+  bool quiet = false;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (option(argc, argv, i, "scenario", scenario_path) || option(argc, argv, i, "mode", mode) ||
+          option(argc, argv, i, "log-dir", log_dir) ||
+          option(argc, argv, i, "duration", duration) ||
+          option(argc, argv, i, "model", model_path) || option(argc, argv, i, "dds", ignored) ||
+          option(argc, argv, i, "domain", ignored))
+        continue;
+      if (a == "--quiet") {
+        quiet = true;
+        continue;
+      }
+      if (a == "--help" || a == "-h") {
+        usage();
+        return 0;
+      }
+      throw std::invalid_argument("unknown argument '" + a + "'");
+    }
+    if (scenario_path.empty()) throw std::invalid_argument("--scenario FILE is required");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "stride-plant: %s\n", e.what());
+    usage();
+    return plant::kExitBadInput;
+  }
+
+  plant::ServiceOptions options;
+  try {
+    options.scenario = plant::loadScenario(scenario_path);
+    if (!mode.empty()) {
+      if (mode == "lockstep")
+        options.scenario.mode = plant::RunMode::kLockstep;
+      else if (mode == "realtime")
+        options.scenario.mode = plant::RunMode::kRealtime;
+      else
+        throw plant::ScenarioError("--mode = '" + mode + "': expected lockstep or realtime");
+    }
+    if (!log_dir.empty()) options.scenario.log.folder = log_dir;
+    if (!duration.empty()) {
+      std::size_t used = 0;
+      const double d = std::stod(duration, &used);
+      if (used != duration.size() || !(d > 0.0))
+        throw plant::ScenarioError("--duration = '" + duration + "': expected seconds > 0");
+      options.scenario.duration = d;
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "stride-plant: %s\n", e.what());
+    return plant::kExitBadInput;
+  }
+  options.quiet = quiet;
+  options.stop = &g_stop;
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+
+  try {
+    const model::RobotModel robot =
+        model::loadRobotModel(model_path.empty() ? model::defaultModelPath() : model_path);
+    auto participant = bus::makeParticipant({.vendor = bus::vendorFromArgs(argc, argv),
+                                             .domain_id = bus::domainFromArgs(argc, argv),
+                                             .name = "plant"});
+    return plant::runPlantService(options, robot, *participant);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "stride-plant: %s\n", e.what());
+    return plant::kExitBadInput;
+  }
+}
