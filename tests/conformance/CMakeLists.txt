@@ -78,3 +78,15 @@ add_executable(stride-demo-talker demo/demo_talker.cpp)
 target_link_libraries(stride-demo-talker PRIVATE stride::bus)
 add_executable(stride-demo-listener demo/demo_listener.cpp)
 target_link_libraries(stride-demo-listener PRIVATE stride::bus)
+
+# deploy/launch.sh with stand-in services: errors, supervision, clean stop.
+add_test(NAME test_launch_script COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_launch.sh)
+stride_label_test(test_launch_script integration bus)
+set_tests_properties(test_launch_script PROPERTIES TIMEOUT 60)
+
+# A RobotState stream across two network namespaces, each with another vendor, both directions;
+# skipped (exit 77) where namespaces cannot be created.
+add_test(NAME test_netns_interop
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_interop.sh $<TARGET_FILE_DIR:stride-demo-talker> 98)
+stride_label_test(test_netns_interop integration bus)
+set_tests_properties(test_netns_interop PROPERTIES TIMEOUT 90 SKIP_RETURN_CODE 77)
