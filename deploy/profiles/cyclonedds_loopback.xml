@@ -2,7 +2,10 @@
 <!-- stride default Cyclone DDS configuration: loopback only, no packet leaves the host.
      multicast="true" makes Cyclone use multicast on lo (which does not advertise it); without it,
      discovery with Fast DDS takes seconds. ParticipantIndex auto gives each participant its own
-     unicast discovery port, which Fast DDS's localhost initial peers reach. -->
+     unicast discovery port, which Fast DDS's localhost initial peers reach.
+     SPDPInterval 100ms: when Cyclone's first reply to a new Fast DDS participant is dropped (it
+     arrives before Fast DDS is ready for it), the next one follows in 0.1 s instead of 1 s; on
+     loopback the extra announcements cost nothing that matters. -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain Id="any">
     <General>
@@ -13,6 +16,7 @@
     </General>
     <Discovery>
       <ParticipantIndex>auto</ParticipantIndex>
+      <SPDPInterval>100ms</SPDPInterval>
       <MaxAutoParticipantIndex>32</MaxAutoParticipantIndex>
       <Peers>
         <Peer address="127.0.0.1"/>

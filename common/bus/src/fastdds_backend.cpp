@@ -107,6 +107,11 @@ class FastContext {
                      "' has no participant profile '" + kParticipantProfile + "'");
     }
     qos.name(options.name);
+    // create disabled, enable once the publisher and subscriber exist
+    dds::DomainParticipantFactoryQos factory_qos;
+    factory->get_qos(factory_qos);
+    factory_qos.entity_factory().autoenable_created_entities = false;
+    factory->set_qos(factory_qos);
     participant_ = factory->create_participant(options.domain_id, qos);
     if (participant_ == nullptr) {
       throw BusError("stride::bus: Fast DDS could not create a participant on domain " +
@@ -116,6 +121,10 @@ class FastContext {
     subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
     if (publisher_ == nullptr || subscriber_ == nullptr) {
       throw BusError("stride::bus: Fast DDS could not create a publisher/subscriber");
+    }
+    if (participant_->enable() != ReturnCode_t::RETCODE_OK) {
+      throw BusError("stride::bus: Fast DDS could not enable its participant on domain " +
+                     std::to_string(options.domain_id));
     }
   }
 
