@@ -1,0 +1,85 @@
+// The dense and the structure-exploiting path on the committed MPC-shaped problem, and the
+// allocation-free solve of both paths.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "random_qp.hpp"
+#include "stride/qp/qp.hpp"
+
+// count operator new calls while armed (Eigen's own allocations are caught by
+// EIGEN_RUNTIME_NO_MALLOC, with which this test's copy of the library is compiled)
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+void* operator new(std::size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace stride::qp {
+namespace {
+
+struct NoAllocationScope {
+  NoAllocationScope() {
+    g_allocations = 0;
+    g_counting = true;
+    Eigen::internal::set_is_malloc_allowed(false);
+  }
+  ~NoAllocationScope() {
+    Eigen::internal::set_is_malloc_allowed(true);
+    g_counting = false;
+  }
+};
+
+const ProblemFile& mpc() {
+  static const ProblemFile f =
+      readProblemFile(std::string(STRIDE_SOURCE_DIR) + "/tests/data/qp_mpc_midstance.json");
+  return f;
+}
+
+TEST(QpStructure, DenseAndSparsePathsAgreeOnTheMpcProblem) {
+  QpSettings tight;
+  tight.primal_tolerance = tight.dual_tolerance = tight.gap_tolerance = 1e-9;
+  const QpResult sparse = solveQp(mpc().problem, tight);
+  const QpResult dense = solveQp(toDense(mpc().problem), tight);
+  ASSERT_EQ(sparse.status, QpStatus::kSolved) << sparse.message;
+  ASSERT_EQ(dense.status, QpStatus::kSolved) << dense.message;
+  EXPECT_NEAR(sparse.objective, dense.objective, 1e-8 * std::abs(dense.objective));
+  // same solution (forces in N, states in m and rad)
+  EXPECT_LT((sparse.x - dense.x).lpNorm<Eigen::Infinity>(), 1e-4);
+  // the answer is a KKT point of the problem
+  QpResult check = sparse;
+  evaluateKkt(mpc().problem, check);
+  EXPECT_LE(check.relative_primal_residual, 1e-9);
+  EXPECT_LE(check.relative_dual_residual, 1e-9);
+}
+
+TEST(QpStructure, SolveDoesNotAllocate) {
+  // sparse path, MPC problem: the solver is sized at construction
+  SparseQpSolver sparse(mpc().problem);
+  {
+    NoAllocationScope scope;
+    ASSERT_EQ(sparse.solve(mpc().problem), QpStatus::kSolved);
+    EXPECT_EQ(g_allocations.load(), 0);
+  }
+  // dense path, a task-space-sized random problem, cold and warm
+  const DenseQpProblem p = testing::randomQp({.n = 48, .n_eq = 30, .n_ineq = 60, .seed = 3});
+  DenseQpSolver dense(p.dimensions());
+  {
+    NoAllocationScope scope;
+    ASSERT_EQ(dense.solve(p), QpStatus::kSolved);
+    dense.settings().warm_start = true;
+    ASSERT_EQ(dense.solve(p), QpStatus::kSolved);
+    EXPECT_EQ(g_allocations.load(), 0);
+  }
+}
+
+}  // namespace
+}  // namespace stride::qp
