@@ -5,7 +5,10 @@
      unicast discovery port, which Fast DDS's localhost initial peers reach.
      SPDPInterval 100ms: when Cyclone's first reply to a new Fast DDS participant is dropped (it
      arrives before Fast DDS is ready for it), the next one follows in 0.1 s instead of 1 s; on
-     loopback the extra announcements cost nothing that matters. -->
+     loopback the extra announcements cost nothing that matters.
+     GenerateKeyhash true: Cyclone then puts the key hash in its discovery DATA, which Fast DDS 2.9
+     needs to see that a deleted Cyclone writer is gone (without it the Fast DDS reader never
+     unmatches). Every Cyclone profile that meets Fast DDS needs it. -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain Id="any">
     <General>
@@ -22,5 +25,8 @@
         <Peer address="127.0.0.1"/>
       </Peers>
     </Discovery>
+    <Internal>
+      <GenerateKeyhash>true</GenerateKeyhash>
+    </Internal>
   </Domain>
 </CycloneDDS>

@@ -276,6 +276,23 @@ TEST_P(CrossVendorTest, RobotStateAndLocomotionPlanCrossVendorsIntact) {
   expectRoundTrip<msg::ServiceHealth>(*w, *r, 14);
 }
 
+TEST_P(CrossVendorTest, DeletingTheWriterUnmatchesTheOtherVendorsReader) {
+  // Cyclone writer -> Fast DDS reader needs GenerateKeyhash in the Cyclone profile
+  auto [writer_vendor, reader_vendor] = GetParam();
+  auto w = bus::makeParticipant({.vendor = writer_vendor, .domain_id = testDomain(), .name = "w"});
+  auto r = bus::makeParticipant({.vendor = reader_vendor, .domain_id = testDomain(), .name = "r"});
+  const auto topic = bus::makeTopic<msg::RobotState>(freshName("xunmatch"), bus::qos::kStateStream);
+  bus::Reader<msg::RobotState> reader(*r, topic);
+  {
+    bus::Writer<msg::RobotState> writer(*w, topic);
+    msg::RobotState got;
+    ASSERT_TRUE(writeUntilReceived(writer, reader, msg::RobotState{}, got));
+    EXPECT_EQ(reader.status().matched, 1);
+  }
+  EXPECT_TRUE(eventually([&] { return reader.status().matched == 0; }, 3000ms));
+  EXPECT_GE(reader.status().unmatched_total, 1u);
+}
+
 INSTANTIATE_TEST_SUITE_P(Pairs, CrossVendorTest,
                          ::testing::Values(std::pair{Vendor::kFast, Vendor::kCyclone},
                                            std::pair{Vendor::kCyclone, Vendor::kFast}),
