@@ -90,3 +90,15 @@ add_test(NAME test_netns_interop
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_interop.sh $<TARGET_FILE_DIR:stride-demo-talker> 98)
 stride_label_test(test_netns_interop integration bus)
 set_tests_properties(test_netns_interop PROPERTIES TIMEOUT 90 SKIP_RETURN_CODE 77)
+
+# The interface-contract harness: declarations + checks of a running service (stride::contract).
+add_library(stride_contract STATIC src/contract.cpp)
+add_library(stride::contract ALIAS stride_contract)
+target_include_directories(stride_contract PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(stride_contract PUBLIC stride::bus)
+
+stride_add_test(NAME test_contract SOURCES test_contract.cpp LIBS stride::contract
+                KIND unit AREA bus TIMEOUT 60)
+stride_add_test(NAME test_contract_demo SOURCES test_contract_demo.cpp LIBS stride::contract
+                KIND conformance AREA bus TIMEOUT 60)
+add_dependencies(test_contract_demo stride-demo-talker)
