@@ -54,11 +54,13 @@ TscWorkspace::TscWorkspace(const model::RobotModel& model, const TscSettings& se
       q(model.neutralConfiguration()),
       v(Eigen::VectorXd::Zero(model.nv())),
       J_base(6, model.nv()),
+      J_contact(12, model.nv()),
       task_A(kTorsoTaskDim, model.nv()),
       task_b(kTorsoTaskDim) {
   const int nv = model.nv(), nj = model.numJoints();
   for (auto& J : J_foot) J.setZero(6, nv);
   J_base.setZero();
+  J_contact.setZero();
   for (int feet = 1; feet <= 2; ++feet) {
     const qp::QpDimensions dims{nv + nj + 6 * feet, nv + 7 * feet, kCwcRows * feet};
     problem[feet - 1] = qp::DenseQpProblem(dims);
@@ -227,7 +229,7 @@ void TaskSpaceController::buildProblem(const TscReference& ref, TscWorkspace& ws
     const std::array<Eigen::Vector3d, 2> axes{X.rotation.col(1), Eigen::Vector3d::UnitZ()};
     for (int k = 0; k < 2; ++k) {
       const Eigen::Vector3d& a = axes[k];
-      A.row(3 + k) = a.transpose() * J.bottomRows<3>();
+      A.row(3 + k).noalias() = a.transpose() * J.bottomRows<3>();
       b(3 + k) = s.K_P_sw(3 + k) * a.dot(e) + s.K_D_sw(3 + k) * a.dot(omega_d - twist.tail<3>()) -
                  a.dot(ws.Jdot_v_foot[sw].tail<3>());
     }
@@ -249,21 +251,24 @@ void TaskSpaceController::buildProblem(const TscReference& ref, TscWorkspace& ws
     addTask(p, A, b, s.Q_CM);
   }
 
-  // equalities: rows [dynamics (nv); per stance foot: contact (6), m_x = 0 (1)]
+  // equalities: rows [dynamics (nv); contact (6 per stance foot); m_x = 0 (1 per stance foot)]
   p.A.topLeftCorner(nv_, nv_) = d.H;
   for (int j = 0; j < nj_; ++j) p.A(6 + j, nv_ + j) = -1.0;  // −S_aᵀ τ
   p.b.head(nv_) = -d.nle;
+  const int ns = numStanceFeet(ref.contact);
+  const int contact_row = nv_, mx_row = nv_ + 6 * ns;
   int stance = 0;
   for (int f = 0; f < 2; ++f) {
     if (!inStance(ref.contact, f)) continue;
     const int wo = wrenchOffset(stance);
     const Eigen::Matrix3d& R = ws.X_WF[f].rotation;
     p.A.block(0, wo, nv_, 6) = -ws.J_foot[f].transpose();  // −J_Fᵀ u_F
-    const int row = nv_ + 7 * stance;
-    p.A.block(row, 0, 6, nv_) = ws.J_foot[f];
-    p.b.segment<6>(row) = -ws.Jdot_v_foot[f];
+    if (ns == 1) {
+      p.A.block(contact_row, 0, 6, nv_) = ws.J_foot[f];
+      p.b.segment<6>(contact_row) = -ws.Jdot_v_foot[f];
+    }
     // ^F m_x = x_Fᵀ m_W = 0
-    p.A.block<1, 3>(row + 6, wo + kAngular) = R.col(0).transpose();
+    p.A.block<1, 3>(mx_row + stance, wo + kAngular) = R.col(0).transpose();
     // cone rows on ^F u = diag(Rᵀ, Rᵀ) u
     auto Gf = p.G.block<kCwcRows, 6>(kCwcRows * stance, wo);
     Gf.leftCols<3>().noalias() = cone_.A.leftCols<3>() * R.transpose();
@@ -274,6 +279,34 @@ void TaskSpaceController::buildProblem(const TscReference& ref, TscWorkspace& ws
     p.P.diagonal().segment<6>(wo).setConstant(s.R_u);
     p.q.segment<6>(wo) = -s.R_u * ref.foot_wrench[f];
     ++stance;
+  }
+  if (ns == 2) {
+    // Both feet fixed close a kinematic loop through two 5-DoF legs: in symmetric stances J_c
+    // (12 x nv) loses rank (the legs cannot squeeze along the common hip-pitch axis), and a
+    // measured q̇ that is not exactly loop-consistent makes J_c q̈ = −J̇_c q̇ infeasible. The rows
+    // are therefore written in the left-singular basis of J_c (an orthogonal change of rows,
+    // which keeps the constraint set), and directions with σ < σ_min become 0 = 0.
+    auto& Jc = ws.J_contact;
+    Jc.topRows<6>() = ws.J_foot[0];
+    Jc.bottomRows<6>() = ws.J_foot[1];
+    ws.contact_rhs << -ws.Jdot_v_foot[0], -ws.Jdot_v_foot[1];
+    ws.contact_gram.noalias() = Jc * Jc.transpose();
+    ws.contact_eig.compute(ws.contact_gram);
+    const auto& U = ws.contact_eig.eigenvectors();
+    const auto& lambda = ws.contact_eig.eigenvalues();
+    constexpr double kSigmaMin = 1e-4;
+    ws.contact_rank = 0;
+    for (int i = 0; i < 12; ++i) {
+      auto row = p.A.block(contact_row + i, 0, 1, nv_);
+      if (lambda(i) > kSigmaMin * kSigmaMin) {
+        row.noalias() = U.col(i).transpose() * Jc;
+        p.b(contact_row + i) = U.col(i).dot(ws.contact_rhs);
+        ++ws.contact_rank;
+      } else {
+        row.setZero();
+        p.b(contact_row + i) = 0.0;
+      }
+    }
   }
   // bounds: |q̈| ≤ q̈_max, |τ| ≤ τ_max, u free (the cone bounds it)
   p.x_lower.head(nv_).setConstant(-s.qdd_max);

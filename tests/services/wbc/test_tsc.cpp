@@ -4,6 +4,7 @@
 // support is feasible; a failed QP falls back to the safe command, is counted and dumped.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <filesystem>
 
 #include "stride/qp/problem_file.hpp"
@@ -86,6 +87,36 @@ TEST_F(TscTest, StandingSolutionIsConsistentAndCarriesTheWeight) {
   EXPECT_GT(ws.solution.foot_wrench[0](2), 0.3 * weight);
   EXPECT_GT(ws.solution.foot_wrench[1](2), 0.3 * weight);
   EXPECT_LT(ws.solution.qdd.head<6>().norm(), 1.0);
+}
+
+TEST_F(TscTest, StandingWithLoopInconsistentVelocityStillSolves) {
+  // a measured q̇ in which the feet move (as from a slightly slipping plant): in the symmetric
+  // stance J_c has rank 11, so J_c q̈ = −J̇ q̇ cannot hold exactly; the QP must still solve and meet
+  // the contact rows in every direction J_c can act in
+  Eigen::VectorXd v = zeroV();
+  for (int i = 0; i < v.size(); ++i) v(i) = 0.05 * std::sin(1.7 * i);
+  ASSERT_TRUE(tsc.updateState(standingQ(), v, ws));
+  const TscReference ref = tsc.standingReference(ws, comHeightAboveSoles(ws));
+  ASSERT_EQ(tsc.solve(ref, ws), TscStatus::kSolved) << qp::toString(ws.solution.qp_status);
+  EXPECT_EQ(ws.contact_rank, 11);
+  Eigen::MatrixXd Jc(12, robotModel().nv());
+  Jc << ws.J_foot[0], ws.J_foot[1];
+  Eigen::VectorXd rhs(12);
+  rhs << -ws.Jdot_v_foot[0], -ws.Jdot_v_foot[1];
+  const Eigen::VectorXd best = Jc.completeOrthogonalDecomposition().solve(rhs);
+  const double least_squares_residual = (Jc * best - rhs).norm();
+  EXPECT_GT(least_squares_residual, 1e-5);  // the state really is inconsistent
+  EXPECT_LE((Jc * ws.solution.qdd - rhs).norm(), least_squares_residual + 1e-7);
+  // dynamics still hold exactly
+  std::vector<model::FrameWrench> wrenches;
+  for (int f = 0; f < 2; ++f)
+    wrenches.push_back({robotModel().footFrame(static_cast<model::Foot>(f)),
+                        ws.solution.foot_wrench[f], model::ReferenceFrame::kWorldAligned});
+  model::RobotData check(robotModel());
+  const Eigen::VectorXd& tau_id =
+      model::rnea(robotModel(), check, ws.q, ws.v, ws.solution.qdd, wrenches);
+  EXPECT_LT(tau_id.head<6>().cwiseAbs().maxCoeff(), 1e-5);
+  EXPECT_LT((tau_id.tail(robotModel().numJoints()) - ws.solution.tau).cwiseAbs().maxCoeff(), 1e-5);
 }
 
 TEST_F(TscTest, SingleSupportIsFeasibleOnEitherFoot) {

@@ -19,6 +19,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -103,6 +104,12 @@ struct TscWorkspace {
   std::array<model::Placement, 2> X_WF{};  // sole placements
   model::Matrix6Xd J_base;                 // (6 x nv) torso, world-aligned
   Vector6d Jdot_v_base{Vector6d::Zero()};
+  // double-support contact rows in the left-singular basis of J_c (see buildProblem)
+  Eigen::Matrix<double, 12, Eigen::Dynamic> J_contact;  // (12 x nv)
+  Eigen::Matrix<double, 12, 1> contact_rhs{};
+  Eigen::Matrix<double, 12, 12> contact_gram{};
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 12, 12>> contact_eig{12};
+  int contact_rank{0};  // independent contact rows kept in the last double-support QP
   // task rows: scratch for one task at a time
   Eigen::MatrixXd task_A;                            // (max task dim x nv)
   Eigen::VectorXd task_b;                            // (max task dim)

@@ -1,0 +1,101 @@
+// The TSC tick: model update (computeAllTerms, foot and torso Jacobians, J̇v) plus QP build and
+// solve, on the real MIT Humanoid model. Targets (issue 6): median ≤ 150 µs, p99 ≤ 400 µs.
+//
+//   build/bin/bench_wbc_tsc --benchmark_repetitions=1
+//
+// Each benchmark times every tick on its own and reports the median and the 99th percentile as
+// counters (median_us, p99_us) next to Google Benchmark's mean.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <vector>
+
+#include "stride/model/model.hpp"
+#include "stride/wbc/tsc.hpp"
+
+namespace {
+
+using namespace stride::wbc;
+namespace model = stride::model;
+
+const model::RobotModel& robotModel() {
+  static const model::RobotModel m = model::loadRobotModel(model::defaultModelPath());
+  return m;
+}
+
+void reportPercentiles(benchmark::State& state, std::vector<double>& samples_us) {
+  if (samples_us.empty()) return;
+  std::sort(samples_us.begin(), samples_us.end());
+  const auto at = [&](double p) {
+    return samples_us[std::min(samples_us.size() - 1,
+                               static_cast<std::size_t>(p * (samples_us.size() - 1)))];
+  };
+  state.counters["median_us"] = at(0.5);
+  state.counters["p99_us"] = at(0.99);
+  state.counters["max_us"] = samples_us.back();
+}
+
+// A slightly disturbed standing state (joint and base velocities), so that the velocity terms and
+// the solver work as in the loop.
+void standingState(Eigen::VectorXd& q, Eigen::VectorXd& v) {
+  q = robotModel().nominalConfiguration();
+  v = Eigen::VectorXd::Zero(robotModel().nv());
+  for (int i = 0; i < v.size(); ++i) v(i) = 0.05 * std::sin(1.7 * i);
+}
+
+void tick(benchmark::State& state, ContactState contact) {
+  TscSettings settings = TscSettings::paperDefaults();
+  settings.safety.qp_dump_dir.clear();
+  const TaskSpaceController tsc(robotModel(), settings);
+  TscWorkspace ws(robotModel(), tsc.settings());
+  Eigen::VectorXd q, v;
+  standingState(q, v);
+  if (!tsc.updateState(q, v, ws)) state.SkipWithError("bad state");
+  const double height =
+      ws.data.com.z() - 0.5 * (ws.X_WF[0].translation.z() + ws.X_WF[1].translation.z());
+  TscReference ref = tsc.standingReference(ws, height);
+  ref.contact = contact;
+  const int sw = swingFoot(contact);
+  if (sw >= 0) {
+    const int stance = 1 - sw;
+    ref.com_position.head<2>() = ws.X_WF[stance].translation.head<2>();
+    ref.foot_wrench[stance] = ref.foot_wrench[0] + ref.foot_wrench[1];
+    ref.swing.position = ws.X_WF[sw].translation + Eigen::Vector3d(0.02, 0, 0.04);
+    ref.swing.velocity = Eigen::Vector3d(0.3, 0, 0.2);
+  }
+  std::vector<double> samples_us;
+  samples_us.reserve(1 << 20);
+  int failures = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool ok = tsc.updateState(q, v, ws);
+    const TscStatus status = tsc.solve(ref, ws);
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(ws.solution.tau.data());
+    failures += (!ok || status != TscStatus::kSolved);
+    if (samples_us.size() < samples_us.capacity())
+      samples_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+  }
+  state.counters["qp_iterations"] = ws.solution.qp_iterations;
+  state.counters["failures"] = failures;
+  reportPercentiles(state, samples_us);
+}
+
+void BM_TscTickStanding(benchmark::State& state) { tick(state, ContactState::kDoubleSupport); }
+void BM_TscTickSingleSupport(benchmark::State& state) { tick(state, ContactState::kLeftStance); }
+
+// The model update alone, for the split of the tick.
+void BM_TscModelUpdate(benchmark::State& state) {
+  const TaskSpaceController tsc(robotModel(), TscSettings::paperDefaults());
+  TscWorkspace ws(robotModel(), tsc.settings());
+  Eigen::VectorXd q, v;
+  standingState(q, v);
+  for (auto _ : state) benchmark::DoNotOptimize(tsc.updateState(q, v, ws));
+}
+
+BENCHMARK(BM_TscTickStanding)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+BENCHMARK(BM_TscTickSingleSupport)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+BENCHMARK(BM_TscModelUpdate)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
