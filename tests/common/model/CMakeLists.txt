@@ -17,3 +17,8 @@ target_include_directories(test_model_no_malloc PRIVATE ${STRIDE_MODEL_SOURCE_DI
 target_compile_definitions(test_model_no_malloc PRIVATE EIGEN_RUNTIME_NO_MALLOC
   STRIDE_MODEL_SOURCE_PATH="${STRIDE_MODEL_SOURCE_DIR}/robots/mit_humanoid.urdf")
 target_compile_options(test_model_no_malloc PRIVATE -UNDEBUG)
+
+# The stride-model tool, run as a user would (it must be built first).
+stride_add_test(NAME test_model_tool SOURCES test_model_tool.cpp
+                LIBS stride::model nlohmann_json::nlohmann_json KIND unit AREA model)
+add_dependencies(test_model_tool stride-model)
