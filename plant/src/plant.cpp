@@ -383,8 +383,11 @@ Eigen::VectorXd Plant::placeOnGround(Eigen::VectorXd q) const {
   for (int f = 0; f < 2; ++f) {
     const LineFootGeometry& fg = model_->foot(f);
     const model::Placement& X_WF = data.body_placements[static_cast<size_t>(fg.body)];
-    for (const Vector3d& p_B : {fg.heel_B, fg.toe_B}) {
-      const Vector3d p = X_WF.act(p_B);
+    // along the whole heel-toe line: on a crest the middle of the foot is the highest contact
+    constexpr int kSamples = 21;
+    for (int k = 0; k < kSamples; ++k) {
+      const double s = static_cast<double>(k) / (kSamples - 1);
+      const Vector3d p = X_WF.act((1.0 - s) * fg.heel_B + s * fg.toe_B);
       lift = std::max(lift, terrain_->height(p.x(), p.y()) - p.z());
     }
   }

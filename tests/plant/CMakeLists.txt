@@ -4,3 +4,7 @@ if(NOT TARGET stride::plant)
 endif()
 stride_add_test(NAME test_plant_physics SOURCES test_plant_physics.cpp
                 LIBS stride::plant KIND unit AREA plant TIMEOUT 120)
+stride_add_test(NAME test_plant_terrain SOURCES test_plant_terrain.cpp
+                LIBS stride::plant KIND unit AREA plant TIMEOUT 120)
+stride_add_test(NAME test_plant_scenario SOURCES test_plant_scenario.cpp
+                LIBS stride::plant nlohmann_json::nlohmann_json KIND unit AREA plant TIMEOUT 120)

@@ -1,0 +1,228 @@
+// Scenario files and scenario runs: the shipped files parse to what they say; malformed files fail
+// with the file, the key and the value (also through the stride-plant binary, with a non-zero
+// exit); a run writes its CSV log and JSON summary, detects a fall, and repeats bit for bit.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "plant_test_util.hpp"
+#include "stride/plant/scenario.hpp"
+#include "stride/plant/scenario_run.hpp"
+
+namespace stride::plant {
+namespace {
+
+namespace fs = std::filesystem;
+using test::robotModel;
+
+const std::string kScenarioDir = std::string(STRIDE_SOURCE_DIR) + "/deploy/scenarios/";
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path scratchDir(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("stride_plant_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+TEST(Scenario, ShippedFilesParse) {
+  for (const char* name :
+       {"stand_flat", "push_paper", "wave_field", "slope", "rough_patches", "drop_flat"}) {
+    SCOPED_TRACE(name);
+    const Scenario sc = loadScenario(kScenarioDir + name + ".yaml");
+    EXPECT_EQ(sc.name, name);
+    EXPECT_DOUBLE_EQ(sc.failure.torso_height_below, 0.3);
+    EXPECT_DOUBLE_EQ(sc.physics.dt, 0.001);
+    const Terrain terrain(sc.terrain);  // valid terrain
+  }
+  const Scenario push = loadScenario(kScenarioDir + "push_paper.yaml");
+  ASSERT_EQ(push.disturbances.size(), 1u);
+  EXPECT_DOUBLE_EQ(push.disturbances[0].force.x(), -50.0);
+  EXPECT_DOUBLE_EQ(push.disturbances[0].torque.y(), 20.0);
+  EXPECT_DOUBLE_EQ(push.disturbances[0].duration, 2.5);
+  const Scenario wave = loadScenario(kScenarioDir + "wave_field.yaml");
+  EXPECT_EQ(wave.terrain.type, TerrainType::kWaveField);
+  EXPECT_GE(Terrain(wave.terrain).maxSlope(), 25.0 * M_PI / 180.0);
+  ASSERT_EQ(wave.velocity_commands.size(), 2u);
+  EXPECT_DOUBLE_EQ(wave.velocity_commands[1].vx, 0.4);
+  const Scenario slope = loadScenario(kScenarioDir + "slope.yaml");
+  EXPECT_EQ(slope.terrain.type, TerrainType::kSlope);
+  EXPECT_NEAR(slope.terrain.slope.angle, 10.0 * M_PI / 180.0, 1e-12);
+}
+
+struct Malformed {
+  const char* what;
+  const char* yaml;
+  std::vector<std::string> message_parts;  // all must appear in the error
+};
+
+TEST(Scenario, MalformedFilesNameTheFileKeyAndValue) {
+  const std::vector<Malformed> cases = {
+      {"unknown top-level key",
+       "name: x\nterraine: {type: flat}\n",
+       {"bad.yaml:2", "terraine", "unknown key"}},
+      {"not a number", "name: x\nduration: abc\n", {"bad.yaml:2", "duration", "'abc'", "number"}},
+      {"out of range", "name: x\nduration: -1\n", {"duration", "'-1'", "range"}},
+      {"unknown terrain type",
+       "name: x\nterrain: {type: lava}\n",
+       {"terrain.type", "'lava'", "flat, slope, wave_field or rough"}},
+      {"unknown nested key",
+       "name: x\nterrain:\n  type: wave_field\n  wave: {amplitud: 0.1}\n",
+       {"bad.yaml:4", "terrain.wave.amplitud", "unknown key"}},
+      {"wrong vector size",
+       "name: x\ndisturbances:\n  - {start: 1, duration: 1, force: [1, 2]}\n",
+       {"disturbances[0].force", "list of 3"}},
+      {"bad mode", "name: x\nmode: fast\n", {"mode", "'fast'", "lockstep or realtime"}},
+      {"bad bool",
+       "name: x\nfailure: {stop_on_fall: maybe}\n",
+       {"failure.stop_on_fall", "'maybe'", "true or false"}},
+      {"missing name", "duration: 3\n", {"name", "missing"}},
+      {"not yaml", "name: [unclosed\n", {"bad.yaml", "not valid YAML"}},
+      {"velocity times",
+       "name: x\nvelocity_commands:\n  - {time: 1}\n  - {time: 0.5}\n",
+       {"velocity_commands[1].time", "increase"}},
+      {"wave too steep for the grid",
+       "name: x\nterrain: {type: wave_field, wave: {wavelength: 0.05}}\n",
+       {"terrain", "wave.wavelength = 0.05"}},
+  };
+  for (const Malformed& c : cases) {
+    SCOPED_TRACE(c.what);
+    try {
+      parseScenario(c.yaml, "bad.yaml");
+      ADD_FAILURE() << "accepted: " << c.yaml;
+    } catch (const ScenarioError& e) {
+      const std::string msg = e.what();
+      for (const std::string& part : c.message_parts)
+        EXPECT_NE(msg.find(part), std::string::npos) << "'" << part << "' not in: " << msg;
+    }
+  }
+  EXPECT_THROW(loadScenario("/nonexistent/scenario.yaml"), ScenarioError);
+}
+
+TEST(Scenario, UnknownJointInTheInitialPoseIsAnError) {
+  const Scenario sc =
+      parseScenario("name: x\ninitial_pose: {joints: {right_kne: 0.5}}\n", "j.yaml");
+  const PlantModel pm(robotModel(), sc.physics);
+  const Terrain terrain(sc.terrain);
+  const Plant plant(pm, terrain);
+  try {
+    initialConfiguration(sc, plant);
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("initial_pose.joints.right_kne"), std::string::npos);
+  }
+}
+
+TEST(Scenario, TheBinaryExitsNonZeroOnAMalformedFile) {
+  const fs::path dir = scratchDir("binary");
+  const fs::path file = dir / "broken.yaml";
+  std::ofstream(file) << "name: broken\nterrain:\n  type: wave_field\n  wave: {amplitude: big}\n";
+  const std::string bin = std::string(STRIDE_BINARY_DIR) + "/bin/stride-plant";
+  if (!fs::exists(bin)) GTEST_SKIP() << bin << " is not built (stride::bus missing)";
+  const std::string err = (dir / "stderr.txt").string();
+  const int status =
+      std::system((bin + " --dds inproc --scenario " + file.string() + " 2> " + err).c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  const std::string text = readFile(err);
+  EXPECT_NE(text.find("broken.yaml:4"), std::string::npos) << text;
+  EXPECT_NE(text.find("terrain.wave.amplitude = 'big'"), std::string::npos) << text;
+  fs::remove_all(dir);
+}
+
+Scenario shortScenario(const std::string& name, const fs::path& dir, double duration) {
+  Scenario sc = loadScenario(kScenarioDir + "push_paper.yaml");
+  sc.name = name;
+  sc.duration = duration;
+  sc.log.folder = dir.string();
+  return sc;
+}
+
+TEST(ScenarioRun, WritesTheLogAndSummaryAndAppliesThePush) {
+  const fs::path dir = scratchDir("run");
+  const Scenario sc = shortScenario("push", dir, 1.5);
+  const PlantModel pm(robotModel(), sc.physics);
+  ScenarioRun run(sc, pm);
+  const PlantCommand pd = test::nominalPd(run.plant());
+  int pushed = 0;
+  while (!run.finished()) {
+    const PlantState& s = run.step(pd);
+    if (s.disturbance.force.x() == -50.0 && s.disturbance.torque.y() == 20.0) ++pushed;
+  }
+  EXPECT_EQ(pushed, 500);  // from 1.0 s to 1.5 s
+  EXPECT_DOUBLE_EQ(run.disturbanceAt(2.0).force.x(), -50.0);
+  EXPECT_DOUBLE_EQ(run.disturbanceAt(3.5).force.x(), 0.0);
+  const std::string summary_path = run.writeSummary(run.summary(1.0, "duration"));
+  const nlohmann::json j = nlohmann::json::parse(readFile(summary_path));
+  for (const char* key : {"fell", "fall_time_s", "min_torso_height_m", "max_abs_pitch_rad",
+                          "deadline_misses", "real_time_factor", "torque_saturation"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_FALSE(j["fell"].get<bool>());
+  EXPECT_GT(j["min_torso_height_m"].get<double>(), 0.55);
+  // CSV: a header and one row per tick (decimation 1), with the push columns
+  std::ifstream csv(run.csvPath());
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_NE(header.find("dist_fx"), std::string::npos);
+  EXPECT_NE(header.find("tau_left_knee"), std::string::npos);
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 1501);
+  fs::remove_all(dir);
+}
+
+TEST(ScenarioRun, ALimpRobotFallsAndTheFallIsTimed) {
+  const fs::path dir = scratchDir("fall");
+  Scenario sc = shortScenario("fall", dir, 5.0);
+  sc.log.enabled = false;
+  const PlantModel pm(robotModel(), sc.physics);
+  ScenarioRun run(sc, pm);
+  const PlantCommand zero = run.plant().makeCommand();
+  while (!run.finished()) run.step(zero);
+  EXPECT_TRUE(run.fell());
+  const RunSummary r = run.summary(1.0, "fell");
+  EXPECT_GT(r.fall_time, 0.1);
+  EXPECT_LT(r.fall_time, 2.0);
+  EXPECT_LT(r.min_torso_height, 0.3);
+  EXPECT_NEAR(r.sim_time, r.fall_time, 1e-9) << "stop_on_fall ends the run at the fall";
+  fs::remove_all(dir);
+}
+
+TEST(ScenarioRun, LockstepRunsRepeatBitForBit) {
+  // the same scenario and the same (in-process) controller: byte-identical CSV logs (9 digits;
+  // PlantDeterminism compares the state bits)
+  const fs::path dir = scratchDir("repeat");
+  std::string csv[2];
+  for (int run_index = 0; run_index < 2; ++run_index) {
+    const Scenario sc = shortScenario("repeat" + std::to_string(run_index), dir, 2.0);
+    const PlantModel pm(robotModel(), sc.physics);
+    ScenarioRun run(sc, pm);
+    PlantCommand cmd = test::nominalPd(run.plant());
+    while (!run.finished()) {
+      const PlantState& s = run.step(cmd);
+      // a state-feedback controller: torso pitch feedback on the hips, from the measured state
+      const double pitch = test::rpyOf(s.q).y();
+      cmd.torque(2) = cmd.torque(7) = -30.0 * pitch;
+    }
+    run.writeSummary(run.summary(1.0, "duration"));
+    csv[run_index] = readFile(run.csvPath());
+  }
+  ASSERT_GT(csv[0].size(), 100000u);
+  EXPECT_TRUE(csv[0] == csv[1]) << "the two runs differ";
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace stride::plant
