@@ -1,0 +1,6 @@
+# tests/bench/bus: latency of stride::bus over loopback (a ping-pong binary: the two ends must be
+# separate processes, which Google Benchmark's single-process loop does not model).
+#   build/bin/stride-bench-bus-latency [--count N] [--rate HZ] [--pairs ...] [--json FILE]
+# Figures and the command are in docs/conformance.md ("Latency").
+add_executable(stride-bench-bus-latency bus_latency.cpp)
+target_link_libraries(stride-bench-bus-latency PRIVATE stride::bus)
