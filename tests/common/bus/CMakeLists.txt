@@ -6,3 +6,5 @@ stride_add_test(NAME test_bus_messages SOURCES test_messages.cpp
 stride_add_test(NAME test_bus SOURCES test_bus.cpp LIBS stride::bus KIND unit AREA bus TIMEOUT 180)
 stride_add_test(NAME test_bus_bad_input SOURCES test_bad_input.cpp
                 LIBS stride::bus stride_idl_cyclone KIND unit AREA bus TIMEOUT 120)
+stride_add_test(NAME test_bus_no_alloc SOURCES test_no_alloc.cpp LIBS stride::bus
+                KIND unit AREA bus TIMEOUT 60)

@@ -1,0 +1,72 @@
+// The hot path does not allocate: after warm-up, write() and the delivery to a Reader (take,
+// convert, finite check, latest slot, onData) make no heap allocation on the in-process backend.
+// Cyclone DDS's path allocates nothing either; Fast DDS 2.9 allocates inside its write/receive
+// path (about 11 per message, none of them in stride code), so for it the count is only reported.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <thread>
+
+#include "stride/bus/bus.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+using namespace std::chrono_literals;
+namespace bus = stride::bus;
+namespace msg = stride::msg;
+
+// Allocations made by n write + receive cycles of a LocomotionPlan after warm-up.
+long allocationsPerLoop(bus::Vendor vendor, int n) {
+  auto p = bus::makeParticipant(
+      {.vendor = vendor, .domain_id = 100 + static_cast<int>((getpid() + 30) % 120), .name = "a"});
+  const auto topic = bus::makeTopic<msg::LocomotionPlan>("test/no_alloc", bus::qos::kPlanStream);
+  bus::Reader<msg::LocomotionPlan> reader(*p, topic);
+  bus::Writer<msg::LocomotionPlan> writer(*p, topic);
+  std::atomic<int> callbacks{0};
+  reader.onData([&](const msg::LocomotionPlan&) { ++callbacks; });
+  msg::LocomotionPlan plan;
+  msg::LocomotionPlan got;
+  for (int i = 0; i < 2000 && reader.status().samples < 20; ++i) {  // warm-up, discovery
+    (void)writer.write(plan);
+    (void)reader.waitFor(got, 2ms);
+  }
+  const long before = g_allocations.load();
+  for (int i = 0; i < n; ++i) {
+    plan.knot_count = static_cast<std::uint32_t>(i);
+    EXPECT_TRUE(writer.write(plan));
+    (void)reader.waitFor(got, 50ms);
+  }
+  return g_allocations.load() - before;
+}
+
+TEST(BusNoAlloc, InprocWriteAndDeliveryDoNotAllocate) {
+  EXPECT_EQ(allocationsPerLoop(bus::Vendor::kInproc, 1000), 0);
+}
+
+TEST(BusNoAlloc, CycloneWriteAndDeliveryDoNotAllocate) {
+  EXPECT_EQ(allocationsPerLoop(bus::Vendor::kCyclone, 200), 0);
+}
+
+TEST(BusNoAlloc, FastDdsAllocationsAreBoundedPerMessage) {
+  const long count = allocationsPerLoop(bus::Vendor::kFast, 200);
+  RecordProperty("fast_allocations_per_message", std::to_string(count / 200.0));
+  // a regression in stride's own conversion (e.g. a std::string) would add per-field allocations
+  EXPECT_LE(count, 200 * 16);
+}
+
+}  // namespace
