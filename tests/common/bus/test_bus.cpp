@@ -287,7 +287,8 @@ TEST_P(CrossVendorTest, DeletingTheWriterUnmatchesTheOtherVendorsReader) {
     bus::Writer<msg::RobotState> writer(*w, topic);
     msg::RobotState got;
     ASSERT_TRUE(writeUntilReceived(writer, reader, msg::RobotState{}, got));
-    EXPECT_EQ(reader.status().matched, 1);
+    // the matched callback may run just after the first data callback
+    EXPECT_TRUE(eventually([&] { return reader.status().matched == 1; }, 1000ms));
   }
   EXPECT_TRUE(eventually([&] { return reader.status().matched == 0; }, 3000ms));
   EXPECT_GE(reader.status().unmatched_total, 1u);
