@@ -66,6 +66,16 @@ foreach(case_name IN LISTS conformance_cases)
   endforeach()
 endforeach()
 
+# Self-test: a publisher that corrupts one field must make the pair fail, naming the field.
+add_test(NAME conformance.fields.detects_corruption
+         COMMAND ${CMAKE_COMMAND} -E env STRIDE_CONFORMANCE_CORRUPT=1
+                 bash ${CMAKE_CURRENT_SOURCE_DIR}/run_pair.sh $<TARGET_FILE:stride-conformance-app>
+                 fields fast cyclone ${conformance_domain} 12)
+stride_label_test(conformance.fields.detects_corruption conformance bus)
+set_tests_properties(conformance.fields.detects_corruption PROPERTIES TIMEOUT 30
+  PASS_REGULAR_EXPRESSION "FAIL fields sub .*differs at header.sim_time_ns: expected")
+math(EXPR conformance_domain "${conformance_domain} + 2")
+
 stride_add_test(NAME test_conformance_inproc SOURCES test_conformance_inproc.cpp
                 LIBS stride_conformance KIND conformance AREA bus TIMEOUT 120)
 string(REPLACE ";" "," conformance_cases_csv "${conformance_cases}")
@@ -102,3 +112,7 @@ stride_add_test(NAME test_contract SOURCES test_contract.cpp LIBS stride::contra
 stride_add_test(NAME test_contract_demo SOURCES test_contract_demo.cpp LIBS stride::contract
                 KIND conformance AREA bus TIMEOUT 60)
 add_dependencies(test_contract_demo stride-demo-talker)
+
+# The suite's own checks (comparison, completeness of the fill patterns) can fail.
+stride_add_test(NAME test_conformance_fill SOURCES test_fill.cpp LIBS stride_conformance
+                KIND unit AREA bus TIMEOUT 30)

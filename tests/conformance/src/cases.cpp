@@ -4,6 +4,7 @@
 #include <array>
 #include <atomic>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <map>
 #include <memory>
@@ -148,14 +149,18 @@ class AnyWriter {
 template <class T>
 class PatternWriter final : public AnyWriter {
  public:
-  PatternWriter(bus::Participant& p, const bus::Topic<T>& topic) : writer_(p, topic) {}
+  PatternWriter(bus::Participant& p, const bus::Topic<T>& topic)
+      : writer_(p, topic), corrupt_(std::getenv("STRIDE_CONFORMANCE_CORRUPT") != nullptr) {}
   void writeNext() override {
-    const T m = pattern<T>(seedOf(writer_.lastSeq() + 1));
+    T m = pattern<T>(seedOf(writer_.lastSeq() + 1));
+    // self-test of the suite (ctest conformance.fields.detects_corruption): one field off by one
+    if (corrupt_) m.header.sim_time_ns += 1;
     (void)writer_.write(m);
   }
 
  private:
   bus::Writer<T> writer_;
+  bool corrupt_;
 };
 
 class AnyChecker {
