@@ -10,7 +10,8 @@ rates:
   health_hz: 2
   velocity_command_hz: 10
 physics:
-  step_method: world_step   # world_step (exact LCP) | quick_step (PGS), see docs/plant.md
+  step_method: quick_step   # quick_step (PGS, default) | world_step (exact LCP, 2.3x slower), docs/plant.md
+  quickstep_iterations: 40
   mu: 1.0
   contact_stiffness: 1.0e5  # N/m per contact point
   contact_damping: 2.0e3    # N s/m per contact point

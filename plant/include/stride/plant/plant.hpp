@@ -24,8 +24,10 @@
 namespace stride::plant {
 
 enum class StepMethod {
-  kWorldStep,  // dWorldStep: the exact (Dantzig LCP) solve; stride's default, see docs/plant.md
-  kQuickStep,  // dWorldQuickStep: projected Gauss-Seidel, `quickstep_iterations` sweeps
+  kWorldStep,  // dWorldStep: the exact (Dantzig LCP) solve, ~160 µs a step here (6× real time)
+  kQuickStep,  // dWorldQuickStep: projected Gauss-Seidel, `quickstep_iterations` sweeps; stride's
+               // default at 40 sweeps: ~70 µs (14× real time), accelerations within ~2 % of the
+               // exact solve (measurements in docs/plant.md)
 };
 StepMethod stepMethodFromString(const std::string& name);  // "world_step" | "quick_step"
 std::string toString(StepMethod method);
@@ -48,8 +50,8 @@ struct ContactSettings {
 
 struct PlantSettings {
   double dt{0.001};  // s, fixed integration step (1 kHz)
-  StepMethod step_method{StepMethod::kWorldStep};
-  int quickstep_iterations{50};
+  StepMethod step_method{StepMethod::kQuickStep};
+  int quickstep_iterations{40};
   double joint_erp{0.2};    // hinge drift correction
   double joint_cfm{1e-10};  // hinge softness (≈ rigid)
   double limit_erp{0.2};    // joint-limit stops

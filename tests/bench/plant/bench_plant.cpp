@@ -1,0 +1,81 @@
+// Plant step time on the real URDF: standing under the joint PD on flat ground and in a trough of
+// the wave field (heightfield contacts), with both ODE steppers. The counter real_time_factor is
+// sim seconds per CPU second (target >= 10 at 1 kHz). Also the height scan (25 Hz) on its own.
+#include <benchmark/benchmark.h>
+
+#include "stride/model/model.hpp"
+#include "stride/plant/height_scanner.hpp"
+#include "stride/plant/plant.hpp"
+
+namespace {
+
+using namespace stride;
+
+const model::RobotModel& robot() {
+  static const model::RobotModel r = model::loadRobotModel(model::defaultModelPath());
+  return r;
+}
+
+plant::TerrainSpec terrainSpec(bool wave) {
+  plant::TerrainSpec t;
+  if (wave) {
+    t.type = plant::TerrainType::kWaveField;
+    t.wave = {0.05, 0.6, 0.6, 8};
+    t.x_min = -2.0;
+    t.x_max = 8.0;
+    t.y_min = -2.0;
+    t.y_max = 2.0;
+  }
+  return t;
+}
+
+// state.range(0): 0 world_step, else quick_step with that many iterations; range(1): wave field
+void BM_PlantStepStanding(benchmark::State& state) {
+  plant::PlantSettings settings;
+  if (state.range(0) > 0) {
+    settings.step_method = plant::StepMethod::kQuickStep;
+    settings.quickstep_iterations = static_cast<int>(state.range(0));
+  }
+  const bool wave = state.range(1) != 0;
+  const plant::PlantModel pm(robot(), settings);
+  const plant::Terrain terrain(terrainSpec(wave));
+  plant::Plant plant(pm, terrain);
+  Eigen::VectorXd q = robot().nominalConfiguration();
+  if (wave) q(0) = 1.2;  // a trough: both flanks under each foot
+  plant.reset(plant.placeOnGround(q), Eigen::VectorXd::Zero(robot().nv()));
+  plant::PlantCommand cmd = plant.makeCommand();
+  cmd.pd_enabled = true;
+  cmd.q_des = robot().nominalConfiguration().tail(robot().numJoints());
+  cmd.kp.setConstant(400.0);
+  cmd.kd.setConstant(8.0);
+  for (int k = 0; k < 500; ++k) plant.step(cmd);  // settle on the ground
+  for (auto _ : state) {
+    const plant::PlantState& s = plant.step(cmd);
+    benchmark::DoNotOptimize(s.q.data());
+  }
+  if (!(plant.state().feet[0].in_contact && plant.state().feet[1].in_contact))
+    state.SkipWithError("the robot is not standing");
+  state.counters["real_time_factor"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * settings.dt, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PlantStepStanding)
+    ->ArgNames({"quickstep_iters", "wave"})
+    ->Args({0, 0})
+    ->Args({20, 0})
+    ->Args({50, 0})
+    ->Args({0, 1})
+    ->Args({20, 1})
+    ->Args({50, 1})
+    ->Unit(benchmark::kMicrosecond);
+
+void BM_HeightScan(benchmark::State& state) {
+  const plant::PlantModel pm(robot(), plant::PlantSettings{});
+  const plant::Terrain terrain(terrainSpec(true));
+  const plant::Plant plant(pm, terrain);
+  plant::HeightScanner scanner(plant::HeightScanSettings{});
+  for (auto _ : state) benchmark::DoNotOptimize(scanner.scan(plant).sample_count);
+  state.counters["rays"] = scanner.samplesPerScan();
+}
+BENCHMARK(BM_HeightScan)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
