@@ -12,3 +12,9 @@ add_test(NAME test_stride_topic
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_stride_topic.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 stride_label_test(test_stride_topic unit bus)
 set_tests_properties(test_stride_topic PROPERTIES TIMEOUT 60)
+# Debian's libfastrtps 2.9 deletes an RTPSWriter member with a mismatched size inside the library
+# (RTPSWriter::~RTPSWriter); that is not stride's to fix, so ASan's check for it is off here.
+if(STRIDE_SANITIZE)
+  set_tests_properties(test_bus test_bus_bad_input test_bus_no_alloc test_stride_topic PROPERTIES
+                       ENVIRONMENT "ASAN_OPTIONS=new_delete_type_mismatch=0")
+endif()

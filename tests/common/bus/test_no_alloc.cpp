@@ -16,6 +16,11 @@ namespace {
 std::atomic<long> g_allocations{0};
 }  // namespace
 
+// AddressSanitizer owns operator new; counting there would measure the sanitizer.
+#if defined(__SANITIZE_ADDRESS__)
+#define STRIDE_COUNT_ALLOCATIONS 0
+#else
+#define STRIDE_COUNT_ALLOCATIONS 1
 void* operator new(std::size_t size) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
@@ -23,6 +28,7 @@ void* operator new(std::size_t size) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#endif
 
 namespace {
 
@@ -32,6 +38,10 @@ namespace msg = stride::msg;
 
 // Allocations made by n write + receive cycles of a LocomotionPlan after warm-up.
 long allocationsPerLoop(bus::Vendor vendor, int n) {
+  if (!STRIDE_COUNT_ALLOCATIONS) {
+    ADD_FAILURE() << "not reached: the tests skip under AddressSanitizer";
+    return 0;
+  }
   auto p = bus::makeParticipant(
       {.vendor = vendor, .domain_id = 100 + static_cast<int>((getpid() + 30) % 120), .name = "a"});
   const auto topic = bus::makeTopic<msg::LocomotionPlan>("test/no_alloc", bus::qos::kPlanStream);
@@ -55,14 +65,17 @@ long allocationsPerLoop(bus::Vendor vendor, int n) {
 }
 
 TEST(BusNoAlloc, InprocWriteAndDeliveryDoNotAllocate) {
+  if (!STRIDE_COUNT_ALLOCATIONS) GTEST_SKIP() << "AddressSanitizer replaces operator new";
   EXPECT_EQ(allocationsPerLoop(bus::Vendor::kInproc, 1000), 0);
 }
 
 TEST(BusNoAlloc, CycloneWriteAndDeliveryDoNotAllocate) {
+  if (!STRIDE_COUNT_ALLOCATIONS) GTEST_SKIP() << "AddressSanitizer replaces operator new";
   EXPECT_EQ(allocationsPerLoop(bus::Vendor::kCyclone, 200), 0);
 }
 
 TEST(BusNoAlloc, FastDdsAllocationsAreBoundedPerMessage) {
+  if (!STRIDE_COUNT_ALLOCATIONS) GTEST_SKIP() << "AddressSanitizer replaces operator new";
   const long count = allocationsPerLoop(bus::Vendor::kFast, 200);
   RecordProperty("fast_allocations_per_message", std::to_string(count / 200.0));
   // a regression in stride's own conversion (e.g. a std::string) would add per-field allocations
