@@ -417,6 +417,11 @@ const Matrix6Xd& computeJointJacobians(const RobotModel& model, RobotData& data,
   return data.J;
 }
 
+const Matrix6Xd& computeJointJacobians(const RobotModel& model, RobotData& data) {
+  fillJointJacobians(model, data);
+  return data.J;
+}
+
 void getFrameJacobian(const RobotModel& model, const RobotData& data, int frame,
                       ReferenceFrame reference, Eigen::Ref<Matrix6Xd> J) {
   checkFrame(model, frame);

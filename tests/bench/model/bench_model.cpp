@@ -100,7 +100,7 @@ BENCHMARK_F(ModelFixture, ContactJacobiansAndJdotV)(benchmark::State& state) {
   int k = 0;
   for (auto _ : state) {
     forwardKinematics(*model_, *data_, qs_[k], vs_[k]);
-    computeJointJacobians(*model_, *data_, qs_[k]);
+    computeJointJacobians(*model_, *data_);
     for (std::size_t i = 0; i < frames.size(); ++i) {
       getFrameJacobian(*model_, *data_, frames[i], ReferenceFrame::kWorldAligned, J[i]);
       jdot_v[i] = frameJdotQdot(*model_, *data_, frames[i], ReferenceFrame::kWorldAligned);

@@ -82,6 +82,11 @@ TEST(Kinematics, FrameVelocityIsJacobianTimesV) {
         frameJacobian(model, data, q, frame, ref, J);
         forwardKinematics(model, data, q, v);
         EXPECT_LT((frameVelocity(model, data, frame, ref) - J * v).norm(), 1e-12);
+        // the controller's path: one FK(q, v), then Jacobians from it
+        Matrix6Xd J_from_fk(6, model.nv());
+        computeJointJacobians(model, data);
+        getFrameJacobian(model, data, frame, ref, J_from_fk);
+        EXPECT_LT((J_from_fk - J).norm(), 1e-14);
       }
     }
   }

@@ -107,6 +107,7 @@ TEST(NoMalloc, AlgorithmsDoNotAllocateAfterDataIsBuilt) {
       }
     }
     computeJointJacobians(model, data, q);
+    computeJointJacobians(model, data);
     getFrameJacobian(model, data, model.toeFrame(Foot::kRight), ReferenceFrame::kWorldAligned, J);
     getFrameJacobian(model, data, model.heelFrame(Foot::kLeft), ReferenceFrame::kLocal, J);
     frameJacobian(model, data, q, model.baseFrame(), ReferenceFrame::kLocal, J);

@@ -57,6 +57,9 @@ Vector6d frameJdotQdot(const RobotModel& model, const RobotData& data, int frame
 const Matrix6Xd& computeJointJacobians(const RobotModel& model, RobotData& data,
                                        const ConstVectorRef& q);
 
+/// The same from the last forwardKinematics, without recomputing it (fills J).
+const Matrix6Xd& computeJointJacobians(const RobotModel& model, RobotData& data);
+
 /// Jacobian (6 x nv) of a frame, [v; ω] = J v, from the last computeJointJacobians. Columns of dofs
 /// that do not move the frame are zero. J must be 6 x nv.
 void getFrameJacobian(const RobotModel& model, const RobotData& data, int frame,
