@@ -1,0 +1,219 @@
+// The plant service on the in-process bus, with a joint-PD controller in another thread: lockstep
+// repeats bit for bit, a silent controller is a lockstep timeout naming it, and in realtime a lost
+// command stream is held for the grace period and then answered with joint damping.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "message_io.hpp"
+#include "plant_test_util.hpp"
+#include "service.hpp"
+#include "stride/bus/bus.hpp"
+#include "stride/plant/scenario.hpp"
+
+namespace stride::plant {
+namespace {
+
+namespace fs = std::filesystem;
+using test::robotModel;
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Scenario scenarioFor(const std::string& name, const fs::path& dir, RunMode mode, double duration) {
+  Scenario sc = loadScenario(std::string(STRIDE_SOURCE_DIR) + "/deploy/scenarios/push_paper.yaml");
+  sc.name = name;
+  sc.mode = mode;
+  sc.duration = duration;
+  sc.log.folder = dir.string();
+  sc.disturbances[0].start = 0.3;  // the push inside the short run
+  return sc;
+}
+
+// Answers every RobotState with a JointCommand: nominal joint PD plus torso-pitch feedback on the
+// hips, computed from the message alone. Stops answering after `answer_for` of wall time.
+class PdController {
+ public:
+  PdController(int domain, std::chrono::milliseconds answer_for = std::chrono::hours(1))
+      : participant_(bus::makeParticipant(
+            {.vendor = bus::Vendor::kInproc, .domain_id = domain, .name = "wbc"})),
+        state_in_(*participant_, bus::topics::kRobotState),
+        cmd_out_(*participant_, bus::topics::kJointCommand),
+        answer_for_(answer_for) {
+    const model::RobotModel& robot = robotModel();
+    cmd_.pd_enabled = true;
+    for (size_t j = 0; j < 18; ++j) {
+      cmd_.q_des[j] = robot.nominalConfiguration()(7 + static_cast<int>(j));
+      cmd_.kp[j] = 400.0;
+      cmd_.kd[j] = 8.0;
+    }
+    thread_ = std::thread([this] { loop(); });
+  }
+  ~PdController() {
+    stop_ = true;
+    thread_.join();
+  }
+  uint64_t answered() const { return answered_; }
+  uint64_t stateHash() const { return hash_; }
+
+ private:
+  void loop() {
+    const auto t0 = std::chrono::steady_clock::now();
+    msg::RobotState s{};
+    while (!stop_) {
+      if (!state_in_.waitFor(s, std::chrono::milliseconds(20))) continue;
+      // FNV-1a over the state's bits: two runs must see the same states
+      const auto* bytes = reinterpret_cast<const unsigned char*>(s.joint_position.data());
+      for (size_t i = 0; i < sizeof(double) * s.joint_position.size(); ++i)
+        hash_ = (hash_ ^ bytes[i]) * 1099511628211ULL;
+      if (std::chrono::steady_clock::now() - t0 > answer_for_) continue;
+      const Eigen::Quaterniond q(s.base_orientation[0], s.base_orientation[1],
+                                 s.base_orientation[2], s.base_orientation[3]);
+      const double pitch = math::quaternionToRpy(q).y();
+      cmd_.torque[2] = cmd_.torque[7] = -30.0 * pitch;
+      cmd_.state_seq = s.header.seq;
+      cmd_.header.sim_time_ns = s.header.sim_time_ns;
+      cmd_out_.write(cmd_);
+      ++answered_;
+    }
+  }
+
+  std::unique_ptr<bus::Participant> participant_;
+  bus::Reader<msg::RobotState> state_in_;
+  bus::Writer<msg::JointCommand> cmd_out_;
+  std::chrono::milliseconds answer_for_;
+  msg::JointCommand cmd_{};
+  std::atomic<bool> stop_{false};
+  std::atomic<uint64_t> answered_{0};
+  uint64_t hash_{1469598103934665603ULL};
+  std::thread thread_;
+};
+
+int runService(const Scenario& sc, int domain) {
+  auto participant =
+      bus::makeParticipant({.vendor = bus::Vendor::kInproc, .domain_id = domain, .name = "plant"});
+  ServiceOptions options;
+  options.scenario = sc;
+  options.quiet = true;
+  return runPlantService(options, robotModel(), *participant);
+}
+
+nlohmann::json summaryOf(const Scenario& sc) {
+  return nlohmann::json::parse(readFile(fs::path(sc.log.folder) / (sc.name + "_summary.json")));
+}
+
+fs::path scratchDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("stride_plant_service_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+TEST(PlantService, LockstepClosedLoopRepeatsBitForBit) {
+  const fs::path dir = scratchDir("lockstep");
+  std::string csv[2];
+  uint64_t hashes[2]{}, answered[2]{};
+  for (int k = 0; k < 2; ++k) {
+    const Scenario sc = scenarioFor("run" + std::to_string(k), dir, RunMode::kLockstep, 1.0);
+    PdController controller(40 + k);
+    ASSERT_EQ(runService(sc, 40 + k), kExitOk);
+    csv[k] = readFile(dir / (sc.name + ".csv"));
+    const nlohmann::json j = summaryOf(sc);
+    EXPECT_EQ(j["end_reason"], "duration");
+    EXPECT_EQ(j["ticks"], 1000);
+    EXPECT_FALSE(j["fell"].get<bool>());
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the last state reaches the hash
+    hashes[k] = controller.stateHash();
+    answered[k] = controller.answered();
+  }
+  EXPECT_EQ(answered[0], answered[1]);
+  EXPECT_GE(answered[0], 1000u);
+  EXPECT_EQ(hashes[0], hashes[1]) << "the controller saw different states";
+  EXPECT_TRUE(csv[0] == csv[1]) << "the logs differ";
+  fs::remove_all(dir);
+}
+
+TEST(PlantService, LockstepTimeoutNamesTheSilentService) {
+  const fs::path dir = scratchDir("timeout");
+  Scenario sc = scenarioFor("silent", dir, RunMode::kLockstep, 1.0);
+  sc.lockstep.timeout_s = 0.2;
+  sc.lockstep.command_source = "wbc";
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(runService(sc, 50), kExitLockstepTimeout);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(2)) << "unbounded wait";
+  const std::string reason = summaryOf(sc)["end_reason"];
+  EXPECT_NE(reason.find("timeout"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("JointCommand"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("'wbc'"), std::string::npos) << reason;
+  fs::remove_all(dir);
+}
+
+TEST(PlantService, RealtimeHoldsAStaleCommandThenDamps) {
+  // the controller answers for 0.3 s of wall time, then goes silent; the plant holds the last
+  // command for the 50 ms grace period, then damps the joints (and says so in its summary)
+  const fs::path dir = scratchDir("realtime");
+  Scenario sc = scenarioFor("rt", dir, RunMode::kRealtime, 0.8);
+  sc.realtime.command_deadline_s = 0.005;
+  sc.realtime.grace_period_s = 0.05;
+  {
+    PdController controller(60, std::chrono::milliseconds(300));
+    ASSERT_EQ(runService(sc, 60), kExitOk);
+  }
+  const nlohmann::json j = summaryOf(sc);
+  EXPECT_GE(j["deadline_misses"]["stride/joint_command"].get<int>(), 1);
+  const int hold = j["realtime_hold_ticks"], damping = j["realtime_damping_ticks"];
+  EXPECT_GE(hold, 40);
+  EXPECT_LE(hold, 60 * (1 + j["deadline_misses"]["stride/joint_command"].get<int>()));
+  EXPECT_GT(damping, 200);
+  EXPECT_GT(j["real_time_factor"].get<double>(), 0.5);
+  EXPECT_LT(j["real_time_factor"].get<double>(), 1.1);
+  fs::remove_all(dir);
+}
+
+TEST(PlantMessages, RobotStateAndCommandMapping) {
+  // the pure conversions: state fields land where the IDL says; a command round-trips
+  const PlantModel pm(robotModel(), PlantSettings{});
+  const Terrain terrain(TerrainSpec{});
+  Plant plant(pm, terrain);
+  const PlantState& s = plant.step(test::nominalPd(plant));
+  msg::RobotState m{};
+  io::writeRobotState(s, m);
+  EXPECT_EQ(m.tick, 1u);
+  EXPECT_EQ(m.header.sim_time_ns, 1000000);
+  EXPECT_EQ(m.header.source_id.view(), "plant");
+  EXPECT_EQ(m.base_position[2], s.q(2));
+  EXPECT_EQ(m.base_orientation[0], s.q(3));
+  EXPECT_EQ(m.base_angular_velocity[1], s.v(4));
+  EXPECT_EQ(m.joint_position[3], s.q(10));
+  EXPECT_EQ(m.joint_velocity[17], s.v(23));
+  EXPECT_TRUE(m.foot_contact[0] && m.foot_contact[1]);
+  PlantCommand c = test::nominalPd(plant);
+  c.torque(5) = 1.5;
+  msg::JointCommand cm{};
+  io::writeJointCommand(c, 7, cm);
+  PlantCommand back = plant.makeCommand();
+  ASSERT_TRUE(io::readJointCommand(cm, back));
+  EXPECT_EQ(cm.state_seq, 7u);
+  EXPECT_EQ(back.torque, c.torque);
+  EXPECT_EQ(back.q_des, c.q_des);
+  EXPECT_EQ(back.kp, c.kp);
+  EXPECT_TRUE(back.pd_enabled);
+  msg::ContactWrenches w{};
+  io::writeContactWrenches(s, w);
+  EXPECT_EQ(w.feet[1].force[2], s.feet[1].force_W.z());
+}
+
+}  // namespace
+}  // namespace stride::plant
