@@ -14,6 +14,10 @@
 # Participants per host a peer probes: each probes ports of participant ids 0..N-1 at every peer.
 # A host runs a handful of services (and a test a few more), each with one participant.
 STRIDE_PEER_PARTICIPANTS="${STRIDE_PEER_PARTICIPANTS:-12}"
+# Cyclone's participant announcement period: a first reply that a Fast DDS participant drops (it
+# arrives before that participant is ready) is repeated after this long instead of Cyclone's 30 s
+# default (the loopback profile uses the same).
+STRIDE_SPDP_INTERVAL="${STRIDE_SPDP_INTERVAL:-100ms}"
 
 stride_xml_escape() {
   local s="$1"
@@ -92,6 +96,9 @@ EOF
 
 # Cyclone DDS: one interface (the host's address), no multicast at all, participant index auto so
 # that peers can compute our unicast discovery port, and the peers listed explicitly.
+# GenerateKeyhash: Fast DDS 2.9 needs the key hash in Cyclone's discovery data to notice that a
+# deleted Cyclone writer is gone (found by conformance.unmatch.cyclone_to_fast; see
+# deploy/profiles/cyclonedds_loopback.xml).
 stride_write_cyclone_profile() {
   local file="$1" own="$2"
   shift 2
@@ -110,6 +117,7 @@ stride_write_cyclone_profile() {
     </General>
     <Discovery>
       <ParticipantIndex>auto</ParticipantIndex>
+      <SPDPInterval>${STRIDE_SPDP_INTERVAL}</SPDPInterval>
       <MaxAutoParticipantIndex>$((STRIDE_PEER_PARTICIPANTS - 1))</MaxAutoParticipantIndex>
       <Peers>
 EOF
@@ -119,6 +127,9 @@ EOF
     cat <<EOF
       </Peers>
     </Discovery>
+    <Internal>
+      <GenerateKeyhash>true</GenerateKeyhash>
+    </Internal>
   </Domain>
 </CycloneDDS>
 EOF

@@ -12,11 +12,15 @@
     </General>
     <Discovery>
       <ParticipantIndex>auto</ParticipantIndex>
+      <SPDPInterval>100ms</SPDPInterval>
       <MaxAutoParticipantIndex>11</MaxAutoParticipantIndex>
       <Peers>
         <Peer address="192.0.2.10"/>
         <Peer address="192.0.2.11"/>
       </Peers>
     </Discovery>
+    <Internal>
+      <GenerateKeyhash>true</GenerateKeyhash>
+    </Internal>
   </Domain>
 </CycloneDDS>

@@ -43,24 +43,11 @@ foreach(case_name IN LISTS conformance_cases)
   foreach(pub_vendor fast cyclone)
     foreach(sub_vendor fast cyclone)
       set(test_name conformance.${case_name}.${pub_vendor}_to_${sub_vendor})
-      set(limit_s 25)
-      # Known interop defect (Fast DDS 2.9.1 reader, Cyclone DDS 0.10.2 writer): deleting the
-      # Cyclone writer never unmatches the Fast DDS reader. Expected to fail, quickly; when a
-      # vendor update fixes it, this test "fails" and the exception must go. docs/conformance.md.
-      set(known_defect OFF)
-      if(case_name STREQUAL "unmatch" AND pub_vendor STREQUAL "cyclone" AND sub_vendor STREQUAL "fast")
-        set(known_defect ON)
-        set(limit_s 9)
-      endif()
       add_test(NAME ${test_name}
                COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_pair.sh $<TARGET_FILE:stride-conformance-app>
-                       ${case_name} ${pub_vendor} ${sub_vendor} ${conformance_domain} ${limit_s})
+                       ${case_name} ${pub_vendor} ${sub_vendor} ${conformance_domain} 25)
       stride_label_test(${test_name} conformance bus)
       set_tests_properties(${test_name} PROPERTIES TIMEOUT 40)
-      if(known_defect)
-        set_tests_properties(${test_name} PROPERTIES WILL_FAIL TRUE
-                             LABELS "conformance;bus;known_interop_defect")
-      endif()
       math(EXPR conformance_domain "${conformance_domain} + 2")
     endforeach()
   endforeach()

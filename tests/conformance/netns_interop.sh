@@ -16,6 +16,8 @@ export STRIDE_LOG_TAG="netns_interop"
 source "$root/deploy/lib/common.sh"
 # shellcheck source=deploy/lib/netns.sh
 source "$root/deploy/lib/netns.sh"
+# shellcheck source=deploy/lib/profiles.sh
+source "$root/deploy/lib/profiles.sh"
 
 if ! reason="$(stride_hosts_check)"; then
   echo "SKIPPED: network namespaces are not available here: $reason"
@@ -23,7 +25,7 @@ if ! reason="$(stride_hosts_check)"; then
 fi
 
 logs="$(mktemp -d "${TMPDIR:-/tmp}/stride-netns.XXXXXX")"
-trap 'rm -rf "$logs"' EXIT
+trap 'stride_hosts_destroy; rm -rf "$logs"' EXIT
 failures=0
 for pair in fast:cyclone cyclone:fast; do
   talker="${pair%%:*}" listener="${pair#*:}"
@@ -43,6 +45,44 @@ for pair in fast:cyclone cyclone:fast; do
     echo "PASS: $talker -> $listener across namespaces"
   fi
 done
+# Conformance cases across the emulated hosts, with the generated profiles: every field intact, and
+# a deleted writer unmatched (the case that needs Cyclone's GenerateKeyhash with Fast DDS readers).
+if stride_hosts_create "stride-$$-" a b 2>"$logs/hosts.err"; then
+  for host in a b; do
+    stride_write_host_profiles "$logs/hosts/$host" "${STRIDE_HOST_ADDR[$host]}" \
+      "${STRIDE_HOST_ADDR[a]}" "${STRIDE_HOST_ADDR[b]}"
+  done
+  for case_name in fields unmatch; do
+    for pair in fast:cyclone cyclone:fast; do
+      pub="${pair%%:*}" sub="${pair#*:}"
+      mapfile -t env_a < <(stride_host_env "$logs/hosts/a")
+      mapfile -t env_b < <(stride_host_env "$logs/hosts/b")
+      ip netns exec "${STRIDE_HOST_NS[b]}" env "${env_b[@]}" "$bin_dir/stride-conformance-app" \
+        --dds "$sub" --role sub --case "$case_name" --domain "$domain" --timeout-ms 10000 \
+        >"$logs/sub.log" 2>&1 &
+      sub_pid=$!
+      ip netns exec "${STRIDE_HOST_NS[a]}" env "${env_a[@]}" "$bin_dir/stride-conformance-app" \
+        --dds "$pub" --role pub --case "$case_name" --domain "$domain" --timeout-ms 10000 \
+        >"$logs/pub.log" 2>&1 &
+      pub_pid=$!
+      wait "$pub_pid"; pub_status=$?
+      wait "$sub_pid"; sub_status=$?
+      sed 's/^/  pub| /' "$logs/pub.log"
+      sed 's/^/  sub| /' "$logs/sub.log"
+      if ((pub_status == 0 && sub_status == 0)); then
+        echo "PASS: conformance case $case_name, $pub (host a) -> $sub (host b)"
+      else
+        echo "FAIL: conformance case $case_name, $pub (host a) -> $sub (host b)"
+        failures=$((failures + 1))
+      fi
+    done
+  done
+  stride_hosts_destroy
+else
+  echo "FAIL: could not create the emulated hosts: $(cat "$logs/hosts.err")"
+  failures=$((failures + 1))
+fi
+
 # the launcher must have removed its namespaces
 if ip netns list | grep -q "^stride-"; then
   leftover="$(ip netns list | grep '^stride-' | cut -d' ' -f1 | paste -sd' ')"
