@@ -3,12 +3,15 @@
 //
 //   stride-plant --scenario deploy/scenarios/stand_flat.yaml [--dds fast|cyclone|inproc]
 //                [--domain N] [--mode lockstep|realtime] [--log-dir DIR] [--duration S]
-//                [--model URDF] [--quiet]
+//                [--model URDF] [--quiet] [--joint-pd KP,KD]
+// --joint-pd runs without the bus under the plant's own joint PD on the nominal posture (a
+// stand-in controller to check a scenario, its contacts and its log).
 #include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <sstream>
 #include <string>
 
 #include "service.hpp"
@@ -25,7 +28,7 @@ void usage() {
   std::fprintf(stderr,
                "usage: stride-plant --scenario FILE [--dds fast|cyclone|inproc] [--domain N]\n"
                "                    [--mode lockstep|realtime] [--log-dir DIR] [--duration S]\n"
-               "                    [--model URDF] [--quiet]\n");
+               "                    [--model URDF] [--quiet] [--joint-pd KP,KD]\n");
 }
 
 // --key value or --key=value
@@ -48,7 +51,7 @@ bool option(int argc, char** argv, int& i, const char* key, std::string& value) 
 
 int main(int argc, char** argv) {
   using namespace stride;
-  std::string scenario_path, mode, log_dir, duration, model_path, ignored;
+  std::string scenario_path, mode, log_dir, duration, model_path, joint_pd, ignored;
   bool quiet = false;
   try {
     for (int i = 1; i < argc; ++i) {
@@ -56,7 +59,8 @@ int main(int argc, char** argv) {
       if (option(argc, argv, i, "scenario", scenario_path) || option(argc, argv, i, "mode", mode) ||
           option(argc, argv, i, "log-dir", log_dir) ||
           option(argc, argv, i, "duration", duration) ||
-          option(argc, argv, i, "model", model_path) || option(argc, argv, i, "dds", ignored) ||
+          option(argc, argv, i, "model", model_path) ||
+          option(argc, argv, i, "joint-pd", joint_pd) || option(argc, argv, i, "dds", ignored) ||
           option(argc, argv, i, "domain", ignored))
         continue;
       if (a == "--quiet") {
@@ -107,6 +111,14 @@ int main(int argc, char** argv) {
   try {
     const model::RobotModel robot =
         model::loadRobotModel(model_path.empty() ? model::defaultModelPath() : model_path);
+    if (!joint_pd.empty()) {
+      double kp = 0.0, kd = 0.0;
+      char comma = 0;
+      std::istringstream in(joint_pd);
+      if (!(in >> kp >> comma >> kd) || comma != ',' || !(kp >= 0.0) || !(kd > 0.0))
+        throw std::invalid_argument("--joint-pd = '" + joint_pd + "': expected KP,KD with KD > 0");
+      return plant::runStandaloneJointPd(options, robot, kp, kd);
+    }
     auto participant = bus::makeParticipant({.vendor = bus::vendorFromArgs(argc, argv),
                                              .domain_id = bus::domainFromArgs(argc, argv),
                                              .name = "plant"});

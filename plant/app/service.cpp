@@ -294,4 +294,35 @@ int runPlantService(const ServiceOptions& options, const model::RobotModel& robo
   return exit_code;
 }
 
+int runStandaloneJointPd(const ServiceOptions& options, const model::RobotModel& robot, double kp,
+                         double kd) {
+  const Scenario& sc = options.scenario;
+  const PlantModel plant_model(robot, sc.physics);
+  ScenarioRun run(sc, plant_model);
+  PlantCommand pd = run.plant().makeCommand();
+  pd.pd_enabled = true;
+  pd.q_des = robot.nominalConfiguration().tail(robot.numJoints());
+  pd.kp.setConstant(kp);
+  pd.kd.setConstant(kd);
+  const auto t0 = Clock::now();
+  std::string end_reason = "duration";
+  while (!run.finished()) {
+    if (options.stop && options.stop->load()) {
+      end_reason = "interrupted";
+      break;
+    }
+    run.step(pd);
+  }
+  if (run.fell()) end_reason = "fell";
+  const RunSummary summary = run.summary(secondsSince(t0), end_reason);
+  const std::string path = run.writeSummary(summary);
+  if (!options.quiet)
+    std::fprintf(stderr,
+                 "stride-plant: joint-PD stand-in, %s: sim %.3f s in %.3f s wall (x%.1f), fell %s, "
+                 "min torso height %.3f m, log %s\n",
+                 end_reason.c_str(), summary.sim_time, summary.wall_time, summary.real_time_factor,
+                 summary.fell ? "yes" : "no", summary.min_torso_height, path.c_str());
+  return kExitOk;
+}
+
 }  // namespace stride::plant

@@ -25,6 +25,12 @@ enum ServiceExit : int {
   kExitLockstepTimeout = 3,  // a lockstep participant went silent
 };
 
+/// Runs the scenario without the bus, under the plant's own joint PD on the nominal posture (kp,
+/// kd): a stand-in controller to check scenarios, contact tuning and logging. Returns a
+/// ServiceExit.
+int runStandaloneJointPd(const ServiceOptions& options, const model::RobotModel& robot, double kp,
+                         double kd);
+
 /// Runs the scenario to its end. Writes the CSV log and the JSON summary. Returns a ServiceExit.
 int runPlantService(const ServiceOptions& options, const model::RobotModel& robot,
                     bus::Participant& participant);
