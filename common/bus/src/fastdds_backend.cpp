@@ -197,6 +197,9 @@ class FastWriter final : public WriterBackend, private dds::DataWriterListener {
     topic_ = context_->acquireTopic<Plain>(config_.topic);
     dds::DataWriterQos qos = context_->publisher()->get_default_datawriter_qos();
     applyQos(config_.topic.qos, qos);
+    // a lost sample of a reliable stream is repaired after a heartbeat: 0.1 s (Cyclone's default)
+    // rather than Fast DDS's 3 s
+    qos.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 100'000'000);
     writer_ = context_->publisher()->create_datawriter(topic_, qos, this, dds::StatusMask::all());
     if (writer_ == nullptr) {
       context_->releaseTopic(std::string(config_.topic.name));

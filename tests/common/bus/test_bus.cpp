@@ -266,7 +266,7 @@ INSTANTIATE_TEST_SUITE_P(AllVendors, BusVendorTest,
 // Fast DDS and Cyclone DDS in one process still meet only on the wire (UDP loopback).
 class CrossVendorTest : public ::testing::TestWithParam<std::pair<Vendor, Vendor>> {};
 
-TEST_P(CrossVendorTest, RobotStateAndLocomotionPlanCrossVendorsIntact) {
+TEST_P(CrossVendorTest, LargeAndSmallTypesCrossVendorsIntact) {
   auto [writer_vendor, reader_vendor] = GetParam();
   auto w = bus::makeParticipant({.vendor = writer_vendor, .domain_id = testDomain(), .name = "w"});
   auto r = bus::makeParticipant({.vendor = reader_vendor, .domain_id = testDomain(), .name = "r"});
@@ -274,6 +274,7 @@ TEST_P(CrossVendorTest, RobotStateAndLocomotionPlanCrossVendorsIntact) {
   expectRoundTrip<msg::LocomotionPlan>(*w, *r, 12);
   expectRoundTrip<msg::TerrainEstimate>(*w, *r, 13);
   expectRoundTrip<msg::ServiceHealth>(*w, *r, 14);
+  expectRoundTrip<msg::HeightScan>(*w, *r, 15);  // ~16 kB: Cyclone fragments it (DATA_FRAG)
 }
 
 TEST_P(CrossVendorTest, DeletingTheWriterUnmatchesTheOtherVendorsReader) {
