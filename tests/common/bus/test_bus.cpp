@@ -1,6 +1,7 @@
-// stride::bus on each backend (inproc, Fast DDS, Cyclone DDS) inside one process, over real
-// loopback sockets for the DDS vendors: round trips of every topic type, keep-last-1 semantics,
-// callbacks, transient-local late joiners, QoS events, and Fast DDS <-> Cyclone DDS on the wire.
+// stride::bus on each backend (inproc, Fast DDS, Cyclone DDS) inside one process: round trips of
+// every topic type, keep-last-1 semantics, callbacks, transient-local late joiners, QoS events.
+// Same-vendor pairs take the vendor's in-process path; the Fast DDS <-> Cyclone DDS cases go over
+// UDP loopback (the wire), with the default loopback profiles.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
