@@ -29,13 +29,13 @@ plant::TerrainSpec terrainSpec(bool wave) {
   return t;
 }
 
-// state.range(0): 0 world_step, else quick_step with that many iterations; range(1): wave field
+// state.range(0): 0 world_step, else quick_step with that many sweeps (40: the default);
+// range(1): 1 = standing in a trough of the wave field
 void BM_PlantStepStanding(benchmark::State& state) {
   plant::PlantSettings settings;
-  if (state.range(0) > 0) {
-    settings.step_method = plant::StepMethod::kQuickStep;
-    settings.quickstep_iterations = static_cast<int>(state.range(0));
-  }
+  settings.step_method =
+      state.range(0) > 0 ? plant::StepMethod::kQuickStep : plant::StepMethod::kWorldStep;
+  if (state.range(0) > 0) settings.quickstep_iterations = static_cast<int>(state.range(0));
   const bool wave = state.range(1) != 0;
   const plant::PlantModel pm(robot(), settings);
   const plant::Terrain terrain(terrainSpec(wave));
@@ -62,10 +62,10 @@ BENCHMARK(BM_PlantStepStanding)
     ->ArgNames({"quickstep_iters", "wave"})
     ->Args({0, 0})
     ->Args({20, 0})
-    ->Args({50, 0})
+    ->Args({40, 0})
     ->Args({0, 1})
     ->Args({20, 1})
-    ->Args({50, 1})
+    ->Args({40, 1})
     ->Unit(benchmark::kMicrosecond);
 
 void BM_HeightScan(benchmark::State& state) {
