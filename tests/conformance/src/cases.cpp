@@ -112,6 +112,9 @@ class Channel {
 // A side that fails tells the other side (best effort), so the pair fails fast and both logs
 // carry the reason.
 CaseResult failAndTell(Channel& channel, std::string message) {
+  // print first: the reason must reach the log even if the vendor aborts while shutting down
+  std::fprintf(stderr, "failing: %s\n", message.c_str());
+  std::fflush(stderr);
   std::string note = "fail: " + message;
   if (note.size() > 31) note.resize(31);
   channel.send(note);
@@ -477,9 +480,18 @@ CaseResult lateJoinerSub(const CaseOptions& o) {
                                     ", expected the last (0.75, 3)");
   }
   std::this_thread::sleep_for(200ms);
+  // nothing older may follow (keep-last-1 durability). The last sample again is tolerated only
+  // after a re-match (DDS resends history to a writer's new match), never otherwise.
   if (reader.takeLatest(got)) {
-    return failAndTell(channel, "late joiner got more than the last sample (seq " +
-                                    std::to_string(got.header.seq) + ")");
+    const auto s = reader.status();
+    const bool resent_after_rematch = got.header.seq == 3 && s.matched_total > 1;
+    if (!resent_after_rematch) {
+      return failAndTell(channel, "late joiner got more than the last sample: then seq " +
+                                      std::to_string(got.header.seq) + " vx " +
+                                      std::to_string(got.vx) + "; " + describe(s));
+    }
+    std::fprintf(stderr, "note: the last sample came again after a re-match: %s\n",
+                 describe(s).c_str());
   }
   channel.send("ok");
   std::this_thread::sleep_for(200ms);
