@@ -26,6 +26,7 @@ qdd_max: 200    # rad/s²
 contact:
   mu: 0.6
   F_z_max: 500
+  roll_free: true   # the foot may roll about its heel-toe line (no roll row in J_c q̈ + J̇_c q̇ = 0)
 
 swing:
   height: 0.08  # swing-foot clearance at mid-swing (m)

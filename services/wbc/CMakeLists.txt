@@ -19,7 +19,11 @@ target_link_libraries(stride_wbc PUBLIC stride::model stride::qp stride::math st
 
 # the service: a thin main over stride::bus
 if(TARGET stride::bus)
+  add_library(stride_wbc_app STATIC app/run.cpp)
+  add_library(stride::wbc_app ALIAS stride_wbc_app)
+  target_include_directories(stride_wbc_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
+  target_link_libraries(stride_wbc_app PUBLIC stride::wbc stride::bus)
   add_executable(stride-wbc src/main.cpp)
-  target_link_libraries(stride-wbc PRIVATE stride::wbc stride::bus)
+  target_link_libraries(stride-wbc PRIVATE stride::wbc_app)
   target_compile_definitions(stride-wbc PRIVATE STRIDE_SOURCE_DIR="${STRIDE_SOURCE_DIR}")
 endif()

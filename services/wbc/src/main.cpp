@@ -3,7 +3,7 @@
 // mode change).
 //
 //   stride-wbc [--dds fast|cyclone|inproc] [--domain N] [--config deploy/config/tsc.yaml]
-//              [--model URDF] [--duration SECONDS]
+//              [--model URDF] [--duration SECONDS] [--scenario FILE (accepted, unused)]
 //
 // Bad configuration (settings file, model file, DDS vendor) exits with status 2 and one line naming
 // the file, key and value.
@@ -16,9 +16,9 @@
 #include <string>
 #include <thread>
 
+#include "run.hpp"
 #include "stride/bus/bus.hpp"
 #include "stride/model/model.hpp"
-#include "stride/wbc/service.hpp"
 #include "stride/wbc/settings.hpp"
 
 namespace {
@@ -39,12 +39,6 @@ std::string defaultConfigPath() {
   if (const char* dir = std::getenv("STRIDE_CONFIG_DIR"); dir && *dir)
     return std::string(dir) + "/tsc.yaml";
   return std::string(STRIDE_SOURCE_DIR) + "/deploy/config/tsc.yaml";
-}
-
-std::int64_t nowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
 }
 
 }  // namespace
@@ -80,52 +74,11 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  namespace topics = stride::bus::topics;
-  stride::wbc::WbcService service(*model, settings);
-  stride::bus::Reader<stride::msg::RobotState> state_in(*participant, topics::kRobotState);
-  stride::bus::Reader<stride::msg::LocomotionPlan> plan_in(*participant, topics::kLocomotionPlan);
-  stride::bus::Reader<stride::msg::SimClock> clock_in(*participant, topics::kSimClock);
-  stride::bus::Writer<stride::msg::JointCommand> command_out(*participant, topics::kJointCommand);
-  stride::bus::Writer<stride::msg::ServiceHealth> health_out(*participant, topics::kServiceHealth);
   std::cerr << "stride-wbc: running on " << stride::bus::toString(participant->vendor())
             << ", domain " << participant->domainId() << ", config " << config_path << "\n";
-
-  const std::int64_t start_ns = nowNs();
-  std::int64_t last_health_ns = 0, last_stale_ns = 0;
-  stride::wbc::ServiceMode last_mode = service.mode();
-  stride::msg::RobotState state;
-  stride::msg::LocomotionPlan plan;
-  stride::msg::SimClock clock;
-  stride::msg::JointCommand damping;
-  constexpr std::int64_t kHealthPeriodNs = 1'000'000'000;
-  constexpr std::int64_t kStalePeriodNs = 10'000'000;  // damping commands at 100 Hz while stale
-
-  while (!g_stop) {
-    if (clock_in.takeLatest(clock)) service.setLockstep(clock.lockstep);
-    if (plan_in.takeLatest(plan)) service.onPlan(plan);
-    if (state_in.waitFor(state, std::chrono::milliseconds(2))) {
-      if (plan_in.takeLatest(plan)) service.onPlan(plan);  // a plan published for this tick
-      command_out.write(service.onRobotState(state, nowNs()));
-    }
-    const std::int64_t now = nowNs();
-    if (now - last_stale_ns >= kStalePeriodNs) {
-      last_stale_ns = now;
-      if (service.checkStale(now, damping)) command_out.write(damping);
-    }
-    if (now - last_health_ns >= kHealthPeriodNs || service.mode() != last_mode) {
-      last_health_ns = now;
-      last_mode = service.mode();
-      const auto s = state_in.status(), p = plan_in.status();
-      service.setBusCounters(s.rejected_invalid + p.rejected_invalid,
-                             s.deadline_missed + p.deadline_missed);
-      health_out.write(service.health());
-    }
-    if (duration_s > 0.0 && (now - start_ns) * 1e-9 >= duration_s) break;
-  }
-  const auto h = service.health();
-  std::cerr << "stride-wbc: stopped: " << h.messages_in << " in, " << h.messages_out << " out, "
-            << h.fallbacks << " fallback cycles, " << h.solver_failures << " QP failures, "
-            << h.rejected_invalid << " rejected, mode " << stride::wbc::toString(service.mode())
-            << "\n";
-  return 0;
+  stride::wbc::RunOptions options;
+  options.settings = settings;
+  options.stop = &g_stop;
+  options.duration_s = duration_s;
+  return stride::wbc::runWbcService(options, *model, *participant);
 }

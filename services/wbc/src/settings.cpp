@@ -90,6 +90,20 @@ class Reader {
     out = static_cast<int>(v);
   }
 
+  void boolean(const std::string& key, bool& out) const {
+    const YAML::Node n = find(key);
+    if (!n.IsDefined()) return;
+    if (!n.IsScalar()) fail(key, show(n), "expected true or false");
+    const std::string& v = n.Scalar();
+    if (v == "true") {
+      out = true;
+    } else if (v == "false") {
+      out = false;
+    } else {
+      fail(key, v, "expected true or false");
+    }
+  }
+
   void text(const std::string& key, std::string& out) const {
     const YAML::Node n = find(key);
     if (!n.IsDefined()) return;
@@ -171,7 +185,7 @@ TscSettings parseTscSettings(const std::string& yaml_text, const std::string& or
                              "standing_com_height",
                              "qp"});
   const YAML::Node& c = root;
-  r.rejectUnknown(c["contact"], "contact", {"mu", "F_z_max"});
+  r.rejectUnknown(c["contact"], "contact", {"mu", "F_z_max", "roll_free"});
   r.rejectUnknown(c["swing"], "swing", {"height"});
   r.rejectUnknown(c["safety"], "safety",
                   {"state_stale_s", "damping_kd", "qp_dump_dir", "max_qp_dumps"});
@@ -194,6 +208,7 @@ TscSettings parseTscSettings(const std::string& yaml_text, const std::string& or
   r.scalar("qdd_max", s.qdd_max, 1e-3, 1e6);
   r.scalar("contact.mu", s.contact.mu, 1e-3, 10.0);
   r.scalar("contact.F_z_max", s.contact.F_z_max, 1e-3, 1e6);
+  r.boolean("contact.roll_free", s.contact.roll_free);
   r.scalar("swing.height", s.swing.height, 0.0, 1.0);
   r.scalar("safety.state_stale_s", s.safety.state_stale_s, 1e-4, 60.0);
   r.scalar("safety.damping_kd", s.safety.damping_kd, 0.0, 1e4);

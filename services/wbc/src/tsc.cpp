@@ -263,9 +263,21 @@ void TaskSpaceController::buildProblem(const TscReference& ref, TscWorkspace& ws
     const int wo = wrenchOffset(stance);
     const Eigen::Matrix3d& R = ws.X_WF[f].rotation;
     p.A.block(0, wo, nv_, 6) = -ws.J_foot[f].transpose();  // −J_Fᵀ u_F
+    // contact rows of this foot: linear rows in W, angular rows in the foot axes, so that the
+    // roll row (about the heel-toe line) can be left out for a line foot (contact.roll_free)
+    auto Jf = ws.J_contact.middleRows<6>(6 * stance);
+    auto rhs_f = ws.contact_rhs.segment<6>(6 * stance);
+    Jf.topRows<3>() = ws.J_foot[f].topRows<3>();
+    Jf.bottomRows<3>().noalias() = R.transpose() * ws.J_foot[f].bottomRows<3>();
+    rhs_f.head<3>() = -ws.Jdot_v_foot[f].head<3>();
+    rhs_f.tail<3>().noalias() = -R.transpose() * ws.Jdot_v_foot[f].tail<3>();
+    if (s.contact.roll_free) {
+      Jf.row(kAngular).setZero();
+      rhs_f(kAngular) = 0.0;
+    }
     if (ns == 1) {
-      p.A.block(contact_row, 0, 6, nv_) = ws.J_foot[f];
-      p.b.segment<6>(contact_row) = -ws.Jdot_v_foot[f];
+      p.A.block(contact_row, 0, 6, nv_) = Jf;
+      p.b.segment<6>(contact_row) = rhs_f;
     }
     // ^F m_x = x_Fᵀ m_W = 0
     p.A.block<1, 3>(mx_row + stance, wo + kAngular) = R.col(0).transpose();
@@ -285,11 +297,9 @@ void TaskSpaceController::buildProblem(const TscReference& ref, TscWorkspace& ws
     // (12 x nv) loses rank (the legs cannot squeeze along the common hip-pitch axis), and a
     // measured q̇ that is not exactly loop-consistent makes J_c q̈ = −J̇_c q̇ infeasible. The rows
     // are therefore written in the left-singular basis of J_c (an orthogonal change of rows,
-    // which keeps the constraint set), and directions with σ < σ_min become 0 = 0.
-    auto& Jc = ws.J_contact;
-    Jc.topRows<6>() = ws.J_foot[0];
-    Jc.bottomRows<6>() = ws.J_foot[1];
-    ws.contact_rhs << -ws.Jdot_v_foot[0], -ws.Jdot_v_foot[1];
+    // which keeps the constraint set), and directions with σ < σ_min (and the roll rows left
+    // out above) become 0 = 0.
+    const auto& Jc = ws.J_contact;
     ws.contact_gram.noalias() = Jc * Jc.transpose();
     ws.contact_eig.compute(ws.contact_gram);
     const auto& U = ws.contact_eig.eigenvectors();

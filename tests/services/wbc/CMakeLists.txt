@@ -11,3 +11,15 @@ stride_add_test(NAME test_wbc_tsc SOURCES test_tsc.cpp LIBS stride::wbc KIND uni
 stride_add_test(NAME test_wbc_no_allocation SOURCES test_no_allocation.cpp LIBS stride::wbc
                 KIND unit AREA wbc)
 stride_add_test(NAME test_wbc_service SOURCES test_service.cpp LIBS stride::wbc KIND unit AREA wbc)
+# closed loop over the in-process bus: the real plant service and the real wbc loop in one process
+if(TARGET stride::wbc_app AND TARGET stride::plant_io)
+  stride_add_test(NAME test_wbc_closed_loop_inproc SOURCES test_closed_loop_inproc.cpp
+                  LIBS stride::wbc_app stride::plant_io nlohmann_json::nlohmann_json
+                  KIND integration AREA wbc TIMEOUT 600)
+endif()
+# interface contract of the running stride-wbc binary over both DDS vendors
+if(TARGET stride::contract AND TARGET stride-wbc)
+  stride_add_test(NAME test_wbc_contract SOURCES test_wbc_contract.cpp LIBS stride::contract
+                  stride::model KIND conformance AREA wbc TIMEOUT 120)
+  add_dependencies(test_wbc_contract stride-wbc)
+endif()

@@ -50,7 +50,10 @@ void expectPhysicallyConsistent(const TaskSpaceController& tsc, TscWorkspace& ws
   // contacts: J_F q̈ + J̇_F q̇ = 0, and the cone in the foot frame
   for (int f = 0; f < 2; ++f) {
     if (!inStance(contact, f)) continue;
-    const Eigen::Matrix<double, 6, 1> acc = ws.J_foot[f] * sol.qdd + ws.Jdot_v_foot[f];
+    const Eigen::Matrix3d& R_WF = ws.X_WF[f].rotation;
+    Eigen::Matrix<double, 6, 1> acc = ws.J_foot[f] * sol.qdd + ws.Jdot_v_foot[f];
+    acc.tail<3>() = R_WF.transpose() * acc.tail<3>().eval();  // angular rows in foot axes
+    if (tsc.settings().contact.roll_free) acc(3) = 0.0;       // a line foot may roll
     EXPECT_LT(acc.cwiseAbs().maxCoeff(), 1e-6)
         << "foot " << f << " accelerates: " << acc.transpose();
     const Eigen::Matrix3d R = ws.X_WF[f].rotation;
@@ -89,7 +92,12 @@ TEST_F(TscTest, StandingSolutionIsConsistentAndCarriesTheWeight) {
   EXPECT_LT(ws.solution.qdd.head<6>().norm(), 1.0);
 }
 
-TEST_F(TscTest, StandingWithLoopInconsistentVelocityStillSolves) {
+TEST(TscLoop, StandingWithLoopInconsistentVelocityStillSolves) {
+  // with both feet held flat (6 contact rows each) the double-support loop has rank 11
+  TscSettings settings = testSettings();
+  settings.contact.roll_free = false;
+  const TaskSpaceController tsc(robotModel(), settings);
+  TscWorkspace ws(robotModel(), tsc.settings());
   // a measured q̇ in which the feet move (as from a slightly slipping plant): in the symmetric
   // stance J_c has rank 11, so J_c q̈ = −J̇ q̇ cannot hold exactly; the QP must still solve and meet
   // the contact rows in every direction J_c can act in

@@ -28,6 +28,10 @@ struct ContactSettings {
   double l_h{0.05};       // origin of {F} to heel (m); the controller takes it from the model
   double l_t{0.085};      // origin of {F} to toe (m); the controller takes it from the model
   double F_z_max{500.0};  // maximum normal force F_z^max (N)
+  // A line foot carries no roll moment (m_x = 0), so it can also roll about its heel-toe line:
+  // true leaves that row out of J_c q̈ + J̇_c q̇ = 0 (5 contact rows per foot); false constrains
+  // all 6 (the foot is held flat by accelerations alone, with no feedback on its roll).
+  bool roll_free{true};
 };
 
 /// Swing-foot trajectory shape (not in the paper's tables).

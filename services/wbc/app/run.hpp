@@ -1,0 +1,26 @@
+// The stride-wbc service loop over a bus Participant, as a function so that a test can run it on
+// the in-process bus in a thread (next to the plant's runPlantService).
+#pragma once
+
+#include <atomic>
+
+#include "stride/bus/bus.hpp"
+#include "stride/model/robot_model.hpp"
+#include "stride/wbc/settings.hpp"
+
+namespace stride::wbc {
+
+struct RunOptions {
+  TscSettings settings{TscSettings::paperDefaults()};
+  const std::atomic<bool>* stop{nullptr};  // ends the loop when set
+  double duration_s{0.0};                  // wall-clock limit, 0: none
+  bool quiet{false};
+};
+
+/// Subscribes RobotState, LocomotionPlan and SimClock; publishes one JointCommand per RobotState,
+/// joint-damping commands while the state is stale, and ServiceHealth (1 Hz and on mode change).
+/// Returns 0 when stopped.
+int runWbcService(const RunOptions& options, const model::RobotModel& robot,
+                  bus::Participant& participant);
+
+}  // namespace stride::wbc

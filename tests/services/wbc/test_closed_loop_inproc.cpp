@@ -1,0 +1,123 @@
+// Closed loop inside one process over the in-process bus: the real plant service (ODE, lockstep)
+// and the real stride-wbc service loop in two threads. Asserts from the run's summary and log that
+// the robot stands (no fall, torso height kept) with a small CoM drift, and that a 20 N push at the
+// torso for 0.2 s in x and in y is survived.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <atomic>
+#include <filesystem>
+#include <thread>
+
+#include "closed_loop.hpp"
+#include "run.hpp"
+#include "service.hpp"  // the plant's runPlantService
+#include "stride/model/model.hpp"
+#include "stride/plant/scenario.hpp"
+#include "stride/wbc/settings.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using stride::wbc::testing::readCsv;
+using stride::wbc::testing::readJson;
+
+struct Outcome {
+  nlohmann::json summary;
+  double com_drift{1e9};     // max horizontal CoM distance from its start (m)
+  double min_com_height{0};  // m
+};
+
+// Computes the CoM of every logged configuration with stride::model and writes time + CoM next to
+// the log (<csv>.com.csv, for plotting).
+void comFromLog(const std::string& csv, Outcome& out) {
+  const auto log = readCsv(csv);
+  ASSERT_FALSE(log.rows.empty()) << csv;
+  const auto& m = stride::model::loadRobotModel(stride::model::defaultModelPath());
+  stride::model::RobotData data(m);
+  std::vector<int> qcol;
+  for (const char* c : {"base_x", "base_y", "base_z", "quat_w", "quat_x", "quat_y", "quat_z"})
+    qcol.push_back(log.column(c));
+  for (const auto& name : m.jointNames()) qcol.push_back(log.column("q_" + name));
+  std::ofstream com_out(csv + ".com.csv");
+  com_out << "time,com_x,com_y,com_z\n";
+  Eigen::VectorXd q(m.nq());
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();
+  out.com_drift = 0.0;
+  out.min_com_height = 1e9;
+  for (std::size_t r = 0; r < log.rows.size(); ++r) {
+    for (int i = 0; i < m.nq(); ++i) q(i) = log.rows[r][qcol[i]];
+    const Eigen::Vector3d c = stride::model::centerOfMass(m, data, q);
+    if (r == 0) start = c;
+    out.com_drift = std::max(out.com_drift, (c - start).head<2>().norm());
+    out.min_com_height = std::min(out.min_com_height, c.z());
+    com_out << log.rows[r][0] << "," << c.x() << "," << c.y() << "," << c.z() << "\n";
+  }
+}
+
+Outcome runClosedLoop(const std::string& scenario_yaml_extra, double duration_s,
+                      const std::string& tag) {
+  const std::string base = std::string(STRIDE_SOURCE_DIR) + "/deploy/scenarios/stand_flat.yaml";
+  std::ifstream in(base);
+  std::stringstream text;
+  text << in.rdbuf();
+  stride::plant::Scenario scenario =
+      stride::plant::parseScenario(text.str() + scenario_yaml_extra, base);
+  scenario.duration = duration_s;
+  scenario.mode = stride::plant::RunMode::kLockstep;
+  const fs::path folder = fs::temp_directory_path() / ("stride_wbc_closed_loop_" + tag);
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  scenario.log.folder = folder.string();
+
+  const auto robot = stride::model::loadRobotModel(stride::model::defaultModelPath());
+  auto participant = stride::bus::makeParticipant(
+      {.vendor = stride::bus::Vendor::kInproc, .domain_id = 0, .name = "closed_loop"});
+  std::atomic<bool> stop_wbc{false};
+  stride::wbc::RunOptions wbc_options;
+  wbc_options.settings =
+      stride::wbc::loadTscSettings(std::string(STRIDE_SOURCE_DIR) + "/deploy/config/tsc.yaml");
+  wbc_options.settings.safety.qp_dump_dir = folder.string();
+  wbc_options.stop = &stop_wbc;
+  wbc_options.quiet = true;
+  std::thread wbc([&] { stride::wbc::runWbcService(wbc_options, robot, *participant); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // readers up before the first state
+  stride::plant::ServiceOptions plant_options{.scenario = scenario, .stop = nullptr, .quiet = true};
+  const int plant_exit = stride::plant::runPlantService(plant_options, robot, *participant);
+  stop_wbc = true;
+  wbc.join();
+  EXPECT_EQ(plant_exit, 0) << "plant service exit code";
+
+  Outcome out;
+  const fs::path summary = folder / (scenario.name + "_summary.json");
+  EXPECT_TRUE(fs::exists(summary)) << summary;
+  if (!fs::exists(summary)) return out;
+  out.summary = readJson(summary.string());
+  comFromLog(out.summary["csv"].get<std::string>(), out);
+  return out;
+}
+
+TEST(WbcClosedLoopInproc, StandsInLockstep) {
+  const Outcome out = runClosedLoop("", 3.0, "stand");
+  ASSERT_FALSE(out.summary.is_null());
+  EXPECT_FALSE(out.summary["fell"].get<bool>()) << out.summary.dump(2);
+  EXPECT_NEAR(out.summary["sim_time_s"].get<double>(), 3.0, 0.01);
+  EXPECT_EQ(out.summary["end_reason"].get<std::string>(), "duration");
+  EXPECT_LT(out.com_drift, 0.02) << "CoM drift (m)";
+  EXPECT_LT(out.summary["max_abs_pitch_rad"].get<double>(), 0.05);
+  EXPECT_LT(out.summary["max_abs_roll_rad"].get<double>(), 0.05);
+}
+
+TEST(WbcClosedLoopInproc, SurvivesA20NPushInXAndInY) {
+  const Outcome out = runClosedLoop(
+      "disturbances:\n"
+      "  - {start: 0.5, duration: 0.2, force: [20.0, 0.0, 0.0], torque: [0.0, 0.0, 0.0]}\n"
+      "  - {start: 1.5, duration: 0.2, force: [0.0, 20.0, 0.0], torque: [0.0, 0.0, 0.0]}\n",
+      3.0, "push");
+  ASSERT_FALSE(out.summary.is_null());
+  EXPECT_FALSE(out.summary["fell"].get<bool>()) << out.summary.dump(2);
+  EXPECT_EQ(out.summary["end_reason"].get<std::string>(), "duration");
+  EXPECT_LT(out.com_drift, 0.10) << "CoM drift (m)";
+}
+
+}  // namespace

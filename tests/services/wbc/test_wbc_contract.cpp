@@ -1,0 +1,170 @@
+// The interface contract of stride-wbc, checked on the running binary over real DDS (Fast DDS and
+// Cyclone DDS): the declared topics with the table's QoS; exactly one JointCommand per RobotState,
+// answering its seq; joint damping (and HEALTH_SAFE_STOP) once the state stream goes stale; NaN
+// states never reach the controller (refused at the bus boundary) and do not disturb the answers.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "stride/contract/contract.hpp"
+#include "stride/model/model.hpp"
+
+namespace sc = stride::contract;
+namespace bus = stride::bus;
+namespace msg = stride::msg;
+using namespace std::chrono_literals;
+
+// stride-wbc's declaration. JointCommand is event-driven (one per RobotState; 100 Hz damping when
+// the state is stale); the heartbeat is 1 Hz, too slow to measure in the window.
+const sc::ServiceContract kWbcContract{"wbc",
+                                       {{"stride/joint_command", sc::Direction::kPublishes},
+                                        {"stride/service_health", sc::Direction::kPublishes},
+                                        {"stride/robot_state", sc::Direction::kSubscribes},
+                                        {"stride/locomotion_plan", sc::Direction::kSubscribes},
+                                        {"stride/sim_clock", sc::Direction::kSubscribes}}};
+
+namespace {
+
+msg::RobotState standingState(std::int64_t sim_time_ns) {
+  static const auto model = stride::model::loadRobotModel(stride::model::defaultModelPath());
+  const Eigen::VectorXd q = model.nominalConfiguration();
+  msg::RobotState s;
+  s.header.sim_time_ns = sim_time_ns;
+  s.header.source_id.assign("contract-test");
+  for (int i = 0; i < 3; ++i) s.base_position[i] = q(i);
+  for (int i = 0; i < 4; ++i) s.base_orientation[i] = q(3 + i);
+  for (int j = 0; j < 18; ++j) s.joint_position[j] = q(7 + j);
+  s.foot_contact = {true, true};
+  return s;
+}
+
+class WbcContract : public ::testing::TestWithParam<bus::Vendor> {
+ protected:
+  int domain() const { return GetParam() == bus::Vendor::kFast ? 60 : 61; }
+  std::string logFile() const {
+    return std::string(STRIDE_BINARY_DIR) + "/stride-wbc-contract-" +
+           std::string(bus::toString(GetParam())) + ".log";
+  }
+};
+
+TEST(WbcContractDeclaration, IsSound) { EXPECT_TRUE(sc::validate(kWbcContract).empty()); }
+
+TEST_P(WbcContract, KeepsItsContract) {
+  sc::ServiceProcess wbc(STRIDE_BINARY_DIR "/bin/stride-wbc", GetParam(), domain(), {}, logFile());
+  const auto report = sc::checkContract(kWbcContract, {.vendor = GetParam(), .domain = domain()});
+  EXPECT_TRUE(report.ok) << report.summary();
+  EXPECT_TRUE(wbc.running()) << "stride-wbc died, see " << logFile();
+}
+
+TEST_P(WbcContract, OneCommandPerStateSafeModesAndNan) {
+  sc::ServiceProcess wbc(STRIDE_BINARY_DIR "/bin/stride-wbc", GetParam(), domain(), {}, logFile());
+  auto participant = bus::makeParticipant(
+      {.vendor = GetParam(), .domain_id = domain(), .name = "wbc-contract-test"});
+  bus::Writer<msg::RobotState> state_out(*participant, bus::topics::kRobotState);
+  bus::Reader<msg::JointCommand> cmd_in(*participant, bus::topics::kJointCommand);
+  bus::Reader<msg::ServiceHealth> health_in(*participant, bus::topics::kServiceHealth);
+  std::mutex mutex;
+  std::map<std::uint64_t, int> answers;  // state_seq -> commands seen
+  int damping_commands = 0;
+  cmd_in.onData([&](const msg::JointCommand& c) {
+    std::lock_guard lock(mutex);
+    if (c.state_seq == 0) {
+      damping_commands += (c.pd_enabled && c.kd[0] > 0.0 && c.torque[0] == 0.0) ? 1 : 0;
+    } else {
+      ++answers[c.state_seq];
+    }
+  });
+  std::vector<msg::ServiceHealth> health;
+  health_in.onData([&](const msg::ServiceHealth& h) {
+    std::lock_guard lock(mutex);
+    health.push_back(h);
+  });
+  // wait for the service's readers and writers
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while ((state_out.status().matched < 1 || cmd_in.status().matched < 1) &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(20ms);
+  ASSERT_GE(state_out.status().matched, 1) << "stride-wbc never subscribed, see " << logFile();
+  ASSERT_TRUE(wbc.running());
+
+  // 1. lockstep-like exchange: each state waits for its answer
+  constexpr int kStates = 200;
+  std::int64_t sim = 0;
+  int unanswered = 0;
+  for (int i = 0; i < kStates; ++i) {
+    sim += 1'000'000;
+    ASSERT_TRUE(state_out.write(standingState(sim)));
+    const std::uint64_t seq = state_out.lastSeq();
+    const auto until = std::chrono::steady_clock::now() + 1s;
+    bool answered = false;
+    while (!answered && std::chrono::steady_clock::now() < until) {
+      {
+        std::lock_guard lock(mutex);
+        answered = answers.count(seq) > 0;
+      }
+      if (!answered) std::this_thread::sleep_for(100us);
+    }
+    unanswered += answered ? 0 : 1;
+  }
+  std::this_thread::sleep_for(100ms);  // late duplicates would show up here
+  {
+    std::lock_guard lock(mutex);
+    EXPECT_EQ(unanswered, 0);
+    EXPECT_EQ(answers.size(), static_cast<std::size_t>(kStates));
+    for (const auto& [seq, count] : answers) EXPECT_EQ(count, 1) << "state seq " << seq;
+    EXPECT_EQ(answers.begin()->first, 1u);
+    EXPECT_EQ(answers.rbegin()->first, static_cast<std::uint64_t>(kStates));
+  }
+
+  // 2. NaN: refused at the bus boundary, never answered, and the next good state is answered
+  msg::RobotState bad = standingState(sim + 1'000'000);
+  bad.joint_velocity[2] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(state_out.write(bad));
+  EXPECT_EQ(state_out.status().rejected_invalid, 1u);
+  sim += 2'000'000;
+  ASSERT_TRUE(state_out.write(standingState(sim)));
+  const std::uint64_t good_seq = state_out.lastSeq();
+  std::this_thread::sleep_for(200ms);
+  {
+    std::lock_guard lock(mutex);
+    EXPECT_EQ(answers.count(good_seq), 1u) << "the state after a NaN state was not answered";
+    EXPECT_EQ(answers.size(), static_cast<std::size_t>(kStates + 1));
+    // standing balance without a plan is reported
+    ASSERT_FALSE(health.empty());
+    EXPECT_EQ(health.back().mode, msg::HealthMode::HEALTH_DEGRADED);
+    EXPECT_NE(std::string(health.back().reason.view()).find("no plan"), std::string::npos)
+        << health.back().reason.view();
+    damping_commands = 0;
+  }
+
+  // 3. stale state: joint damping and SAFE_STOP within the configured 50 ms (+ scheduling slack)
+  std::this_thread::sleep_for(500ms);
+  {
+    std::lock_guard lock(mutex);
+    EXPECT_GE(damping_commands, 10) << "no joint-damping commands on a stale state stream";
+    ASSERT_FALSE(health.empty());
+    EXPECT_EQ(health.back().mode, msg::HealthMode::HEALTH_SAFE_STOP);
+    EXPECT_NE(std::string(health.back().reason.view()).find("stale"), std::string::npos)
+        << health.back().reason.view();
+  }
+  // 4. the state comes back: answered again, and the heartbeat leaves SAFE_STOP
+  sim += 1'000'000;
+  ASSERT_TRUE(state_out.write(standingState(sim)));
+  const std::uint64_t back_seq = state_out.lastSeq();
+  std::this_thread::sleep_for(200ms);
+  {
+    std::lock_guard lock(mutex);
+    EXPECT_EQ(answers.count(back_seq), 1u);
+    EXPECT_NE(health.back().mode, msg::HealthMode::HEALTH_SAFE_STOP);
+  }
+  EXPECT_TRUE(wbc.running());
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, WbcContract,
+                         ::testing::Values(bus::Vendor::kFast, bus::Vendor::kCyclone),
+                         [](const auto& info) { return std::string(bus::toString(info.param)); });
+
+}  // namespace
