@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
@@ -45,8 +46,10 @@ Scenario scenarioFor(const std::string& name, const fs::path& dir, RunMode mode,
 // hips, computed from the message alone. Stops answering after `answer_for` of wall time.
 class PdController {
  public:
-  PdController(int domain, std::chrono::milliseconds answer_for = std::chrono::hours(1))
-      : participant_(bus::makeParticipant(
+  explicit PdController(int domain, std::chrono::milliseconds answer_for = std::chrono::hours(1),
+                        std::function<void(bus::Participant&)> on_first_state = {})
+      : on_first_state_(std::move(on_first_state)),
+        participant_(bus::makeParticipant(
             {.vendor = bus::Vendor::kInproc, .domain_id = domain, .name = "wbc"})),
         state_in_(*participant_, bus::topics::kRobotState),
         cmd_out_(*participant_, bus::topics::kJointCommand),
@@ -73,6 +76,10 @@ class PdController {
     msg::RobotState s{};
     while (!stop_) {
       if (!state_in_.waitFor(s, std::chrono::milliseconds(20))) continue;
+      if (on_first_state_) {
+        on_first_state_(*participant_);
+        on_first_state_ = {};
+      }
       // FNV-1a over the state's bits: two runs must see the same states
       const auto* bytes = reinterpret_cast<const unsigned char*>(s.joint_position.data());
       for (size_t i = 0; i < sizeof(double) * s.joint_position.size(); ++i)
@@ -89,6 +96,7 @@ class PdController {
     }
   }
 
+  std::function<void(bus::Participant&)> on_first_state_;
   std::unique_ptr<bus::Participant> participant_;
   bus::Reader<msg::RobotState> state_in_;
   bus::Writer<msg::JointCommand> cmd_out_;
@@ -142,6 +150,57 @@ TEST(PlantService, LockstepClosedLoopRepeatsBitForBit) {
   EXPECT_GE(answered[0], 1000u);
   EXPECT_EQ(hashes[0], hashes[1]) << "the controller saw different states";
   EXPECT_TRUE(csv[0] == csv[1]) << "the logs differ";
+  fs::remove_all(dir);
+}
+
+TEST(PlantService, PublishesItsSensorsAndTakesPushesFromTheTopic) {
+  // a push sent on stride/disturbance joins the schedule; every output topic runs at its rate
+  const fs::path dir = scratchDir("topics");
+  Scenario sc = scenarioFor("topics", dir, RunMode::kLockstep, 1.0);
+  sc.disturbances.clear();
+  auto listener =
+      bus::makeParticipant({.vendor = bus::Vendor::kInproc, .domain_id = 45, .name = "listener"});
+  std::atomic<int> scans{0}, clocks{0}, wrenches{0}, health{0}, velocity{0}, valid_samples{0};
+  bus::Reader<msg::HeightScan> scan_in(*listener, bus::topics::kHeightScan);
+  bus::Reader<msg::SimClock> clock_in(*listener, bus::topics::kSimClock);
+  bus::Reader<msg::ContactWrenches> wrench_in(*listener, bus::topics::kContactWrenches);
+  bus::Reader<msg::ServiceHealth> health_in(*listener, bus::topics::kServiceHealth);
+  bus::Reader<msg::VelocityCommand> velocity_in(*listener, bus::topics::kVelocityCommand);
+  scan_in.onData([&](const msg::HeightScan& m) {
+    ++scans;
+    for (uint32_t i = 0; i < m.sample_count; ++i) valid_samples += m.samples[i].valid;
+  });
+  clock_in.onData([&](const msg::SimClock& m) { clocks += m.lockstep ? 1 : 0; });
+  wrench_in.onData([&](const msg::ContactWrenches& m) {
+    wrenches += (m.feet[0].in_contact && m.feet[1].in_contact) ? 1 : 0;
+  });
+  health_in.onData([&](const msg::ServiceHealth& m) { health += m.service.view() == "plant"; });
+  velocity_in.onData([&](const msg::VelocityCommand&) { ++velocity; });
+  {
+    PdController controller(45, std::chrono::hours(1), [](bus::Participant& p) {
+      bus::Writer<msg::Disturbance> push(p, bus::topics::kDisturbance);
+      msg::Disturbance d{};
+      d.force[0] = -50.0;
+      d.start_time_ns = 200'000'000;
+      d.duration_ns = 300'000'000;
+      push.write(d);
+    });
+    ASSERT_EQ(runService(sc, 45), kExitOk);
+  }
+  EXPECT_EQ(scans.load(), 26);  // 25 Hz over ticks 0..1000
+  EXPECT_GT(valid_samples.load(), 26 * 150);
+  EXPECT_EQ(clocks.load(), 1001);
+  EXPECT_GE(wrenches.load(), 990);  // best-effort diagnostics; in-process loses none
+  EXPECT_EQ(health.load(), 3);      // 2 Hz
+  EXPECT_EQ(velocity.load(), 11);   // 10 Hz
+  // the push is in the log for exactly its window: 0.2 s to 0.5 s
+  std::ifstream csv(dir / "topics.csv");
+  std::string line;
+  std::getline(csv, line);
+  int pushed = 0;
+  while (std::getline(csv, line))
+    if (line.find(",-50,0,0,0,0,0,") != std::string::npos) ++pushed;
+  EXPECT_EQ(pushed, 300);
   fs::remove_all(dir);
 }
 
