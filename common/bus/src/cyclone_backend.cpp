@@ -4,7 +4,9 @@
 #include <dds/dds.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <map>
+#include <vector>
 
 #include "backends.hpp"
 #include "stride/msg/cyclone_convert.hpp"
@@ -124,6 +126,36 @@ class CycloneContext {
 
   dds_entity_t participant() const { return participant_; }
 
+  // Reads the builtin publication/subscription topics; endpoints of this participant are left out.
+  std::vector<DiscoveredEndpoint> discoveredEndpoints() {
+    std::lock_guard lock(mutex_);
+    if (builtin_writers_ == 0) {
+      builtin_writers_ =
+          dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
+      builtin_readers_ =
+          dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr);
+    }
+    dds_guid_t own{};
+    dds_get_guid(participant_, &own);
+    std::vector<DiscoveredEndpoint> out;
+    for (const dds_entity_t reader : {builtin_writers_, builtin_readers_}) {
+      if (reader <= 0) continue;
+      constexpr int kMax = 1024;
+      std::vector<void*> samples(kMax, nullptr);
+      std::vector<dds_sample_info_t> infos(kMax);
+      const int n = dds_read(reader, samples.data(), infos.data(), kMax, kMax);
+      for (int i = 0; i < n; ++i) {
+        if (!infos[i].valid_data || infos[i].instance_state != DDS_IST_ALIVE) continue;
+        const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
+        if (std::memcmp(e->participant_key.v, own.v, sizeof own.v) == 0) continue;
+        out.push_back({e->topic_name != nullptr ? e->topic_name : "",
+                       e->type_name != nullptr ? e->type_name : "", reader == builtin_writers_});
+      }
+      if (n > 0) dds_return_loan(reader, samples.data(), n);
+    }
+    return out;
+  }
+
  private:
   struct TopicEntry {
     dds_entity_t handle{};
@@ -133,6 +165,7 @@ class CycloneContext {
   dds_entity_t participant_{};
   std::mutex mutex_;
   std::map<std::string, TopicEntry> topics_;  // deleted with the participant
+  dds_entity_t builtin_writers_{0}, builtin_readers_{0};
 };
 
 template <class Plain>
@@ -286,6 +319,10 @@ class CycloneParticipant final : public Participant {
     }
     throw BusError("stride::bus: type " + std::string(config.topic.type_name) +
                    " cannot be a topic (no MessageHeader)");
+  }
+
+  std::vector<DiscoveredEndpoint> discoveredEndpoints() override {
+    return context_->discoveredEndpoints();
   }
 
  private:

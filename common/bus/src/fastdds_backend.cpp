@@ -2,6 +2,7 @@
 // idl/gen_messages.py. The transport comes from an XML profile loaded before any QoS is read.
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
@@ -14,6 +15,8 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <map>
 #include <set>
+#include <sstream>
+#include <vector>
 
 #include "backends.hpp"
 #include "stride/msg/fastdds_convert.hpp"
@@ -87,6 +90,47 @@ const char* policyName(dds::QosPolicyId_t id) {
   }
 }
 
+// Remembers the remote readers and writers discovery reports (for stride-topic list).
+class DiscoveryListener final : public dds::DomainParticipantListener {
+ public:
+  void on_publisher_discovery(dds::DomainParticipant* participant,
+                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
+    update(participant, info.info.guid(), info.status == Status::REMOVED_WRITER,
+           {info.info.topicName().c_str(), info.info.typeName().c_str(), true});
+  }
+  void on_subscriber_discovery(dds::DomainParticipant* participant,
+                               eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ReaderDiscoveryInfo::DISCOVERY_STATUS;
+    update(participant, info.info.guid(), info.status == Status::REMOVED_READER,
+           {info.info.topicName().c_str(), info.info.typeName().c_str(), false});
+  }
+
+  std::vector<DiscoveredEndpoint> endpoints() {
+    std::lock_guard lock(mutex_);
+    std::vector<DiscoveredEndpoint> out;
+    for (const auto& [guid, endpoint] : endpoints_) out.push_back(endpoint);
+    return out;
+  }
+
+ private:
+  void update(dds::DomainParticipant* participant, const eprosima::fastrtps::rtps::GUID_t& guid,
+              bool removed, DiscoveredEndpoint endpoint) {
+    if (participant != nullptr && guid.guidPrefix == participant->guid().guidPrefix) return;
+    std::ostringstream key;
+    key << guid;
+    std::lock_guard lock(mutex_);
+    if (removed) {
+      endpoints_.erase(key.str());
+    } else {
+      endpoints_[key.str()] = std::move(endpoint);
+    }
+  }
+
+  std::mutex mutex_;
+  std::map<std::string, DiscoveredEndpoint> endpoints_;
+};
+
 // The DDS participant and the entities shared by its endpoints. Endpoints hold it by shared_ptr,
 // so it outlives them whatever order the caller destroys things in.
 class FastContext {
@@ -112,7 +156,8 @@ class FastContext {
     factory->get_qos(factory_qos);
     factory_qos.entity_factory().autoenable_created_entities = false;
     factory->set_qos(factory_qos);
-    participant_ = factory->create_participant(options.domain_id, qos);
+    participant_ =
+        factory->create_participant(options.domain_id, qos, &discovery_, dds::StatusMask::none());
     if (participant_ == nullptr) {
       throw BusError("stride::bus: Fast DDS could not create a participant on domain " +
                      std::to_string(options.domain_id) + " with profile '" + profile + "'");
@@ -172,6 +217,7 @@ class FastContext {
   }
 
   dds::Publisher* publisher() { return publisher_; }
+  std::vector<DiscoveredEndpoint> discoveredEndpoints() { return discovery_.endpoints(); }
   dds::Subscriber* subscriber() { return subscriber_; }
 
  private:
@@ -181,6 +227,7 @@ class FastContext {
     int users{0};
   };
   std::mutex mutex_;
+  DiscoveryListener discovery_;  // outlives participant_ (deleted in the destructor body)
   dds::DomainParticipant* participant_{};
   dds::Publisher* publisher_{};
   dds::Subscriber* subscriber_{};
@@ -338,6 +385,10 @@ class FastParticipant final : public Participant {
     }
     throw BusError("stride::bus: type " + std::string(config.topic.type_name) +
                    " cannot be a topic (no MessageHeader)");
+  }
+
+  std::vector<DiscoveredEndpoint> discoveredEndpoints() override {
+    return context_->discoveredEndpoints();
   }
 
  private:

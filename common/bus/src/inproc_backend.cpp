@@ -34,6 +34,7 @@ struct DeadlineClock {
 };
 
 struct ReaderCore {
+  const void* owner{};  // the participant, to tell own endpoints from others'
   TopicSpec topic;
   std::shared_ptr<EndpointState> state;
   std::recursive_mutex mutex;  // guards sink against concurrent destruction
@@ -49,6 +50,7 @@ struct ReaderCore {
 };
 
 struct WriterCore {
+  const void* owner{};
   TopicSpec topic;
   const TypeOps* ops{};
   std::shared_ptr<EndpointState> state;
@@ -159,8 +161,10 @@ std::shared_ptr<InprocDomain> domainFor(int id) {
 
 class InprocWriter final : public WriterBackend {
  public:
-  InprocWriter(std::shared_ptr<InprocDomain> domain, const EndpointConfig& config)
+  InprocWriter(std::shared_ptr<InprocDomain> domain, const EndpointConfig& config,
+               const void* owner)
       : domain_(std::move(domain)) {
+    core_.owner = owner;
     core_.topic = config.topic;
     core_.ops = config.ops;
     core_.state = config.state;
@@ -221,8 +225,10 @@ class InprocWriter final : public WriterBackend {
 
 class InprocReader final : public ReaderBackend {
  public:
-  InprocReader(std::shared_ptr<InprocDomain> domain, const EndpointConfig& config, ReaderSink& sink)
+  InprocReader(std::shared_ptr<InprocDomain> domain, const EndpointConfig& config, ReaderSink& sink,
+               const void* owner)
       : domain_(std::move(domain)), core_(std::make_shared<ReaderCore>()) {
+    core_->owner = owner;
     core_->topic = config.topic;
     core_->state = config.state;
     core_->sink = &sink;
@@ -279,11 +285,25 @@ class InprocParticipant final : public Participant {
         domain_(domainFor(options.domain_id)) {}
 
   std::unique_ptr<WriterBackend> createWriter(const EndpointConfig& config) override {
-    return std::make_unique<InprocWriter>(domain_, config);
+    return std::make_unique<InprocWriter>(domain_, config, this);
   }
   std::unique_ptr<ReaderBackend> createReader(const EndpointConfig& config,
                                               ReaderSink& sink) override {
-    return std::make_unique<InprocReader>(domain_, config, sink);
+    return std::make_unique<InprocReader>(domain_, config, sink, this);
+  }
+
+  std::vector<DiscoveredEndpoint> discoveredEndpoints() override {
+    std::vector<DiscoveredEndpoint> out;
+    std::lock_guard lock(domain_->mutex);
+    for (const auto& [name, topic] : domain_->topics) {
+      for (const WriterCore* w : topic.writers) {
+        if (w->owner != this) out.push_back({name, topic.type_name, true});
+      }
+      for (const auto& r : topic.readers) {
+        if (r->owner != this) out.push_back({name, topic.type_name, false});
+      }
+    }
+    return out;
   }
 
  private:

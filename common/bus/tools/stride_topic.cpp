@@ -1,6 +1,8 @@
 // stride-topic: the first tool to reach for when a deployment misbehaves.
 //
-//   stride-topic list [--wait S]                    topics of the table, their QoS and live writers
+//   stride-topic list [--wait S]                    table topics with live writers/readers and QoS,
+//                                                   plus endpoints outside the table (type
+//                                                   mismatches)
 //   stride-topic echo TOPIC [--count N]             samples as JSON, one per line
 //   stride-topic hz TOPIC [--window S]              receive rate and deadline misses
 //   stride-topic pub TOPIC [--rate HZ] [--count N]  publishes default-valued samples (for checks)
@@ -12,6 +14,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <string>
 #include <thread>
 #include <vector>
@@ -114,7 +117,7 @@ std::string qosText(const stride::bus::QosProfile& q) {
 }
 
 int list(stride::bus::Participant& participant, const Options& o) {
-  // one reader per topic; after the wait, the number of matched writers tells what is live
+  // one reader per table topic (it counts samples), then what discovery saw during the wait
   struct Row {
     const stride::bus::TopicSpec* spec;
     std::function<stride::bus::EndpointStatus()> status;
@@ -132,14 +135,32 @@ int list(stride::bus::Participant& participant, const Options& o) {
   while (!g_stop && Clock::now() - start < std::chrono::duration<double>(o.wait_s)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  std::printf("%-26s %-26s %-8s %-8s %s\n", "TOPIC", "TYPE", "WRITERS", "SAMPLES", "QOS");
+  // (topic, type) -> writers, readers of other participants
+  std::map<std::pair<std::string, std::string>, std::pair<int, int>> seen;
+  for (const auto& e : participant.discoveredEndpoints()) {
+    auto& counts = seen[{e.topic, e.type}];
+    (e.is_writer ? counts.first : counts.second) += 1;
+  }
+  std::printf("%-26s %-26s %-8s %-8s %-8s %s\n", "TOPIC", "TYPE", "WRITERS", "READERS", "SAMPLES",
+              "QOS");
   for (const auto& row : rows) {
     const auto s = row.status();
-    std::printf("%-26.*s %-26.*s %-8lld %-8llu %s%s\n", static_cast<int>(row.spec->name.size()),
-                row.spec->name.data(), static_cast<int>(row.spec->type_name.size()),
-                row.spec->type_name.data(), static_cast<long long>(s.matched),
-                static_cast<unsigned long long>(s.samples), qosText(row.spec->qos).c_str(),
-                s.incompatible_qos > 0 ? " (incompatible writers seen)" : "");
+    const std::string name(row.spec->name), type(row.spec->type_name);
+    const auto counts = seen.count({name, type}) ? seen[{name, type}] : std::pair<int, int>{0, 0};
+    std::printf("%-26s %-26s %-8d %-8d %-8llu %s%s\n", name.c_str(), type.c_str(), counts.first,
+                counts.second, static_cast<unsigned long long>(s.samples),
+                qosText(row.spec->qos).c_str(),
+                s.incompatible_qos > 0 ? "  (writers with incompatible QoS seen)" : "");
+    seen.erase({name, type});
+  }
+  // what is left is outside the table: another type on a table name, or an unknown topic
+  for (const auto& [key, counts] : seen) {
+    const stride::bus::TopicSpec* spec = stride::bus::topics::find(key.first);
+    const std::string note = spec != nullptr
+                                 ? "TYPE MISMATCH: the table says " + std::string(spec->type_name)
+                                 : "not in the topic table";
+    std::printf("%-26s %-26s %-8d %-8d %-8s %s\n", key.first.c_str(), key.second.c_str(),
+                counts.first, counts.second, "-", note.c_str());
   }
   return 0;
 }

@@ -260,6 +260,28 @@ TEST_P(BusVendorTest, DomainsAreIsolated) {
   EXPECT_EQ(reader.status().matched, 0);
 }
 
+TEST_P(BusVendorTest, DiscoveryListsOtherParticipantsEndpointsWithTheirTypes) {
+  auto p = participant("p");
+  auto q = participant("q");
+  const auto name = freshName("discovery");
+  // a type outside the table's pairing for this name is still listed, with its type
+  bus::Writer<msg::JointCommand> writer(
+      *p, bus::makeTopic<msg::JointCommand>(name, bus::qos::kStateStream));
+  bus::Reader<msg::RobotState> own_reader(*q, bus::topics::kRobotState);
+  auto has = [&](bus::Participant& who, std::string_view topic, std::string_view type,
+                 bool is_writer) {
+    for (const auto& e : who.discoveredEndpoints()) {
+      if (e.topic == topic && e.type == type && e.is_writer == is_writer) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(eventually([&] { return has(*q, name, "stride::JointCommand", true); }));
+  EXPECT_TRUE(
+      eventually([&] { return has(*p, "stride/robot_state", "stride::RobotState", false); }));
+  // a participant does not list its own endpoints
+  EXPECT_FALSE(has(*p, name, "stride::JointCommand", true));
+}
+
 INSTANTIATE_TEST_SUITE_P(AllVendors, BusVendorTest,
                          ::testing::Values(Vendor::kInproc, Vendor::kFast, Vendor::kCyclone),
                          [](const auto& info) { return std::string(bus::toString(info.param)); });

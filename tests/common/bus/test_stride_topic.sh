@@ -1,6 +1,6 @@
 #!/bin/bash
-# stride-topic end to end: bad input gives a one-line error and a non-zero exit; echo and hz see
-# what pub sends across two processes and two vendors on loopback.
+# stride-topic end to end: bad input gives a one-line error and a non-zero exit; echo, hz and list
+# see what pub sends, across separate processes and both DDS vendors on loopback.
 # usage: test_stride_topic.sh BIN_DIR
 set -u
 tool="$1/stride-topic"
@@ -32,10 +32,22 @@ timeout 20 "$tool" echo stride/robot_state --dds fast --domain "$domain" --count
 echo_pid=$!
 timeout 20 "$tool" hz stride/robot_state --dds cyclone --domain "$domain" --window 1 --count 2 >"$hzout" 2>&1 &
 hz_pid=$!
+# an idle reader that list must count
+timeout 20 "$tool" echo stride/velocity_command --dds cyclone --domain "$domain" --duration 4 >/dev/null 2>&1 &
+idle_pid=$!
 sleep 0.5
-timeout 20 "$tool" pub stride/robot_state --dds cyclone --domain "$domain" --rate 200 --count 700 >/dev/null 2>&1
+timeout 20 "$tool" pub stride/robot_state --dds cyclone --domain "$domain" --rate 200 --count 700 >/dev/null 2>&1 &
+pub_pid=$!
+# list (Fast DDS) sees the Cyclone writer and the idle Cyclone reader of other processes
+listing=$(timeout 20 "$tool" list --dds fast --domain "$domain" --wait 1)
+grep -qE '^stride/robot_state +stride::RobotState +1 +[0-9]+ +[1-9]' <<<"$listing" ||
+  fail "list does not show 1 writer (and samples) on stride/robot_state: $listing"
+grep -qE '^stride/velocity_command +stride::VelocityCommand +0 +1 ' <<<"$listing" ||
+  fail "list does not show 1 reader on stride/velocity_command: $listing"
+wait "$pub_pid" || fail "pub exited non-zero"
 wait "$echo_pid" || fail "echo exited non-zero: $(cat "$out")"
 wait "$hz_pid" || fail "hz exited non-zero: $(cat "$hzout")"
+wait "$idle_pid" || fail "idle echo exited non-zero"
 [ "$(grep -c '"source_id":"stride-topic"' "$out")" -eq 2 ] || fail "echo did not print 2 JSON samples: $(cat "$out")"
 # the second window is in steady state: roughly 200 Hz from one writer
 grep -qE 'rate (1[5-9][0-9]|2[0-4][0-9])\.[0-9] Hz.*writers 1' <(tail -1 "$hzout") ||

@@ -26,6 +26,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "stride/bus/topics.hpp"
 #include "stride/msg/messages.hpp"
@@ -201,6 +202,13 @@ void logOnce(std::string_view topic, std::string_view what);
 
 }  // namespace detail
 
+// An endpoint of another participant, as discovery reports it (for stride-topic list).
+struct DiscoveredEndpoint {
+  std::string topic;
+  std::string type;
+  bool is_writer{false};
+};
+
 // A connection to one DDS domain (or the in-process bus) through one vendor.
 class Participant {
  public:
@@ -211,6 +219,10 @@ class Participant {
   Vendor vendor() const { return vendor_; }
   int domainId() const { return domain_id_; }
   const std::string& name() const { return name_; }
+
+  // The readers and writers of other participants on this domain that discovery has reported so
+  // far, whatever their topic or type (also ones outside the table). Not for the hot path.
+  virtual std::vector<DiscoveredEndpoint> discoveredEndpoints() = 0;
 
   // Used by Writer<T> and Reader<T>; these throw BusError when the vendor refuses the endpoint.
   virtual std::unique_ptr<detail::WriterBackend> createWriter(
