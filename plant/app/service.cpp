@@ -80,6 +80,7 @@ int runPlantService(const ServiceOptions& options, const model::RobotModel& robo
 
   const auto t0 = Clock::now();
   uint64_t tick_overruns = 0, stale_episodes = 0, messages_in = 0, messages_out = 0;
+  double loop_time_us = 0.0;  // the last tick's step + publish compute time
   std::string health_reason;
   msg::HealthMode health_mode = msg::HealthMode::HEALTH_OK;
 
@@ -125,7 +126,7 @@ int runPlantService(const ServiceOptions& options, const model::RobotModel& robo
       h.rejected_invalid = cmd_in.status().rejected_invalid;
       h.fallbacks = 0;
       h.solver_failures = 0;
-      h.loop_time_us = 0.0;
+      h.loop_time_us = loop_time_us;
       messages_out += out.health.write(h);
     }
   };
@@ -194,8 +195,10 @@ int runPlantService(const ServiceOptions& options, const model::RobotModel& robo
           break;
         }
       }
+      const auto tick_start = Clock::now();
       run.step(command);
       publish(false);
+      loop_time_us = 1e6 * secondsSince(tick_start);
     }
   } else {
     // wait (bounded) for a first command so the robot does not start on the damping fallback
@@ -268,8 +271,10 @@ int runPlantService(const ServiceOptions& options, const model::RobotModel& robo
         }
         run.countHoldTick();
       }
+      const auto tick_start = Clock::now();
       run.step(*apply);
       publish(false);
+      loop_time_us = 1e6 * secondsSince(tick_start);
       next += dt;
       const auto after = Clock::now();
       if (after > next + dt) {
