@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <string>
+#include <vector>
 
 #include "interior_point.hpp"
 #include "stride/qp/solver.hpp"
@@ -105,6 +106,99 @@ class DenseBackend {
   VectorXd sqrt_d_, t_, w_;
 };
 
+// The nonzero pattern of a dense problem as a SparseQpProblem whose values are gathered each solve.
+class SparseShadow {
+ public:
+  // true when every nonzero of p lies in the current pattern (the values are then gathered)
+  bool gather(const DenseQpProblem& p) {
+    if (!covers(p.P, mask_p_) || !covers(p.A, mask_a_) || !covers(p.G, mask_g_)) return false;
+    copyValues(p.P, shadow_.P);
+    copyValues(p.A, shadow_.A);
+    copyValues(p.G, shadow_.G);
+    shadow_.q = p.q;
+    shadow_.b = p.b;
+    shadow_.l = p.l;
+    shadow_.u = p.u;
+    shadow_.x_lower = p.x_lower;
+    shadow_.x_upper = p.x_upper;
+    return true;
+  }
+  // a new pattern: the union of the old one and the nonzeros of p (allocates)
+  void grow(const DenseQpProblem& p) {
+    if (mask_p_.size() != static_cast<std::size_t>(p.P.size()) ||
+        mask_a_.size() != static_cast<std::size_t>(p.A.size()) ||
+        mask_g_.size() != static_cast<std::size_t>(p.G.size())) {
+      mask_p_.assign(p.P.size(), 0);
+      mask_a_.assign(p.A.size(), 0);
+      mask_g_.assign(p.G.size(), 0);
+    }
+    shadow_.P = build(p.P, mask_p_, true);
+    shadow_.A = build(p.A, mask_a_, false);
+    shadow_.G = build(p.G, mask_g_, false);
+    (void)gather(p);
+    needs_setup_ = true;
+  }
+  SparseQpProblem& problem() { return shadow_; }
+  bool takeSetupFlag() {
+    const bool f = needs_setup_;
+    needs_setup_ = false;
+    return f;
+  }
+
+ private:
+  static bool covers(const MatrixXd& m, const std::vector<char>& mask) {
+    if (mask.size() != static_cast<std::size_t>(m.size())) return false;
+    const double* v = m.data();
+    for (Eigen::Index i = 0; i < m.size(); ++i) {
+      if (v[i] != 0.0 && !mask[i]) return false;
+    }
+    return true;
+  }
+  // the pattern (column-major, rows sorted) of mask ∪ nonzeros; P gets its diagonal and symmetry
+  static Eigen::SparseMatrix<double> build(const MatrixXd& m, std::vector<char>& mask,
+                                           bool square) {
+    const double* v = m.data();
+    for (Eigen::Index i = 0; i < m.size(); ++i) {
+      if (v[i] != 0.0) mask[i] = 1;
+    }
+    if (square) {
+      for (Eigen::Index c = 0; c < m.cols(); ++c) {
+        for (Eigen::Index r = 0; r < m.rows(); ++r) {
+          if (mask[c * m.rows() + r]) mask[r * m.rows() + c] = 1;
+        }
+      }
+    }
+    std::vector<Eigen::Triplet<double>> t;
+    for (Eigen::Index c = 0; c < m.cols(); ++c) {
+      for (Eigen::Index r = 0; r < m.rows(); ++r) {
+        if (mask[c * m.rows() + r]) t.emplace_back(static_cast<int>(r), static_cast<int>(c), 1.0);
+      }
+    }
+    Eigen::SparseMatrix<double> out(m.rows(), m.cols());
+    out.setFromTriplets(t.begin(), t.end());
+    out.makeCompressed();
+    return out;
+  }
+  static void copyValues(const MatrixXd& m, Eigen::SparseMatrix<double>& s) {
+    double* val = s.valuePtr();
+    const int* outer = s.outerIndexPtr();
+    const int* inner = s.innerIndexPtr();
+    for (int c = 0; c < s.outerSize(); ++c) {
+      for (int k = outer[c]; k < outer[c + 1]; ++k) val[k] = m(inner[k], c);
+    }
+  }
+
+  SparseQpProblem shadow_;
+  std::vector<char> mask_p_, mask_a_, mask_g_;
+  bool needs_setup_{true};
+};
+
+bool preferSparse(const DenseQpProblem& p) {
+  const auto count = [](const MatrixXd& m) { return (m.array() != 0.0).count(); };
+  const double total = static_cast<double>(p.P.size() + p.A.size() + p.G.size());
+  return total > 0.0 && static_cast<double>(count(p.P) + count(p.A) + count(p.G)) < 0.5 * total;
+}
+
 }  // namespace
 
 struct DenseQpSolver::Impl {
@@ -113,6 +207,11 @@ struct DenseQpSolver::Impl {
   DenseBackend backend;
   detail::InteriorPoint<DenseBackend> ipm;
   QpResult result;
+  // the sparse-LDLᵀ route (DenseFactorization::kSparseLdl, or kAuto on a sparse problem)
+  bool use_sparse{false};
+  bool route_decided{false};
+  SparseShadow shadow;
+  SparseQpSolver sparse;
 
   void resize(const QpDimensions& d) {
     dims = d;
@@ -150,7 +249,39 @@ QpStatus DenseQpSolver::solve(const DenseQpProblem& problem) {
     r.solve_time_s = elapsed();
     return r.status;
   }
-  if (!(problem.dimensions() == s.dims)) s.resize(problem.dimensions());
+  if (!(problem.dimensions() == s.dims)) {
+    s.resize(problem.dimensions());
+    s.route_decided = false;
+  }
+  if (!s.route_decided) {
+    s.use_sparse =
+        s.settings.dense_factorization == DenseFactorization::kSparseLdl ||
+        (s.settings.dense_factorization == DenseFactorization::kAuto && preferSparse(problem));
+    s.route_decided = true;
+  }
+  if (s.use_sparse) {
+    if (!s.shadow.gather(problem)) s.shadow.grow(problem);
+    if (s.shadow.takeSetupFlag()) s.sparse.setup(s.shadow.problem());
+    s.sparse.settings() = s.settings;
+    (void)s.sparse.solve(s.shadow.problem());
+    const QpResult& sr = s.sparse.result();
+    r.status = sr.status;
+    r.x = sr.x;
+    r.y_eq = sr.y_eq;
+    r.z_ineq = sr.z_ineq;
+    r.z_bound = sr.z_bound;
+    r.objective = sr.objective;
+    r.primal_residual = sr.primal_residual;
+    r.dual_residual = sr.dual_residual;
+    r.complementarity_gap = sr.complementarity_gap;
+    r.relative_primal_residual = sr.relative_primal_residual;
+    r.relative_dual_residual = sr.relative_dual_residual;
+    r.relative_gap = sr.relative_gap;
+    r.iterations = sr.iterations;
+    r.message = sr.message;
+    r.solve_time_s = elapsed();
+    return r.status;
+  }
   s.backend.bind(problem);
   if (s.settings.check_convexity) {
     const Eigen::Index column = s.backend.convexityFailure();
@@ -173,6 +304,7 @@ QpStatus DenseQpSolver::solve(const DenseQpProblem& problem) {
 void DenseQpSolver::setWarmStart(const Eigen::VectorXd& x, const Eigen::VectorXd& y_eq,
                                  const Eigen::VectorXd& z_ineq, const Eigen::VectorXd& z_bound) {
   impl_->ipm.setWarmStart(x, y_eq, z_ineq, z_bound);
+  impl_->sparse.setWarmStart(x, y_eq, z_ineq, z_bound);
 }
 const QpResult& DenseQpSolver::result() const { return impl_->result; }
 const QpSettings& DenseQpSolver::settings() const { return impl_->settings; }

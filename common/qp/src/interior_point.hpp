@@ -180,7 +180,12 @@ class InteriorPoint {
         d_[i] = d;
       }
       mu = num_sides_ > 0 ? mu / num_sides_ : 0.0;
-      if (!backend.factor(d_.head(mi), d_.tail(n), rho, delta)) {
+      // a failed factorization is retried with stronger regularization before giving up
+      bool factored = false;
+      for (double boost = 1.0; !factored && boost <= kMaxRegularizationBoost; boost *= 1e3) {
+        factored = backend.factor(d_.head(mi), d_.tail(n), boost * rho, boost * delta);
+      }
+      if (!factored) {
         status = QpStatus::kNumericalError;
         message = "KKT factorization failed";
         break;
@@ -465,6 +470,7 @@ class InteriorPoint {
   }
 
   static constexpr double kWarmFloor = 1e-4;
+  static constexpr double kMaxRegularizationBoost = 1e6;
   static constexpr double kCertificateMargin = 1.0;
 
   QpDimensions dims_{};

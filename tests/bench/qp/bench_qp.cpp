@@ -93,12 +93,37 @@ void BM_TscDenseWarm(benchmark::State& state) {
 }
 BENCHMARK(BM_TscDenseWarm)->Unit(benchmark::kMicrosecond);
 
-// the task-space QP on the sparse path, for comparison
+// the task-space QP on the sparse path (its KKT matrix is sparse: J_c, S_a, the cone rows)
 void BM_TscSparse(benchmark::State& state) {
   SparseQpSolver solver(tscFile().problem);
-  solver.settings().check_convexity = false;
+  solver.settings().check_convexity = state.range(0) != 0;
   run(state, solver, tscFile().problem);
 }
-BENCHMARK(BM_TscSparse)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TscSparse)->Arg(1)->Arg(0)->ArgName("check_convexity")->Unit(benchmark::kMicrosecond);
+
+// warm-started ticks on the sparse path: the linear term changes by ±0.1 % from tick to tick
+template <class Problem>
+void runWarmSparse(benchmark::State& state, const Problem& original) {
+  Problem p = original;
+  const Eigen::VectorXd q0 = p.q;
+  SparseQpSolver solver(p);
+  solver.settings().check_convexity = false;
+  (void)solver.solve(p);
+  solver.settings().warm_start = true;
+  std::vector<double> times;
+  times.reserve(1 << 16);
+  int tick = 0;
+  for (auto _ : state) {
+    p.q = q0 * (1.0 + 1e-3 * ((tick++ % 2) ? 1.0 : -1.0));
+    const QpStatus status = solver.solve(p);
+    benchmark::DoNotOptimize(status);
+    times.push_back(solver.result().solve_time_s);
+  }
+  report(state, times, solver.result());
+}
+void BM_TscSparseWarm(benchmark::State& state) { runWarmSparse(state, tscFile().problem); }
+BENCHMARK(BM_TscSparseWarm)->Unit(benchmark::kMicrosecond);
+void BM_MpcSparseWarm(benchmark::State& state) { runWarmSparse(state, mpcFile().problem); }
+BENCHMARK(BM_MpcSparseWarm)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

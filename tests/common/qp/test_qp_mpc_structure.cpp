@@ -81,5 +81,51 @@ TEST(QpStructure, SolveDoesNotAllocate) {
   }
 }
 
+TEST(QpStructure, DenseSolverOnTheTscProblemTakesTheSparseRouteWithoutAllocating) {
+  const ProblemFile tsc =
+      readProblemFile(std::string(STRIDE_SOURCE_DIR) + "/tests/data/qp_tsc_double_support.json");
+  const DenseQpProblem p = toDense(tsc.problem);
+  DenseQpSolver solver(p.dimensions());
+  ASSERT_EQ(solver.solve(p), QpStatus::kSolved);  // first solve takes the pattern (allocates)
+  const Eigen::VectorXd x_first = solver.result().x;
+  {
+    NoAllocationScope scope;
+    ASSERT_EQ(solver.solve(p), QpStatus::kSolved);
+    EXPECT_EQ(g_allocations.load(), 0);
+  }
+  // the Schur-complement route gives the same answer
+  DenseQpSolver schur(p.dimensions());
+  schur.settings().dense_factorization = DenseFactorization::kSchurCholesky;
+  ASSERT_EQ(schur.solve(p), QpStatus::kSolved);
+  EXPECT_LT((schur.result().x - x_first).lpNorm<Eigen::Infinity>(), 1e-4);
+  EXPECT_NEAR(schur.result().objective, solver.result().objective,
+              1e-6 * (1 + std::abs(solver.result().objective)));
+}
+
+TEST(QpStructure, SparseRouteFollowsAGrowingPattern) {
+  // a new nonzero outside the first pattern is picked up (re-analysis), never silently dropped
+  // x = 0 is feasible: b = 0 and −1 ≤ G x ≤ 1, with G zero in its left half at first
+  DenseQpProblem p = testing::randomQp({.n = 30, .n_eq = 6, .n_ineq = 20, .seed = 12});
+  p.b.setZero();
+  p.G.leftCols(15).setZero();
+  p.l.setConstant(-1.0);
+  p.u.setConstant(1.0);
+  p.x_lower.setConstant(-kInf);
+  p.x_upper.setConstant(kInf);
+  DenseQpSolver solver(p.dimensions());
+  solver.settings().dense_factorization = DenseFactorization::kSparseLdl;
+  ASSERT_EQ(solver.solve(p), QpStatus::kSolved);
+  p.G(3, 2) = 0.7;
+  p.G(5, 9) = -1.3;
+  ASSERT_EQ(solver.solve(p), QpStatus::kSolved);
+  const QpResult reference = solveQp(toSparse(p));
+  ASSERT_EQ(reference.status, QpStatus::kSolved);
+  EXPECT_LT((solver.result().x - reference.x).lpNorm<Eigen::Infinity>(), 1e-5);
+  QpResult check = solver.result();
+  evaluateKkt(p, check);
+  EXPECT_LE(check.relative_primal_residual, 1e-6);
+  EXPECT_LE(check.relative_dual_residual, 1e-6);
+}
+
 }  // namespace
 }  // namespace stride::qp

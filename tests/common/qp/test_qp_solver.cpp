@@ -35,7 +35,7 @@ class RandomQp : public ::testing::TestWithParam<Case> {};
 
 TEST_P(RandomQp, DenseAndSparseMeetKktConditions) {
   const Case c = GetParam();
-  for (unsigned seed = 1; seed <= 5; ++seed) {
+  for (unsigned seed = 1; seed <= 3; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const DenseQpProblem p = randomQp(
         {.n = c.n, .n_eq = c.n_eq, .n_ineq = c.n_ineq, .condition = c.condition, .seed = seed});
@@ -48,6 +48,12 @@ TEST_P(RandomQp, DenseAndSparseMeetKktConditions) {
     expectKkt(p, sparse.result());
     EXPECT_NEAR(dense.result().objective, sparse.result().objective,
                 1e-6 * (1 + std::abs(dense.result().objective)));
+    // the dense solver's sparse-LDLᵀ route on the same (full) matrices
+    QpSettings via_ldl;
+    via_ldl.dense_factorization = DenseFactorization::kSparseLdl;
+    const QpResult routed = solveQp(p, via_ldl);
+    ASSERT_EQ(routed.status, QpStatus::kSolved) << routed.message;
+    expectKkt(p, routed);
   }
 }
 

@@ -80,6 +80,13 @@ struct SparseQpProblem {
 [[nodiscard]] SparseQpProblem toSparse(const DenseQpProblem& problem);
 [[nodiscard]] DenseQpProblem toDense(const SparseQpProblem& problem);
 
+/// How DenseQpSolver factorizes its KKT system.
+enum class DenseFactorization : std::uint8_t {
+  kAuto,           // sparse LDLᵀ when P, A, G are less than half full (e.g. the task-space QP)
+  kSchurCholesky,  // dense Cholesky of H = P + GᵀDG + D_b and of the Schur complement A H⁻¹ Aᵀ
+  kSparseLdl,      // the nonzero pattern of the dense matrices through SparseQpSolver's LDLᵀ
+};
+
 /// Solver settings. The defaults give relative residuals ≤ 1e-6 (see QpResult for the definitions).
 struct QpSettings {
   int max_iterations{60};
@@ -99,6 +106,9 @@ struct QpSettings {
   // equalities and a zero Hessian); the residuals are always those of the unregularized problem.
   double primal_regularization{1e-9};
   double dual_regularization{1e-9};
+  // DenseQpSolver only. With the sparse LDLᵀ, the nonzero pattern of P, A, G is taken at the first
+  // solve; a later nonzero outside it re-analyzes (allocates) once, then the pattern holds.
+  DenseFactorization dense_factorization{DenseFactorization::kAuto};
 };
 
 /// What a solve ended with. Only kSolved means the tolerances were met.
