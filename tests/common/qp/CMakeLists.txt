@@ -1,29 +1,24 @@
 stride_add_test(NAME test_qp_solver SOURCES test_qp_solver.cpp LIBS stride::qp KIND unit AREA qp)
-    stride_add_test(NAME test_qp_files SOURCES test_qp_files.cpp LIBS stride::qp KIND unit AREA qp)
+stride_add_test(NAME test_qp_files SOURCES test_qp_files.cpp LIBS stride::qp KIND unit AREA qp)
 
-#A copy of the library compiled with EIGEN_RUNTIME_NO_MALLOC, so that any Eigen heap allocation
-#inside solve() asserts(the production library is built without the check).
-        get_target_property(STRIDE_QP_SOURCES stride_qp SOURCES) get_target_property(
-            STRIDE_QP_DIR stride_qp SOURCE_DIR) list(TRANSFORM STRIDE_QP_SOURCES PREPEND ${
-                                                         STRIDE_QP_DIR} /)
-            add_library(stride_qp_nomalloc STATIC ${STRIDE_QP_SOURCES}) target_include_directories(
-                stride_qp_nomalloc PUBLIC ${STRIDE_QP_DIR} / include)
-                target_link_libraries(
-                    stride_qp_nomalloc PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
-                    target_compile_definitions(stride_qp_nomalloc PUBLIC EIGEN_RUNTIME_NO_MALLOC)
-                        target_compile_options(stride_qp_nomalloc PRIVATE - UNDEBUG)
-                            stride_add_test(NAME test_qp_mpc_structure SOURCES test_qp_mpc_structure
-                                                .cpp LIBS stride_qp_nomalloc KIND unit AREA qp)
-                                target_compile_options(test_qp_mpc_structure PRIVATE - UNDEBUG)
+# A copy of the library compiled with EIGEN_RUNTIME_NO_MALLOC, so that any Eigen heap allocation
+# inside solve() asserts (the production library is built without the check).
+get_target_property(STRIDE_QP_SOURCES stride_qp SOURCES)
+get_target_property(STRIDE_QP_DIR stride_qp SOURCE_DIR)
+list(TRANSFORM STRIDE_QP_SOURCES PREPEND ${STRIDE_QP_DIR}/)
+add_library(stride_qp_nomalloc STATIC ${STRIDE_QP_SOURCES})
+target_include_directories(stride_qp_nomalloc PUBLIC ${STRIDE_QP_DIR}/include)
+target_link_libraries(stride_qp_nomalloc PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(stride_qp_nomalloc PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+target_compile_options(stride_qp_nomalloc PRIVATE -UNDEBUG)
+stride_add_test(NAME test_qp_mpc_structure SOURCES test_qp_mpc_structure.cpp LIBS stride_qp_nomalloc
+                KIND unit AREA qp)
+target_compile_options(test_qp_mpc_structure PRIVATE -UNDEBUG)
 
-#the replay tool on a committed problem : exit code 0 means solved
-                                    add_test(NAME test_qp_tool_solve COMMAND stride -
-                                             qp solve ${STRIDE_SOURCE_DIR} / tests / data /
-                                                 qp_mpc_midstance.json)
-                                        stride_label_test(test_qp_tool_solve unit qp)
-                                            add_test(NAME test_qp_tool_bad_file COMMAND stride -
-                                                     qp solve ${STRIDE_SOURCE_DIR} / tests / data /
-                                                         does_not_exist.json)
-                                                set_tests_properties(
-                                                    test_qp_tool_bad_file PROPERTIES WILL_FAIL TRUE)
-                                                    stride_label_test(test_qp_tool_bad_file unit qp)
+# the replay tool on a committed problem: exit code 0 means solved
+add_test(NAME test_qp_tool_solve
+         COMMAND stride-qp solve ${STRIDE_SOURCE_DIR}/tests/data/qp_mpc_midstance.json)
+stride_label_test(test_qp_tool_solve unit qp)
+add_test(NAME test_qp_tool_bad_file COMMAND stride-qp solve ${STRIDE_SOURCE_DIR}/tests/data/does_not_exist.json)
+set_tests_properties(test_qp_tool_bad_file PROPERTIES WILL_FAIL TRUE)
+stride_label_test(test_qp_tool_bad_file unit qp)
