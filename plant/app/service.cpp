@@ -157,15 +157,24 @@ int runPlantService(const ServiceOptions& options, const model::RobotModel& robo
       drainDisturbances();
       // a tick whose state went out waits for the command answering it (JointCommand.state_seq)
       if (run.stateDue() || run.state().tick == 0) {
+        // Answers to any copy of this tick's state count: while waiting, the state is re-sent
+        // every 100 ms for a reader that matched late (DDS discovery) or lost a sample. The copies
+        // are identical, so the trajectory does not depend on which one is answered.
         const uint64_t expected = out.state.lastSeq();
-        const auto deadline = Clock::now() + timeout;
+        const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(timeout);
+        const Clock::duration republish = std::chrono::milliseconds(100);
         bool answered = false;
         while (!answered) {
           const auto left = deadline - Clock::now();
           if (left <= Clock::duration::zero()) break;
-          if (!cmd_in.waitFor(cmd_msg, left)) break;
+          if (!cmd_in.waitFor(cmd_msg, std::min(left, republish))) {
+            if (deadline - Clock::now() > Clock::duration::zero())
+              messages_out += out.state.write(out.state_msg);
+            continue;
+          }
           ++messages_in;
-          if (cmd_msg.state_seq != expected) continue;  // an answer to an older state
+          if (cmd_msg.state_seq < expected || cmd_msg.state_seq > out.state.lastSeq())
+            continue;  // an answer to an older tick's state
           if (!io::readJointCommand(cmd_msg, incoming)) {
             run.countInvalidCommand();
             continue;
@@ -173,15 +182,18 @@ int runPlantService(const ServiceOptions& options, const model::RobotModel& robo
           command = incoming;
           answered = true;
         }
+        const uint64_t tick = run.state().tick;
         for (const std::string& who : sc.lockstep.ack_from) {
+          if (!answered) break;
           std::unique_lock lock(mutex);
-          const uint64_t tick = run.state().tick;
           if (!ack_cv.wait_until(lock, deadline, [&] { return acks.count({tick, who}) > 0; })) {
             answered = false;
             end_reason =
                 "timeout: no LockstepAck for tick " + std::to_string(tick) + " from '" + who + "'";
-            break;
           }
+        }
+        if (!sc.lockstep.ack_from.empty()) {
+          std::lock_guard lock(mutex);
           acks.erase(acks.begin(), acks.upper_bound({tick, std::string(1, '\x7f')}));
         }
         if (!answered) {

@@ -47,10 +47,10 @@ Scenario scenarioFor(const std::string& name, const fs::path& dir, RunMode mode,
 class PdController {
  public:
   explicit PdController(int domain, std::chrono::milliseconds answer_for = std::chrono::hours(1),
-                        std::function<void(bus::Participant&)> on_first_state = {})
+                        std::function<void(bus::Participant&)> on_first_state = {},
+                        bus::Vendor vendor = bus::Vendor::kInproc)
       : on_first_state_(std::move(on_first_state)),
-        participant_(bus::makeParticipant(
-            {.vendor = bus::Vendor::kInproc, .domain_id = domain, .name = "wbc"})),
+        participant_(bus::makeParticipant({.vendor = vendor, .domain_id = domain, .name = "wbc"})),
         state_in_(*participant_, bus::topics::kRobotState),
         cmd_out_(*participant_, bus::topics::kJointCommand),
         answer_for_(answer_for) {
@@ -238,6 +238,42 @@ TEST(PlantService, RealtimeHoldsAStaleCommandThenDamps) {
   EXPECT_GT(damping, 200);
   EXPECT_GT(j["real_time_factor"].get<double>(), 0.5);
   EXPECT_LT(j["real_time_factor"].get<double>(), 1.1);
+  fs::remove_all(dir);
+}
+
+// The real thing: stride-plant as its own process over Fast DDS or Cyclone DDS (loopback profiles),
+// the PD controller in this process, in lockstep; also across vendors.
+TEST(PlantService, LockstepAcrossProcessesOverDds) {
+  const std::string bin = std::string(STRIDE_BINARY_DIR) + "/bin/stride-plant";
+  if (!fs::exists(bin)) GTEST_SKIP() << bin << " is not built";
+  const fs::path dir = scratchDir("dds");
+  const fs::path file = dir / "dds_run.yaml";
+  std::ofstream(file) << "name: dds_run\nduration: 0.5\nmode: lockstep\n"
+                         "lockstep: {timeout_s: 10.0, command_source: wbc}\n"
+                         "log: {folder: "
+                      << dir.string() << "}\n";
+  struct Pair {
+    const char* plant;
+    bus::Vendor controller;
+  };
+  int offset = 0;
+  for (const Pair& pair : {Pair{"fast", bus::Vendor::kFast}, Pair{"cyclone", bus::Vendor::kCyclone},
+                           Pair{"fast", bus::Vendor::kCyclone}}) {
+    SCOPED_TRACE(std::string("plant on ") + pair.plant);
+    const int domain = 100 + static_cast<int>(::getpid() % 50) * 2 + (offset++ % 2);
+    fs::remove(dir / "dds_run_summary.json");
+    PdController controller(domain, std::chrono::hours(1), {}, pair.controller);
+    const std::string cmd = bin + " --quiet --dds " + pair.plant + " --domain " +
+                            std::to_string(domain) + " --scenario " + file.string();
+    const int status = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(status));
+    ASSERT_EQ(WEXITSTATUS(status), 0) << cmd;
+    const nlohmann::json j = nlohmann::json::parse(readFile(dir / "dds_run_summary.json"));
+    EXPECT_EQ(j["ticks"], 500);
+    EXPECT_EQ(j["end_reason"], "duration");
+    EXPECT_FALSE(j["fell"].get<bool>());
+    EXPECT_GE(controller.answered(), 500u);
+  }
   fs::remove_all(dir);
 }
 
