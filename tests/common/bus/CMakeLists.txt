@@ -18,3 +18,12 @@ if(STRIDE_SANITIZE)
   set_tests_properties(test_bus test_bus_bad_input test_bus_no_alloc test_stride_topic PROPERTIES
                        ENVIRONMENT "ASAN_OPTIONS=new_delete_type_mismatch=0")
 endif()
+# the message generator itself: forbidden IDL is refused with file:line and the reason
+if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME test_gen_messages
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_gen_messages.py
+                 ${STRIDE_SOURCE_DIR}/idl/gen_messages.py ${STRIDE_SOURCE_DIR}/idl/stride.idl)
+stride_label_test(test_gen_messages unit bus)
