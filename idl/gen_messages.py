@@ -91,16 +91,18 @@ def tokenize(text):
                 out += line[i]
                 i += 1
         clean_lines.append(out)
+    # lines that hold only a comment, for the doc comment above a declaration
+    comment_only = {n for n in pending_comment if not clean_lines[n - 1].strip()}
     token_re = re.compile(r"@?[A-Za-z_][A-Za-z_0-9]*|\d+|::|[{}\[\];,<>()=]|\S")
     for lineno, line in enumerate(clean_lines, 1):
         for m in token_re.finditer(line):
             tokens.append((m.group(0), lineno))
-    return tokens, pending_comment
+    return tokens, pending_comment, comment_only, clean_lines
 
 
 class Parser:
     def __init__(self, text, path):
-        self.tokens, self.comments = tokenize(text)
+        self.tokens, self.comments, self.comment_only, self.clean_lines = tokenize(text)
         self.pos = 0
         self.path = path
         self.structs = []
@@ -188,9 +190,21 @@ class Parser:
             return ("struct", name, 0)
         self.error(f"unknown type {name!r} (sequences and forward references are not supported)")
 
+    def doc_comment(self, line):
+        """The comment-only lines right above line (skipping annotation lines)."""
+        n = line - 1
+        while n >= 1 and self.clean_lines[n - 1].strip().startswith("@"):
+            n -= 1
+        doc = []
+        while n >= 1 and n in self.comment_only:
+            doc.insert(0, self.comments[n])
+            n -= 1
+        return "\n".join(doc)
+
     def parse_struct(self):
         self.take("struct")
         s = Struct(self.take())
+        s.comment = self.doc_comment(self.line())
         self.take("{")
         while self.peek() != "}":
             kind, type_name, bound = self.parse_type()
@@ -299,6 +313,8 @@ enum class TypeId : std::uint32_t {
         o.append(f"std::string_view toString({e.name} value);\n\n")
 
     for s in p.structs:
+        for doc_line in s.comment.splitlines():
+            o.append(f"// {doc_line}\n".replace("// \n", "//\n"))
         o.append(f"struct {s.name} {{\n")
         for f in s.fields:
             c = f"  // {f.comment}" if f.comment else ""
