@@ -32,9 +32,14 @@ h_c: 0.0             # CoM height above the terrain, m (0: the model's nominal h
 step_width: 0.2      # nominal lateral foot spacing used by the foothold reference, m
 foothold_reference: capture_point   # or hlip
 
+discretization: forward_euler   # the paper's; or zero_order_hold
+# Not in the paper (0 = off): integrates the gap between measured and predicted ṗ_c, Θ̇ as an
+# unmodeled acceleration added to d. It absorbs persistent pushes and forward Euler's lever-arm lag.
+disturbance_gain: 0.3
+
 qp_max_iterations: 50
 qp_tolerance: 1.0e-6
-warm_start: true
+warm_start: false    # true: start the IPM from the previous solution (stalls; see docs/mpc.md)
 failure_dump_dir: ""   # "" = <temp>/stride-mpc
 max_failure_dumps: 5
 

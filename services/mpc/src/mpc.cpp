@@ -18,24 +18,19 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kUnusedStepWeight = 1e3;
 constexpr double kStepRegularization = 1e-6;
 
-// structural nonzeros of A = 1 + T_s ∂f/∂x
+// structural nonzeros of A, B and A_c, wide enough for both discretizations (the rotational
+// rows couple to everything through r × F and E(Θ)⁻¹ I_W(Θ)⁻¹)
+bool isRotationalRow(int i) { return i >= state::kRpy && i < state::kRpyRate + 3; }
 bool inPatternA(int i, int j) {
-  if (i == j) return true;
-  if (i < 3 && j == i + 3) return true;                                    // ṗ = ṗ_c
-  if (i >= state::kRpy && i < state::kRpy + 3 && j == i + 3) return true;  // Θ̇ integrates
-  if (i >= state::kRpyRate && i < state::kRpyRate + 3) {
-    return j < 3 || (j >= state::kRpy && j < state::kRpy + 3) || j >= state::kFoot;
-  }
-  return false;
+  if (i == j || isRotationalRow(i)) return true;
+  return i < 3 && j == i + 3;  // ṗ = ṗ_c
 }
-// structural nonzeros of B = T_s ∂f/∂u
 bool inPatternB(int i, int j) {
-  if (i >= state::kVel && i < state::kVel + 3) return j == i - state::kVel;
-  return i >= state::kRpyRate && i < state::kRpyRate + 3;
+  if (i < state::kRpy) return j < 3;  // p_c and ṗ_c respond to F only
+  return isRotationalRow(i);
 }
-// structural nonzeros of A_c (columns 12..14 of A)
 bool inPatternAc(int i, int j) {
-  if (i >= state::kRpyRate && i < state::kRpyRate + 3) return true;
+  if (isRotationalRow(i)) return true;
   return i >= state::kFoot && j == i - state::kFoot;
 }
 
@@ -218,22 +213,20 @@ void assemble(const MpcSettings& s, const MpcModel& model, const MpcInput& in, M
     ++row;
   }
   // eq. (leg_extension), big-M form: |R_zᵀ (c_{k+1} − p_{c,k})|_{x/y} ≤ r_max + (1 − η_k) M_b for
-  // k = 0..N_le (c_{k+1} = c_k + η_k δc; the k = 0 row matters only for an imminent touchdown)
-  for (int k = 0; k <= L.N_le; ++k) {
+  // k = 1..N_le, where c_{k+1} = c_k + η_k δc is the foot that carries u_k
+  for (int k = 1; k <= L.N_le; ++k) {
     const double yaw = ref.stage_foot_yaw[static_cast<std::size_t>(k)];
     const Eigen::Matrix2d RzT =
         math::rpyToRotation(Vec3(0, 0, yaw)).topLeftCorner<2, 2>().transpose();
     const bool touchdown = eta(ref, 0, k) || eta(ref, 1, k);
     const Vec2 bound = s.r_max + Vec2::Constant(touchdown ? 0.0 : s.M_b);
-    Vec2 offset = Vec2::Zero();  // −R_zᵀ p_{c,0} when k = 0 (a constant)
-    if (k == 0) offset = -RzT * x0.segment<2>(state::kPos);
     for (int a = 0; a < 2; ++a) {
       for (int b = 0; b < 2; ++b) {
         G.add(row + a, L.x(k + 1) + state::kFoot + b, RzT(a, b));
-        if (k >= 1) G.add(row + a, L.x(k) + state::kPos + b, -RzT(a, b));
+        G.add(row + a, L.x(k) + state::kPos + b, -RzT(a, b));
       }
-      qp.l(row + a) = -bound(a) - offset(a);
-      qp.u(row + a) = bound(a) - offset(a);
+      qp.l(row + a) = -bound(a);
+      qp.u(row + a) = bound(a);
     }
     row += 2;
   }
@@ -260,6 +253,16 @@ int MpcPlan::stageAt(double t) const {
   if (N <= 0) return 0;
   const int k = static_cast<int>(std::floor((t - start_time) / T_s + 1e-9));
   return std::clamp(k, 0, N - 1);
+}
+
+int MpcPlan::stageAt(double t, int stance_foot) const {
+  const int k = stageAt(t);
+  if (N <= 0 || stage_foot[static_cast<std::size_t>(k)] == stance_foot) return k;
+  for (int d = 1; d < N; ++d) {
+    if (k + d < N && stage_foot[static_cast<std::size_t>(k + d)] == stance_foot) return k + d;
+    if (k - d >= 0 && stage_foot[static_cast<std::size_t>(k - d)] == stance_foot) return k - d;
+  }
+  return k;
 }
 
 void SparseFiller::finishPattern(Eigen::SparseMatrix<double>& matrix, int rows, int cols) {
@@ -322,9 +325,36 @@ MpcWorkspace::MpcWorkspace(const MpcSettings& settings, const MpcModel& model) {
 void assembleMpcQp(const MpcSettings& settings, const MpcModel& model, const MpcInput& input,
                    MpcWorkspace& ws) {
   buildReference(settings, model, input, ws.reference);
-  linearizeDiscrete(model, input.x, input.u_applied, settings.T_s, ws.linear);
+  const ControlVector& u_t = input.u_applied;
+  if (settings.discretization == Discretization::kZeroOrderHold) {
+    linearizeZeroOrderHold(model, input.x, u_t, settings.T_s, ws.linear);
+  } else {
+    linearizeDiscrete(model, input.x, u_t, settings.T_s, ws.linear);
+  }
+  // the observer's unmodeled accelerations act over every stage
+  ws.linear.d.segment<3>(state::kVel) += settings.T_s * ws.unmodeled_linear_accel;
+  ws.linear.d.segment<3>(state::kRpyRate) += settings.T_s * ws.unmodeled_rpy_accel;
   assemble(settings, model, input, ws, false);
 }
+
+namespace {
+
+// Integrates the gap between the measured rates and the previous plan's prediction of them
+// (skipped across touchdowns, where the plan's stage boundary and the real touchdown differ).
+void updateDisturbanceObserver(const MpcSettings& s, const MpcInput& in, MpcWorkspace& ws) {
+  const MpcPlan& prev = ws.previous;
+  if (s.disturbance_gain <= 0.0 || !prev.valid || prev.status != MpcStatus::kSolved) return;
+  const double dt = in.time - prev.start_time;
+  if (dt <= 1e-6 || dt > prev.T_s + 1e-9) return;
+  if (prev.gait.stance_start != in.gait.stance_start) return;
+  const double a = dt / prev.T_s;
+  const StateVector predicted = (1.0 - a) * prev.x[0] + a * prev.x[1];
+  const StateVector gap = in.x - predicted;
+  ws.unmodeled_linear_accel += s.disturbance_gain * gap.segment<3>(state::kVel) / dt;
+  ws.unmodeled_rpy_accel += s.disturbance_gain * gap.segment<3>(state::kRpyRate) / dt;
+}
+
+}  // namespace
 
 double constraintViolation(const MpcWorkspace& ws, const Eigen::VectorXd& z) {
   const qp::SparseQpProblem& qp = ws.qp;
@@ -406,6 +436,7 @@ MpcStatus runMpc(const MpcSettings& s, const MpcModel& model, const MpcInput& in
     ws.previous = plan;
     return st;
   }
+  updateDisturbanceObserver(s, in, ws);
   assembleMpcQp(s, model, in, ws);
   const qp::QpStatus qs = ws.solver.solve(ws.qp);
   const qp::QpResult& res = ws.solver.result();

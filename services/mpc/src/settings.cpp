@@ -122,6 +122,17 @@ MpcSettings loadMpcSettings(const std::filesystem::path& path) {
            fail(file, k, v, "expected 'capture_point' or 'hlip'");
          }
        })},
+      {"discretization", Reader([&s, &file](const YAML::Node& n, const std::string& k) {
+         const std::string v = n.IsScalar() ? n.as<std::string>() : describe(n);
+         if (v == "forward_euler") {
+           s.discretization = Discretization::kForwardEuler;
+         } else if (v == "zero_order_hold") {
+           s.discretization = Discretization::kZeroOrderHold;
+         } else {
+           fail(file, k, v, "expected 'forward_euler' or 'zero_order_hold'");
+         }
+       })},
+      {"disturbance_gain", num(s.disturbance_gain)},
       {"qp_max_iterations", integer(s.qp_max_iterations)},
       {"qp_tolerance", num(s.qp_tolerance)},
       {"warm_start", Reader([&s, &file](const YAML::Node& n, const std::string& k) {
@@ -184,6 +195,8 @@ void validateMpcSettings(const MpcSettings& s, const std::string& source) {
   require(s.F_z_max > 0.0, "F_z_max", s.F_z_max, "must be > 0");
   require(s.h_c >= 0.0, "h_c", s.h_c, "must be >= 0 (0: the model's nominal height)");
   require(s.step_width >= 0.0, "step_width", s.step_width, "must be >= 0");
+  require(s.disturbance_gain >= 0.0 && s.disturbance_gain <= 1.0, "disturbance_gain",
+          s.disturbance_gain, "must be in [0, 1]");
   require(s.qp_max_iterations > 0, "qp_max_iterations", s.qp_max_iterations, "must be > 0");
   require(s.qp_tolerance > 0.0, "qp_tolerance", s.qp_tolerance, "must be > 0");
   require(s.rate_hz > 0.0 && s.rate_hz <= 1000.0, "rate_hz", s.rate_hz, "must be in (0, 1000]");

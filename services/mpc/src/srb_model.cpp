@@ -99,4 +99,26 @@ void linearizeDiscrete(const MpcModel& model, const StateVector& x_t, const Cont
   out.d = x_t + T_s * srbDynamics(model, x_t, u_t) - out.A * x_t - out.B * u_t;
 }
 
+void linearizeZeroOrderHold(const MpcModel& model, const StateVector& x_t, const ControlVector& u_t,
+                            double T_s, LinearDynamics& out) {
+  StateMatrix J;
+  InputMatrix Ju;
+  srbJacobians(model, x_t, u_t, J, Ju);
+  const StateVector e = srbDynamics(model, x_t, u_t) - J * x_t - Ju * u_t;
+  // Φ = Σ (J T)^n / n!,  Ψ = T Σ (J T)^n / (n + 1)!
+  StateMatrix term = StateMatrix::Identity();
+  StateMatrix Phi = StateMatrix::Identity();
+  StateMatrix Psi = T_s * StateMatrix::Identity();
+  double factorial = 1.0;
+  for (int n = 1; n <= 5; ++n) {
+    term = (term * J * T_s).eval();
+    factorial *= n;
+    Phi += term / factorial;
+    Psi += T_s * term / (factorial * (n + 1));
+  }
+  out.A = Phi;
+  out.B = Psi * Ju;
+  out.d = Psi * e;
+}
+
 }  // namespace stride::mpc

@@ -14,6 +14,7 @@ void SrbSimulator::reset(const Vec3& c, double h, int stance_foot, double yaw) {
   x_.segment<3>(state::kPos) = c + Vec3(0.0, 0.0, h);
   x_(state::kRpy + 2) = yaw;
   time_ = 0.0;
+  ticks_ = 0;
   gait_ = {stance_foot, 0.0, yaw};
 }
 
@@ -24,7 +25,8 @@ void SrbSimulator::step(const ControlVector& u, const CentroidalWrench& external
   const StateVector k3 = f(x_ + 0.5 * dt * k2);
   const StateVector k4 = f(x_ + dt * k3);
   x_ += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-  time_ += dt;
+  ++ticks_;
+  time_ = static_cast<double>(ticks_) * dt;
 }
 
 void SrbSimulator::touchdown(const Vec3& landing, double yaw) {
@@ -91,9 +93,11 @@ ClosedLoopResult runClosedLoop(const MpcSettings& settings, const MpcModel& mode
             std::max(out.max_violation, constraintViolation(ws, ws.solver.result().x));
       } else {
         ++out.mpc_not_solved;
+        out.last_failure = std::string(qp::toString(plan.qp_status)) +
+                           " at t = " + std::to_string(t) + " (" + ws.solver.result().message + ")";
       }
     }
-    u_applied = plan.controlAt(t);
+    u_applied = plan.controlAt(t, sim.gait().stance_foot);
 
     CentroidalWrench ext;
     bool disturbed = false;
@@ -157,7 +161,8 @@ void writeClosedLoopCsv(const ClosedLoopResult& result, const std::filesystem::p
   std::ofstream m(stem.string() + "_meta.txt");
   m << "fell " << (result.fell ? 1 : 0) << "\nfall_time " << result.fall_time << "\nfall_reason "
     << result.fall_reason << "\nmpc_runs " << result.mpc_runs << "\nmpc_not_solved "
-    << result.mpc_not_solved << "\nmax_violation " << result.max_violation << "\n";
+    << result.mpc_not_solved << "\nlast_failure " << result.last_failure << "\nmax_violation "
+    << result.max_violation << "\n";
 }
 
 }  // namespace stride::mpc

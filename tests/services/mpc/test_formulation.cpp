@@ -19,6 +19,9 @@ using testing::midStanceInput;
 using testing::standingInput;
 using testing::testModel;
 
+// The QP's relative tolerance (1e-6) times the scale of its rows (forces of a few hundred N).
+constexpr double kViolationTolerance = 1e-6 * (1.0 + 300.0);
+
 double uniform(std::mt19937& rng, double lo, double hi) {
   return std::uniform_real_distribution<double>(lo, hi)(rng);
 }
@@ -249,7 +252,7 @@ TEST(Mpc, StandingStillCarriesTheWeightAndStepsInPlace) {
   EXPECT_GE(dc1.y(), s.w_min - 1e-6);
   EXPECT_LE(dc1.y(), s.step_width + 0.02);
   EXPECT_FALSE(plan.degraded);
-  EXPECT_LT(constraintViolation(ws, ws.solver.result().x), 1e-6);
+  EXPECT_LT(constraintViolation(ws, ws.solver.result().x), kViolationTolerance);
   expectPlanSatisfiesConstraints(s, model, in, ws, plan, 1e-5);
 }
 
@@ -286,7 +289,8 @@ TEST(Mpc, EveryReturnedSolutionSatisfiesTheConstraints) {
         continue;
       }
       ++solved;
-      EXPECT_LT(constraintViolation(ws, ws.solver.result().x), 1e-6) << "trial " << trial;
+      EXPECT_LT(constraintViolation(ws, ws.solver.result().x), kViolationTolerance)
+          << "trial " << trial;
       expectPlanSatisfiesConstraints(s, model, in, ws, plan, 1e-5);
     }
     EXPECT_EQ(solved, 30);

@@ -2,6 +2,7 @@
 // alternate between the feet; a touchdown ends each stance.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -24,8 +25,8 @@ struct ScheduledTouchdown {
 };
 
 /// The touchdowns after `now` (first, second) and their stages in a horizon of N steps of T_s.
-/// A touchdown maps to the stage boundary nearest to it; it is in the horizon when its stage is
-/// in [0, N − 1] (the step then shows in x_{k+1}).
+/// A touchdown maps to the stage boundary nearest to it (at least stage 1); it is in the horizon
+/// when its stage is in [1, N − 1] (the step then shows in x_{k+1}).
 struct TouchdownSchedule {
   std::array<ScheduledTouchdown, kMaxFootsteps> touchdowns{};
   int count{0};  // touchdowns inside the horizon (1 or 2 with the paper's N T_s > T_st)
@@ -43,7 +44,9 @@ struct TouchdownSchedule {
     ScheduledTouchdown& td = s.touchdowns[static_cast<std::size_t>(j)];
     td.foot = foot;
     td.time = t_next + j * T_st;
-    const int stage = static_cast<int>(std::lround((td.time - now) / T_s));
+    // nearest stage boundary, ties up, and never stage 0: u_0 always belongs to the foot that
+    // stands now, so the held wrench is never one planned for a foot still in the air
+    const int stage = std::max(1, static_cast<int>(std::floor((td.time - now) / T_s + 0.5 + 1e-9)));
     td.stage = stage <= N - 1 ? stage : -1;
     if (td.stage >= 0) ++s.count;
     foot = otherFoot(foot);

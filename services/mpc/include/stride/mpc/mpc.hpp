@@ -74,6 +74,13 @@ struct MpcPlan {
   [[nodiscard]] ControlVector controlAt(double t) const {
     return u[static_cast<std::size_t>(stageAt(t))];
   }
+  /// The same, consistent with the actual contact: the plan places each touchdown on the nearest
+  /// stage boundary, so within ±T_s/2 of a touchdown the held knot may belong to the other foot;
+  /// then the nearest knot planned for `stance_foot` is used instead.
+  [[nodiscard]] ControlVector controlAt(double t, int stance_foot) const {
+    return u[static_cast<std::size_t>(stageAt(t, stance_foot))];
+  }
+  [[nodiscard]] int stageAt(double t, int stance_foot) const;
 };
 
 /// Index map of the QP variables and rows.
@@ -87,7 +94,7 @@ struct QpLayout {
   [[nodiscard]] int numVariables() const { return N * stageSize() + 3 * kMaxFootsteps; }
   [[nodiscard]] int numEqualities() const { return N * kNx + N + 2; }  // dynamics, m_x, plane
   [[nodiscard]] int numInequalities() const {
-    return N * kCwcRows + kMaxFootsteps * 4 + 2 * (N_le + 1);  // CWC, step + crossing, leg
+    return N * kCwcRows + kMaxFootsteps * 4 + 2 * N_le;  // CWC, step + crossing, leg
   }
 };
 
@@ -132,6 +139,9 @@ class MpcWorkspace {
   SparseFiller fill_P{}, fill_A{}, fill_G{};
   MpcPlan previous{};                           // the last plan returned
   std::array<bool, kMaxFootsteps> step_used{};  // δc_j in the horizon this iteration
+  // disturbance observer (MpcSettings::disturbance_gain): unmodeled accelerations of ṗ_c and Θ̇
+  Vec3 unmodeled_linear_accel{Vec3::Zero()};
+  Vec3 unmodeled_rpy_accel{Vec3::Zero()};
   // counters
   long long iterations_run{0};
   long long solver_failures{0};

@@ -23,11 +23,18 @@ enum class FootholdReference {
   kHlip,          // H-LIP step-to-step dynamics with the deadbeat gain (Xiong & Ames 2022)
 };
 
+/// How the linearized dynamics are discretized over T_s.
+enum class Discretization {
+  kForwardEuler,   // the paper's A = 1 + T_s ∂f/∂x, B = T_s ∂f/∂u
+  kZeroOrderHold,  // exact for a held control: A = e^{T_s ∂f/∂x}, ...
+};
+
 struct MpcSettings {
   // horizon and gait (Table I)
-  double T_s{0.04};   // prediction time step, s
-  int N{14};          // horizon length
-  int N_le{3};        // stages with the leg-extension constraint (eq. leg_extension)
+  double T_s{0.04};  // prediction time step, s
+  int N{14};         // horizon length
+  int N_le{3};       // stages with the leg-extension constraint (eq. leg_extension)
+  Discretization discretization{Discretization::kForwardEuler};
   double T_st{0.38};  // stance duration of the fixed-timing single-support gait, s
 
   // state weights, with one decay rate γ per group (Table I, decay rates in parentheses)
@@ -63,10 +70,15 @@ struct MpcSettings {
   double step_width{0.2};  // nominal lateral distance between the feet, m
   FootholdReference foothold_reference{FootholdReference::kCapturePoint};
 
+  // model-error feedback (not in the paper; 0 = off): each iteration, the gap between the measured
+  // ṗ_c, Θ̇ and the previous plan's prediction is read as an unmodeled acceleration, integrated
+  // with this gain and added to d over the horizon (a disturbance observer; see docs/mpc.md)
+  double disturbance_gain{0.3};
+
   // solver
   int qp_max_iterations{50};
   double qp_tolerance{1e-6};
-  bool warm_start{true};
+  bool warm_start{false};          // the IPM stalls from a warm start on this problem (docs/mpc.md)
   std::string failure_dump_dir{};  // where failed QPs are written ("" = the temp directory)
   int max_failure_dumps{5};
 

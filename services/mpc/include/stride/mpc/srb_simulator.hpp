@@ -32,7 +32,7 @@ class SrbSimulator {
   void step(const ControlVector& u, const CentroidalWrench& external, double dt);
 
   /// True when the scheduled end of the stance has been reached.
-  [[nodiscard]] bool touchdownDue() const { return time_ >= gait_.stance_start + T_st_ - 1e-9; }
+  [[nodiscard]] bool touchdownDue() const { return time_ >= gait_.stance_start + T_st_ - 1e-7; }
 
   /// Lands the swing foot at `landing` with heading `yaw`: c jumps, the stance switches.
   void touchdown(const Vec3& landing, double yaw);
@@ -46,6 +46,8 @@ class SrbSimulator {
   double T_st_{0.38};
   StateVector x_{StateVector::Zero()};
   double time_{0.0};
+  long long ticks_{0};  // time_ = ticks_ · dt, so that schedules do not drift with rounding
+  double dt_{0.0};
   GaitPhase gait_{};
 };
 
@@ -85,8 +87,9 @@ struct ClosedLoopResult {
   std::string fall_reason{};
   double end_time{0.0};
   int mpc_runs{0};
-  int mpc_not_solved{0};      // iterations that returned a fallback plan
-  double max_violation{0.0};  // largest constraint violation of a returned solution
+  int mpc_not_solved{0};       // iterations that returned a fallback plan
+  std::string last_failure{};  // QP status and time of the last of them
+  double max_violation{0.0};   // largest constraint violation of a returned solution
   double max_total_time_s{0.0};
   double mean_total_time_s{0.0};
   std::vector<ClosedLoopSample> samples{};
