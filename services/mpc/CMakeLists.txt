@@ -20,3 +20,8 @@ endif()
 add_library(stride_mpc_sim src/srb_simulator.cpp)
 add_library(stride::mpc_sim ALIAS stride_mpc_sim)
 target_link_libraries(stride_mpc_sim PUBLIC stride::mpc)
+
+if(TARGET stride::model)
+  add_executable(stride-mpc-write-qp tools/write_mpc_qp.cpp)
+  target_link_libraries(stride-mpc-write-qp PRIVATE stride::mpc stride::model)
+endif()

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 
+#include "stride/mpc/examples.hpp"
 #include "stride/mpc/mpc.hpp"
 #ifdef STRIDE_MPC_HAS_MODEL
 #include "stride/model/model.hpp"
@@ -30,30 +31,7 @@ inline MpcModel testModel() {
 #endif
 }
 
-/// Standing on the right foot at the origin, CoM above it, weight on the foot.
-inline MpcInput standingInput(const MpcModel& model, double time = 0.0) {
-  MpcInput in;
-  in.time = time;
-  in.x.setZero();
-  in.x.segment<3>(state::kPos) = Eigen::Vector3d(0.0, 0.0, model.com_height);
-  in.u_applied.setZero();
-  in.u_applied(control::kForce + 2) = model.mass * model.gravity;
-  in.gait = {kRightFoot, time, 0.0};
-  in.terrain = TerrainPlane::flat(0.0);
-  return in;
-}
-
-/// Mid-stance on the right foot while walking forward at 0.4 m/s: one touchdown in the first
-/// half of the horizon.
-inline MpcInput midStanceInput(const MpcModel& model) {
-  MpcInput in = standingInput(model, 1.0);
-  in.gait = {kRightFoot, 1.0 - 0.19, 0.0};
-  in.x.segment<3>(state::kPos) = Eigen::Vector3d(0.0, 0.05, model.com_height);
-  in.x.segment<3>(state::kVel) = Eigen::Vector3d(0.4, 0.05, 0.0);
-  in.x.segment<3>(state::kRpy) = Eigen::Vector3d(0.02, -0.03, 0.05);
-  in.x.segment<3>(state::kFoot) = Eigen::Vector3d(0.0, -0.1, 0.0);
-  in.command = {0.4, 0.0, 0.0};
-  return in;
-}
+using stride::mpc::midStanceInput;
+using stride::mpc::standingInput;
 
 }  // namespace stride::mpc::testing

@@ -1,0 +1,109 @@
+// One full MPC iteration (references, linearization, QP assembly, solve, plan extraction) on a
+// mid-stance walking state with one touchdown in the horizon, on stride's robot model.
+// Reports the median and p99 of the per-iteration wall time as counters (target: ≤ 1 ms median,
+// ≤ 2 ms p99). The warm-started variant is kept as the baseline it was measured against.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <string>
+#include <vector>
+
+#include "stride/model/model.hpp"
+#include "stride/mpc/examples.hpp"
+#include "stride/mpc/mpc.hpp"
+
+namespace {
+
+using namespace stride::mpc;
+
+const MpcModel& robotModel() {
+  static const MpcModel model = [] {
+    const auto robot = stride::model::loadRobotModel(stride::model::defaultModelPath());
+    return makeMpcModel(robot);
+  }();
+  return model;
+}
+
+// per-thread CPU time: unlike wall time it does not count the time the shared machine spends on
+// other processes, so both are reported
+double threadCpuMicroseconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+}
+
+void reportPercentiles(benchmark::State& state, std::vector<double>& us, const char* prefix) {
+  if (us.empty()) return;
+  std::sort(us.begin(), us.end());
+  const std::string p(prefix);
+  state.counters[p + "median_us"] = us[us.size() / 2];
+  state.counters[p + "p99_us"] = us[std::min(us.size() - 1, us.size() * 99 / 100)];
+}
+
+void runIterations(benchmark::State& state, MpcSettings settings) {
+  const MpcModel& model = robotModel();
+  MpcWorkspace ws(settings, model);
+  MpcPlan plan;
+  MpcInput in = midStanceInput(model);
+  std::vector<double> us, cpu_us;
+  us.reserve(100000);
+  cpu_us.reserve(100000);
+  int not_solved = 0;
+  long long iterations = 0;
+  for (auto _ : state) {
+    const double c0 = threadCpuMicroseconds();
+    const auto t0 = std::chrono::steady_clock::now();
+    const MpcStatus st = runMpc(settings, model, in, ws, plan);
+    const auto t1 = std::chrono::steady_clock::now();
+    cpu_us.push_back(threadCpuMicroseconds() - c0);
+    benchmark::DoNotOptimize(plan.u[0]);
+    us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    if (st != MpcStatus::kSolved) ++not_solved;
+    iterations += plan.iterations;
+  }
+  reportPercentiles(state, us, "wall_");
+  reportPercentiles(state, cpu_us, "cpu_");
+  state.counters["qp_iterations"] =
+      static_cast<double>(iterations) / static_cast<double>(us.size());
+  state.counters["not_solved"] = not_solved;
+}
+
+// the configuration the planner runs with (cold-started interior point)
+void BM_MpcIteration_MidStance(benchmark::State& state) { runIterations(state, MpcSettings{}); }
+BENCHMARK(BM_MpcIteration_MidStance)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+
+// baseline: warm start from the previous solution (same input every time, i.e. the best case)
+void BM_MpcIteration_MidStance_WarmStart(benchmark::State& state) {
+  MpcSettings s;
+  s.warm_start = true;
+  runIterations(state, s);
+}
+BENCHMARK(BM_MpcIteration_MidStance_WarmStart)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+
+// the parts: references + linearization + assembly without the solve
+void BM_MpcAssembleOnly(benchmark::State& state) {
+  const MpcModel& model = robotModel();
+  const MpcSettings s;
+  MpcWorkspace ws(s, model);
+  const MpcInput in = midStanceInput(model);
+  for (auto _ : state) {
+    assembleMpcQp(s, model, in, ws);
+    benchmark::DoNotOptimize(ws.qp.b.data());
+  }
+}
+BENCHMARK(BM_MpcAssembleOnly)->Unit(benchmark::kMicrosecond);
+
+void BM_MpcLinearizeOnly(benchmark::State& state) {
+  const MpcModel& model = robotModel();
+  const MpcInput in = midStanceInput(model);
+  LinearDynamics lin;
+  for (auto _ : state) {
+    linearizeDiscrete(model, in.x, in.u_applied, 0.04, lin);
+    benchmark::DoNotOptimize(lin.A.data());
+  }
+}
+BENCHMARK(BM_MpcLinearizeOnly)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
