@@ -124,7 +124,7 @@ int runPlantService(const ServiceOptions& options, const model::RobotModel& robo
       h.messages_out = messages_out;
       h.deadline_missed = run.deadlineMissesTotal() + cmd_in.status().deadline_missed;
       h.rejected_invalid = cmd_in.status().rejected_invalid;
-      h.fallbacks = 0;
+      h.fallbacks = run.fallbackTicks();  // realtime ticks on a held command or on damping
       h.solver_failures = 0;
       h.loop_time_us = loop_time_us;
       messages_out += out.health.write(h);

@@ -327,6 +327,38 @@ TEST(PlantTorque, CommandedTorquesAreClampedAtTheEffortsAndCounted) {
     EXPECT_LE(std::abs(plant.state().tau(j)), robot.jointEffortLimits()(j) + 1e-9);
 }
 
+class PlantJointLimits : public ::testing::TestWithParam<StepMethod> {};
+
+TEST_P(PlantJointLimits, StopsHoldAtTheFileLimits) {
+  // full positive effort on every joint in free flight: each joint runs to its upper stop (so a
+  // positive torque increases q, the model's sign) and stays within a few degrees of it
+  const model::RobotModel& robot = robotModel();
+  PlantSettings settings;
+  settings.step_method = GetParam();
+  const PlantModel pm(robot, settings);
+  const Terrain terrain = flatTerrain();
+  Plant plant(pm, terrain);
+  Eigen::VectorXd q = robot.nominalConfiguration();
+  q(2) = 10.0;
+  plant.reset(q, Eigen::VectorXd::Zero(robot.nv()));
+  PlantCommand cmd = plant.makeCommand();
+  cmd.torque = 0.3 * robot.jointEffortLimits();
+  // ODE detects a stop at the start of a step, so a joint passes its limit by up to one step's
+  // travel (the 0.28 kg foot reaches ~300 rad/s here: 0.26 rad), and the stop (ERP 0.2) then pulls
+  // it back within ~20 steps
+  double worst_overshoot = 0.0;
+  for (int k = 0; k < 1000; ++k) {
+    const PlantState& s = plant.step(cmd);
+    for (int j = 0; j < robot.numJoints(); ++j)
+      worst_overshoot = std::max(worst_overshoot, s.q(7 + j) - robot.jointUpperLimits()(j));
+  }
+  EXPECT_LT(worst_overshoot, 0.3);
+  for (int j = 0; j < robot.numJoints(); ++j)
+    EXPECT_NEAR(plant.state().q(7 + j), robot.jointUpperLimits()(j), 0.02) << robot.jointNames()[j];
+}
+INSTANTIATE_TEST_SUITE_P(BothSteppers, PlantJointLimits,
+                         ::testing::Values(StepMethod::kWorldStep, StepMethod::kQuickStep));
+
 TEST(PlantDeterminism, SameCommandsGiveBitIdenticalTrajectories) {
   // two plants, the same commands (PD plus a varying feed-forward and a push): identical bits
   const model::RobotModel& robot = robotModel();

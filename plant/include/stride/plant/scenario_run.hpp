@@ -82,6 +82,7 @@ class ScenarioRun {
   void countDampingTick() { ++damping_ticks_; }
   void countInvalidCommand() { ++invalid_commands_; }
   uint64_t deadlineMissesTotal() const;
+  uint64_t fallbackTicks() const { return hold_ticks_ + damping_ticks_; }
 
   RunSummary summary(double wall_seconds, const std::string& end_reason) const;
   /// Writes <log folder>/<name>_summary.json (when logging is enabled) and returns its path.
