@@ -81,7 +81,10 @@ class Reader {
     std::vector<Eigen::Triplet<double>> t;
     t.reserve(ri.size());
     for (std::size_t k = 0; k < ri.size(); ++k) {
-      const std::string at = "[" + std::to_string(k) + "]";
+      // (appending instead of "[" + … + "]" avoids GCC 12's false -Wrestrict, PR 105329)
+      std::string at(1, '[');
+      at += std::to_string(k);
+      at += ']';
       const int i = integer(ri[k], key + ".row" + at);
       const int j = integer(ci[k], key + ".col" + at);
       if (i >= rows)

@@ -54,15 +54,18 @@ void BM_MpcSparse(benchmark::State& state) {
 }
 BENCHMARK(BM_MpcSparse)->Unit(benchmark::kMicrosecond);
 
-// baseline: the same MPC QP on the dense path
+// baseline: the same MPC QP on the dense Schur-complement path
 void BM_MpcDense(benchmark::State& state) {
   const DenseQpProblem p = toDense(mpcFile().problem);
   DenseQpSolver solver(p.dimensions());
+  solver.settings().dense_factorization = DenseFactorization::kSchurCholesky;
   run(state, solver, p);
 }
 BENCHMARK(BM_MpcDense)->Unit(benchmark::kMicrosecond);
 
-// the task-space QP on the dense path, cold start, with and without the O(n³) convexity check
+// the task-space QP through DenseQpSolver, cold start, with and without the convexity check:
+// the default route (kAuto picks the sparse LDLᵀ for this problem) and the Schur-complement
+// baseline
 void BM_TscDense(benchmark::State& state) {
   const DenseQpProblem p = toDense(tscFile().problem);
   DenseQpSolver solver(p.dimensions());
@@ -70,6 +73,14 @@ void BM_TscDense(benchmark::State& state) {
   run(state, solver, p);
 }
 BENCHMARK(BM_TscDense)->Arg(1)->Arg(0)->ArgName("check_convexity")->Unit(benchmark::kMicrosecond);
+void BM_TscDenseSchur(benchmark::State& state) {
+  const DenseQpProblem p = toDense(tscFile().problem);
+  DenseQpSolver solver(p.dimensions());
+  solver.settings().dense_factorization = DenseFactorization::kSchurCholesky;
+  solver.settings().check_convexity = false;
+  run(state, solver, p);
+}
+BENCHMARK(BM_TscDenseSchur)->Unit(benchmark::kMicrosecond);
 
 // the task-space QP warm-started from the previous tick's answer, with the linear term changing
 // slightly from tick to tick as the task references do at 1 kHz
