@@ -331,7 +331,8 @@ int runStandaloneJointPd(const ServiceOptions& options, const model::RobotModel&
     run.step(pd);
   }
   if (run.fell()) end_reason = "fell";
-  const RunSummary summary = run.summary(secondsSince(t0), end_reason);
+  RunSummary summary = run.summary(secondsSince(t0), end_reason);
+  summary.mode = "standalone_joint_pd";  // no bus, no lockstep partner
   const std::string path = run.writeSummary(summary);
   if (!options.quiet)
     std::fprintf(stderr,
