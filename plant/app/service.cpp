@@ -300,8 +300,13 @@ int runPlantService(const ServiceOptions& options, const model::RobotModel& robo
   }
 
   RunSummary summary = run.summary(secondsSince(t0), end_reason);
+  // the middleware's own deadline accounting, per endpoint (the topic table's QoS deadlines)
   summary.deadline_misses[std::string(bus::topics::kJointCommand.spec.name) + " (dds reader)"] =
       cmd_in.status().deadline_missed;
+  summary.deadline_misses[std::string(bus::topics::kRobotState.spec.name) + " (dds writer)"] =
+      out.state.status().deadline_missed;
+  summary.deadline_misses[std::string(bus::topics::kHeightScan.spec.name) + " (dds writer)"] =
+      out.scan.status().deadline_missed;
   const std::string path = run.writeSummary(summary);
   say("end: " + end_reason + "; sim " + std::to_string(summary.sim_time) + " s, fell " +
       (summary.fell ? "yes" : "no") + ", real-time factor " +
