@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <memory>
 #include <thread>
 
 #include "stride/contract/contract.hpp"
@@ -18,13 +19,18 @@ namespace {
 // and subscribes to JointCommand.
 class FakeService {
  public:
-  FakeService(int domain, bool best_effort_state) {
-    thread_ = std::thread([this, domain, best_effort_state] {
+  FakeService(int domain, bool best_effort_state, bool extra_topic = false) {
+    thread_ = std::thread([this, domain, best_effort_state, extra_topic] {
       auto p = bus::makeParticipant({.vendor = bus::Vendor::kInproc, .domain_id = domain});
       bus::QosOverride qos;
       if (best_effort_state) qos.reliability = bus::Reliability::kBestEffort;
       bus::Writer<stride::msg::RobotState> out(*p, bus::topics::kRobotState, qos);
       bus::Reader<stride::msg::JointCommand> in(*p, bus::topics::kJointCommand);
+      std::unique_ptr<bus::Writer<stride::msg::ContactWrenches>> extra;
+      if (extra_topic) {
+        extra = std::make_unique<bus::Writer<stride::msg::ContactWrenches>>(
+            *p, bus::topics::kContactWrenches);
+      }
       stride::msg::RobotState state{};
       state.base_orientation[0] = 1.0;
       auto next = std::chrono::steady_clock::now();
@@ -93,6 +99,22 @@ TEST(Contract, AServiceOfferingLessThanTheTableFails) {
   EXPECT_FALSE(report.ok);
   EXPECT_NE(report.topics[0].detail.find("QoS incompatible"), std::string::npos)
       << report.summary();
+}
+
+TEST(Contract, UndeclaredEndpointsFailWhenAsked) {
+  FakeService service(6, false, /*extra_topic=*/true);
+  auto options = inproc(6);
+  EXPECT_TRUE(sc::checkContract(kGood, options).ok)
+      << "undeclared endpoints are not checked by default";
+  options.check_undeclared = true;
+  const auto report = sc::checkContract(kGood, options);
+  EXPECT_FALSE(report.ok);
+  ASSERT_EQ(report.endpoint_problems.size(), 1u) << report.summary();
+  EXPECT_NE(report.endpoint_problems[0].find("undeclared writer on stride/contact_wrenches"),
+            std::string::npos)
+      << report.summary();
+  options.ignore_topics = {"stride/contact_wrenches"};
+  EXPECT_TRUE(sc::checkContract(kGood, options).ok);
 }
 
 TEST(Contract, BadDeclarationsAreNamed) {

@@ -23,7 +23,8 @@ TEST_P(DemoTalkerContract, KeepsItsContract) {
   sc::ServiceProcess talker(STRIDE_BINARY_DIR "/bin/stride-demo-talker", GetParam(), domain,
                             {"--rate", "200"});
   const auto report = sc::checkContract(
-      kDemoTalker, {.vendor = GetParam(), .domain = domain, .rate_window = 1000ms});
+      kDemoTalker,
+      {.vendor = GetParam(), .domain = domain, .rate_window = 1000ms, .check_undeclared = true});
   EXPECT_TRUE(report.ok) << report.summary();
   EXPECT_TRUE(talker.running()) << "the talker died during the check";
 }

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -115,6 +116,7 @@ std::string ContractReport::summary() const {
   std::ostringstream out;
   out << "contract of " << service << ": " << (ok ? "OK" : "VIOLATED") << "\n";
   for (const auto& p : declaration_problems) out << "  [bad declaration] " << p << "\n";
+  for (const auto& p : endpoint_problems) out << "  [FAIL] " << p << "\n";
   for (const auto& t : topics) {
     out << "  " << (t.ok ? "[ok]   " : "[FAIL] ") << t.topic << " " << directionName(t.direction)
         << ": " << t.detail << "\n";
@@ -198,6 +200,33 @@ ContractReport checkContract(const ServiceContract& contract, const CheckOptions
     report.ok = report.ok && r.ok;
     report.topics.push_back(std::move(r));
   }
+
+  // what discovery saw of the other participants: types on declared topics, undeclared endpoints
+  auto declared = [&](const std::string& topic, Direction direction) {
+    for (const auto& t : contract.topics) {
+      if (t.topic == topic && t.direction == direction) return true;
+    }
+    return false;
+  };
+  std::set<std::string> reported;
+  for (const auto& e : participant->discoveredEndpoints()) {
+    const std::string what = std::string(e.is_writer ? "writer" : "reader") + " on " + e.topic;
+    const Direction direction = e.is_writer ? Direction::kPublishes : Direction::kSubscribes;
+    std::string problem;
+    const bus::TopicSpec* spec = bus::topics::find(e.topic);
+    if (declared(e.topic, direction) && spec != nullptr && e.type != spec->type_name) {
+      problem =
+          what + " has type " + e.type + ", the topic table says " + std::string(spec->type_name);
+    } else if (options.check_undeclared && !declared(e.topic, direction) &&
+               std::find(options.ignore_topics.begin(), options.ignore_topics.end(), e.topic) ==
+                   options.ignore_topics.end()) {
+      problem = "undeclared " + what + " (type " + e.type + ")";
+    }
+    if (!problem.empty() && reported.insert(problem).second) {
+      report.endpoint_problems.push_back(problem);
+    }
+  }
+  report.ok = report.ok && report.endpoint_problems.empty();
   return report;
 }
 

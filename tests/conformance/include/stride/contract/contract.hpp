@@ -14,7 +14,9 @@
 //   - a published topic must deliver data (not just match) to the probe reader, with no
 //     incompatible-QoS event, at the declared rate within the tolerance;
 //   - a subscribed topic must have a reader in the service that the probe writer matches, again
-//     with no incompatible-QoS event.
+//     with no incompatible-QoS event;
+//   - discovery must show no endpoint of another type on a declared topic, and (optionally) no
+//     endpoint the declaration does not list.
 // Because the probes request the table's QoS, a service that offers less (best effort where the
 // table says reliable, volatile where it says transient-local, a longer deadline) fails.
 #pragma once
@@ -57,6 +59,12 @@ struct CheckOptions {
   std::chrono::milliseconds discovery_timeout{5000};
   // time over which rates are measured, after discovery
   std::chrono::milliseconds rate_window{1000};
+  // Also fail for endpoints the declaration does not have: a writer on a topic the service does
+  // not declare as published, or a reader on one it does not declare as subscribed. Every other
+  // participant on the domain counts, so a test that feeds inputs lists its feeders' topics in
+  // ignore_topics.
+  bool check_undeclared{false};
+  std::vector<std::string> ignore_topics{};
 };
 
 struct TopicResult {
@@ -73,6 +81,9 @@ struct ContractReport {
   bool ok{false};
   std::vector<std::string> declaration_problems;
   std::vector<TopicResult> topics;
+  // endpoints of other participants with a wrong type on a declared topic, and (with
+  // check_undeclared) endpoints the declaration does not have
+  std::vector<std::string> endpoint_problems;
   // Multi-line, one line per topic: "[ok]   stride/robot_state publishes: 998.2 Hz (1000 +-20%)".
   std::string summary() const;
 };
