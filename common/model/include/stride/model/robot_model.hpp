@@ -189,6 +189,8 @@ class RobotModel {
 /// link, a moving link without <inertial>, a non-positive mass, an inertia that is not positive
 /// definite, a zero joint axis, a joint without limits, a kinematic loop, or missing foot frames
 /// ("right_foot", "right_toe", "right_heel", and the same for "left").
+/// Load at start-up, from one thread at a time: urdfdom reports through console_bridge's global
+/// output handler, which the loader swaps while it parses.
 RobotModel loadRobotModel(const std::string& path);
 
 /// As loadRobotModel, from URDF text; `source_name` stands for the file name in error messages.
