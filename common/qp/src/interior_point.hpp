@@ -75,6 +75,11 @@ class InteriorPoint {
     ry_.setZero(me);
     dx_.setZero(n);
     d_comp_up_.setZero(m);
+    prev_y_.setZero(me);
+    prev_lam_up_.setZero(m);
+    prev_lam_lo_.setZero(m);
+    prev_v_.setZero(n);
+    v_.setZero(n);
     d_comp_lo_.setZero(m);
     have_previous_ = false;
   }
@@ -153,7 +158,8 @@ class InteriorPoint {
         message = "";
         break;
       }
-      if (iter > 0 && primalInfeasible(pv, settings.infeasibility_tolerance)) {
+      if (iter > 0 && (primalInfeasible(pv, settings.infeasibility_tolerance) ||
+                       primalInfeasibleByChange(backend, pv, settings.infeasibility_tolerance))) {
         status = QpStatus::kPrimalInfeasible;
         message = "a Farkas certificate of primal infeasibility holds";
         break;
@@ -164,6 +170,11 @@ class InteriorPoint {
         break;
       }
       if (iter >= settings.max_iterations) break;
+      // multipliers and Aᵀy + Gᵀz + z_b of this iterate, for the certificate on their change
+      prev_y_ = y_;
+      prev_lam_up_ = lam_up_;
+      prev_lam_lo_ = lam_lo_;
+      prev_v_ = v_;
 
       // complementarity measure and the scaling D of the reduced system
       double mu = 0.0;
@@ -314,7 +325,8 @@ class InteriorPoint {
     cx_.tail(n) = x_;
     z_net_ = lam_up_ - lam_lo_;
     backend.multiplyGt(z_net_.head(mi), ctz_);
-    r_dual_ = px_ + *pv.q + aty_ + ctz_ + z_net_.tail(n);
+    v_ = aty_ + ctz_ + z_net_.tail(n);
+    r_dual_ = px_ + *pv.q + v_;
     r_eq_ = ax_ - *pv.b;
     double primal = r_eq_.size() ? r_eq_.lpNorm<Eigen::Infinity>() : 0.0;
     double gap = 0.0;
@@ -427,6 +439,46 @@ class InteriorPoint {
     return residual <= tol * scale && support < -tol * scale * kCertificateMargin;
   }
 
+  // the same certificate on the change of the multipliers over the last step (OSQP-style δy):
+  // on an infeasible problem they diverge along a certificate, while the cost term Px + q that
+  // dominates the multipliers themselves cancels out of the difference
+  template <class B>
+  bool primalInfeasibleByChange(B& backend, const ProblemVectors& pv, double tol) {
+    const int n = dims_.n, mi = dims_.n_ineq, m = mi + n;
+    // quick screen on the full change (its Aᵀδy + Gᵀδz + δz_b is v − v_prev, no products)
+    double scale = 0.0, support = 0.0;
+    for (int i = 0; i < dims_.n_eq; ++i) {
+      const double dy = y_[i] - prev_y_[i];
+      scale = std::max(scale, std::abs(dy));
+      support += (*pv.b)[i] * dy;
+    }
+    for (int i = 0; i < m; ++i) {
+      const double du = lam_up_[i] - prev_lam_up_[i], dl = lam_lo_[i] - prev_lam_lo_[i];
+      scale = std::max({scale, std::abs(du), std::abs(dl)});
+      support += has_up_[i] * up_[i] * du - has_lo_[i] * lo_[i] * dl;
+    }
+    if (!(scale > 0.0) || !(support < -tol * scale)) return false;
+    double residual = 0.0;
+    for (int j = 0; j < n; ++j) residual = std::max(residual, std::abs(v_[j] - prev_v_[j]));
+    if (residual > tol * scale) return false;
+    // exact Farkas test on (δy, max(δλ, 0)), whose inequality part is non-negative as required
+    ry_ = y_ - prev_y_;
+    scale = ry_.size() ? ry_.lpNorm<Eigen::Infinity>() : 0.0;
+    support = pv.b->dot(ry_);
+    for (int i = 0; i < m; ++i) {
+      const double du = has_up_[i] * std::max(lam_up_[i] - prev_lam_up_[i], 0.0);
+      const double dl = has_lo_[i] * std::max(lam_lo_[i] - prev_lam_lo_[i], 0.0);
+      e_[i] = du - dl;
+      scale = std::max({scale, du, dl});
+      support += up_[i] * du - lo_[i] * dl;
+    }
+    if (!(scale > 0.0) || !(support < -tol * scale * kCertificateMargin)) return false;
+    backend.multiplyAt(ry_, tmp_n_);
+    backend.multiplyGt(e_.head(mi), rx_);
+    residual = (tmp_n_ + rx_ + e_.tail(n)).template lpNorm<Eigen::Infinity>();
+    return residual <= tol * scale;
+  }
+
   // unbounded direction: the last step Δx with PΔx = 0, AΔx = 0, CΔx within the open sides, qᵀΔx <
   // 0
   template <class B>
@@ -484,6 +536,7 @@ class InteriorPoint {
   Eigen::VectorXd cx_, dcx_, ds_lo_, ds_up_, dlam_lo_, dlam_up_, r_lo_, r_up_;
   Eigen::VectorXd d_, e_, z_net_;
   Eigen::VectorXd d_comp_up_, d_comp_lo_;
+  Eigen::VectorXd prev_y_, prev_lam_up_, prev_lam_lo_, prev_v_, v_;
   Eigen::VectorXd px_, ax_, aty_, ctz_, tmp_n_, r_dual_, r_eq_, rx_, ry_, dx_;
   double r_dual_norm_{}, primal_norm_{}, gap_{}, objective_{};
   double rel_primal_{}, rel_dual_{}, rel_gap_{};

@@ -61,6 +61,22 @@ TEST(QpStructure, DenseAndSparsePathsAgreeOnTheMpcProblem) {
   EXPECT_LE(check.relative_dual_residual, 1e-9);
 }
 
+TEST(QpStructure, InfeasibleControllerProblemsAreReportedPrimalInfeasible) {
+  // the MPC with the terrain plane 1 m above the stance foot: |δc_z| ≤ 0.3 m cannot reach it
+  SparseQpProblem mpc_bad = mpc().problem;
+  mpc_bad.b[mpc_bad.b.size() - 1] = 1.0;
+  EXPECT_EQ(solveQp(mpc_bad).status, QpStatus::kPrimalInfeasible);
+  QpSettings schur;
+  schur.dense_factorization = DenseFactorization::kSchurCholesky;
+  EXPECT_EQ(solveQp(toDense(mpc_bad), schur).status, QpStatus::kPrimalInfeasible);
+  // the TSC with a base acceleration the bounded wrench cones cannot produce
+  SparseQpProblem tsc_bad =
+      readProblemFile(std::string(STRIDE_SOURCE_DIR) + "/tests/data/qp_tsc_double_support.json")
+          .problem;
+  tsc_bad.x_lower[2] = 150.0;
+  EXPECT_EQ(solveQp(tsc_bad).status, QpStatus::kPrimalInfeasible);
+}
+
 TEST(QpStructure, SolveDoesNotAllocate) {
   // sparse path, MPC problem: the solver is sized at construction
   SparseQpSolver sparse(mpc().problem);
