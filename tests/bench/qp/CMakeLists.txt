@@ -1,3 +1,7 @@
+if(NOT TARGET stride_qp)
+  return()
+endif()
+
 # The generator of the committed benchmark problems needs the robot model (the task-space QP is
 # built from stride's URDF).
 if(TARGET stride::model)

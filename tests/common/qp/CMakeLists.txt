@@ -1,3 +1,8 @@
+# The qp tests need the library (a partial STRIDE_ONLY build may leave common/qp out).
+if(NOT TARGET stride_qp)
+  return()
+endif()
+
 stride_add_test(NAME test_qp_solver SOURCES test_qp_solver.cpp LIBS stride::qp KIND unit AREA qp)
 stride_add_test(NAME test_qp_files SOURCES test_qp_files.cpp LIBS stride::qp KIND unit AREA qp)
 
