@@ -25,3 +25,19 @@ if(TARGET stride::model)
   add_executable(stride-mpc-write-qp tools/write_mpc_qp.cpp)
   target_link_libraries(stride-mpc-write-qp PRIVATE stride::mpc stride::model)
 endif()
+
+# Conversions between library types and stride::msg (plain structs, no DDS).
+if(TARGET stride::msg)
+  add_library(stride_mpc_msg src/msg_conversion.cpp)
+  add_library(stride::mpc_msg ALIAS stride_mpc_msg)
+  target_link_libraries(stride_mpc_msg PUBLIC stride::mpc stride::msg)
+endif()
+
+# The service: the library wired to the bus, and its thin main.
+if(TARGET stride::bus AND TARGET stride::model AND TARGET stride::msg)
+  add_library(stride_mpc_service service/mpc_service.cpp)
+  add_library(stride::mpc_service ALIAS stride_mpc_service)
+  target_link_libraries(stride_mpc_service PUBLIC stride::mpc_msg stride::bus stride::model)
+  add_executable(stride-mpc main.cpp)
+  target_link_libraries(stride-mpc PRIVATE stride::mpc_service)
+endif()

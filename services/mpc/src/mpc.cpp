@@ -374,6 +374,7 @@ void fillCommon(const MpcSettings& s, const MpcInput& in, const MpcReference& re
   plan.T_s = s.T_s;
   plan.N = s.N;
   plan.gait = in.gait;
+  plan.terrain = in.terrain;
   plan.stance_end = in.gait.stance_start + s.T_st;
   for (int k = 0; k < s.N; ++k)
     plan.stage_foot[static_cast<std::size_t>(k)] = ref.stage_foot[static_cast<std::size_t>(k)];

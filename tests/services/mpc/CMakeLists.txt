@@ -7,3 +7,17 @@ stride_add_test(NAME test_mpc_closed_loop
   SOURCES test_closed_loop.cpp
   LIBS stride::mpc_sim
   KIND integration AREA mpc TIMEOUT 300)
+
+if(TARGET stride::mpc_msg)
+  stride_add_test(NAME test_mpc_messages
+    SOURCES test_messages.cpp
+    LIBS stride::mpc_msg
+    KIND unit AREA mpc TIMEOUT 60)
+endif()
+
+if(TARGET stride::mpc_service)
+  stride_add_test(NAME test_mpc_service
+    SOURCES test_service.cpp
+    LIBS stride::mpc_service
+    KIND integration AREA mpc TIMEOUT 60)
+endif()

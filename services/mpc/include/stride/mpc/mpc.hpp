@@ -53,6 +53,7 @@ struct MpcPlan {
   std::array<ControlVector, kMaxHorizon> u{};    // u_0 … u_{N−1}
   std::array<int, kMaxHorizon> stage_foot{};     // foot carrying u_k
   GaitPhase gait{};                              // the stance at t_0
+  TerrainPlane terrain{};                        // the plane the footholds were placed on
   double stance_end{0.0};                        // scheduled end of that stance
   int footstep_count{0};                         // touchdowns in the horizon
   std::array<PlannedFootstep, kMaxFootsteps> footsteps{};
