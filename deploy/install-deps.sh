@@ -9,7 +9,7 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless
   cyclonedds-dev cyclonedds-tools
   libode-dev
-  liburdfdom-dev
+  liburdfdom-dev libtinyxml-dev
   libyaml-cpp-dev
   nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
