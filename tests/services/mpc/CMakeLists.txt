@@ -21,3 +21,8 @@ if(TARGET stride::mpc_service)
     LIBS stride::mpc_service
     KIND integration AREA mpc TIMEOUT 60)
 endif()
+
+stride_add_test(NAME test_mpc_no_alloc
+  SOURCES test_no_alloc.cpp
+  LIBS stride::mpc_sim
+  KIND unit AREA mpc TIMEOUT 60)

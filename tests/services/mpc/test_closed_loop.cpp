@@ -64,6 +64,29 @@ TEST(MpcClosedLoop, WalksForwardAt0p4For20sTrackingTheVelocity) {
   EXPECT_GE(r.footsteps.size(), 50u);
 }
 
+TEST(MpcClosedLoop, WalksForwardAtTheEndsOfTheRateRangeAndWithTheHlipReference) {
+  struct Case {
+    const char* name;
+    double rate_hz;
+    FootholdReference reference;
+  };
+  for (const Case& c : {Case{"walk_25hz", 25.0, FootholdReference::kCapturePoint},
+                        Case{"walk_100hz", 100.0, FootholdReference::kCapturePoint},
+                        Case{"walk_hlip", 50.0, FootholdReference::kHlip}}) {
+    MpcSettings s;
+    s.foothold_reference = c.reference;
+    ClosedLoopScenario sc;
+    sc.name = c.name;
+    sc.duration = 6.0;
+    sc.mpc_rate_hz = c.rate_hz;
+    sc.command = {0.4, 0.0, 0.0};
+    const ClosedLoopResult r = run(sc, s);
+    ASSERT_FALSE(r.fell) << c.name << ": " << r.fall_reason << " at t = " << r.fall_time;
+    EXPECT_NEAR(meanVelocity(r, 2.0).x(), 0.4, 0.05) << c.name;
+    EXPECT_EQ(r.mpc_not_solved, 0) << c.name << ": " << r.last_failure;
+  }
+}
+
 TEST(MpcClosedLoop, WalksSidewaysAt0p2) {
   ClosedLoopScenario sc;
   sc.name = "walk_sideways";
