@@ -1,9 +1,11 @@
 // Solve times of the two committed benchmark problems (tests/data/qp_*.json), read from the files.
 // Each benchmark also reports the median and the 99th percentile of the per-solve wall time
-// (QpResult::solve_time_s, validation included) as counters median_us and p99_us.
+// (QpResult::solve_time_s, validation included) as counters median_us and p99_us, and
+// of the thread CPU time per solve as cpu_median_us and cpu_p99_us.
 //
 //   build/bin/bench_qp --benchmark_min_time=2
 #include <benchmark/benchmark.h>
+#include <time.h>
 
 #include <algorithm>
 #include <string>
@@ -26,25 +28,45 @@ const ProblemFile& tscFile() {
   return f;
 }
 
-void report(benchmark::State& state, std::vector<double>& times, const QpResult& r) {
+// CPU time of this thread: unlike wall time it does not count the time the thread was preempted,
+// so its percentiles show the solver's own tail on a shared machine
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+void report(benchmark::State& state, std::vector<double>& times, const QpResult& r,
+            std::vector<double>* cpu_times = nullptr) {
   std::sort(times.begin(), times.end());
   if (times.empty()) return;
+  const auto pct = [](const std::vector<double>& v, std::size_t num) {
+    return 1e6 * v[std::min(v.size() - 1, v.size() * num / 100)];
+  };
   state.counters["median_us"] = 1e6 * times[times.size() / 2];
-  state.counters["p99_us"] = 1e6 * times[std::min(times.size() - 1, times.size() * 99 / 100)];
+  state.counters["p99_us"] = pct(times, 99);
+  if (cpu_times != nullptr && !cpu_times->empty()) {
+    std::sort(cpu_times->begin(), cpu_times->end());
+    state.counters["cpu_median_us"] = pct(*cpu_times, 50);
+    state.counters["cpu_p99_us"] = pct(*cpu_times, 99);
+  }
   state.counters["iterations"] = r.iterations;
   if (r.status != QpStatus::kSolved) state.SkipWithError(std::string(toString(r.status)).c_str());
 }
 
 template <class Solver, class Problem>
 void run(benchmark::State& state, Solver& solver, const Problem& problem) {
-  std::vector<double> times;
+  std::vector<double> times, cpu;
   times.reserve(1 << 16);
+  cpu.reserve(1 << 16);
   for (auto _ : state) {
+    const double c0 = threadCpuSeconds();
     const QpStatus status = solver.solve(problem);
+    cpu.push_back(threadCpuSeconds() - c0);
     benchmark::DoNotOptimize(status);
     times.push_back(solver.result().solve_time_s);
   }
-  report(state, times, solver.result());
+  report(state, times, solver.result(), &cpu);
 }
 
 // the MPC QP on the structure-exploiting path (cold start every solve, as the MPC runs it)
@@ -91,16 +113,19 @@ void BM_TscDenseWarm(benchmark::State& state) {
   solver.settings().check_convexity = false;
   (void)solver.solve(p);
   solver.settings().warm_start = true;
-  std::vector<double> times;
+  std::vector<double> times, cpu;
   times.reserve(1 << 16);
+  cpu.reserve(1 << 16);
   int tick = 0;
   for (auto _ : state) {
     p.q = q0 * (1.0 + 1e-3 * ((tick++ % 2) ? 1.0 : -1.0));
+    const double c0 = threadCpuSeconds();
     const QpStatus status = solver.solve(p);
+    cpu.push_back(threadCpuSeconds() - c0);
     benchmark::DoNotOptimize(status);
     times.push_back(solver.result().solve_time_s);
   }
-  report(state, times, solver.result());
+  report(state, times, solver.result(), &cpu);
 }
 BENCHMARK(BM_TscDenseWarm)->Unit(benchmark::kMicrosecond);
 
@@ -121,16 +146,19 @@ void runWarmSparse(benchmark::State& state, const Problem& original) {
   solver.settings().check_convexity = false;
   (void)solver.solve(p);
   solver.settings().warm_start = true;
-  std::vector<double> times;
+  std::vector<double> times, cpu;
   times.reserve(1 << 16);
+  cpu.reserve(1 << 16);
   int tick = 0;
   for (auto _ : state) {
     p.q = q0 * (1.0 + 1e-3 * ((tick++ % 2) ? 1.0 : -1.0));
+    const double c0 = threadCpuSeconds();
     const QpStatus status = solver.solve(p);
+    cpu.push_back(threadCpuSeconds() - c0);
     benchmark::DoNotOptimize(status);
     times.push_back(solver.result().solve_time_s);
   }
-  report(state, times, solver.result());
+  report(state, times, solver.result(), &cpu);
 }
 void BM_TscSparseWarm(benchmark::State& state) { runWarmSparse(state, tscFile().problem); }
 BENCHMARK(BM_TscSparseWarm)->Unit(benchmark::kMicrosecond);
