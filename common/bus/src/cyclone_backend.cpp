@@ -57,6 +57,10 @@ dds_qos_t* makeQos(const QosProfile& profile) {
                                ? DDS_DURABILITY_TRANSIENT_LOCAL
                                : DDS_DURABILITY_VOLATILE);
   dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, profile.history_depth);
+  // what a transient-local writer keeps for late joiners: Cyclone takes it from the durability
+  // service history (default keep-last-1), not from the writer's history
+  dds_qset_durability_service(qos, 0, DDS_HISTORY_KEEP_LAST, profile.history_depth,
+                              DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   dds_qset_deadline(qos, profile.deadline.count() == 0
                              ? DDS_INFINITY
                              : static_cast<dds_duration_t>(profile.deadline.count()));

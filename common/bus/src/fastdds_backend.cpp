@@ -31,6 +31,7 @@ using eprosima::fastrtps::types::ReturnCode_t;
 constexpr const char* kParticipantProfile = "stride_participant";
 
 std::mutex g_profiles_mutex;
+std::mutex g_factory_mutex;
 std::set<std::string> g_loaded_profiles;
 
 // Loads an XML profile file once per process; throws BusError naming it when Fast DDS rejects it.
@@ -151,13 +152,20 @@ class FastContext {
                      "' has no participant profile '" + kParticipantProfile + "'");
     }
     qos.name(options.name);
-    // create disabled, enable once the publisher and subscriber exist
-    dds::DomainParticipantFactoryQos factory_qos;
-    factory->get_qos(factory_qos);
-    factory_qos.entity_factory().autoenable_created_entities = false;
-    factory->set_qos(factory_qos);
-    participant_ =
-        factory->create_participant(options.domain_id, qos, &discovery_, dds::StatusMask::none());
+    {
+      // create it disabled and enable it once the publisher and subscriber exist; the factory's
+      // setting is restored so that the bus leaves no trace in process-wide state
+      std::lock_guard lock(g_factory_mutex);
+      dds::DomainParticipantFactoryQos factory_qos;
+      factory->get_qos(factory_qos);
+      const bool autoenable = factory_qos.entity_factory().autoenable_created_entities;
+      factory_qos.entity_factory().autoenable_created_entities = false;
+      factory->set_qos(factory_qos);
+      participant_ =
+          factory->create_participant(options.domain_id, qos, &discovery_, dds::StatusMask::none());
+      factory_qos.entity_factory().autoenable_created_entities = autoenable;
+      factory->set_qos(factory_qos);
+    }
     if (participant_ == nullptr) {
       throw BusError("stride::bus: Fast DDS could not create a participant on domain " +
                      std::to_string(options.domain_id) + " with profile '" + profile + "'");

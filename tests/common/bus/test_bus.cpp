@@ -165,6 +165,27 @@ TEST_P(BusVendorTest, TransientLocalLateJoinerGetsTheLastSample) {
   EXPECT_EQ(got.tick, 3u);
 }
 
+TEST_P(BusVendorTest, OnDataReplaysWhatArrivedBeforeItWasSet) {
+  // a transient-local history may arrive while the Reader is being constructed (inproc: always)
+  auto p = participant("p");
+  auto late = participant("late");
+  const auto topic = bus::makeTopic<msg::LockstepAck>(
+      freshName("replay"),
+      bus::QosProfile{bus::Reliability::kReliable, bus::Durability::kTransientLocal, 4, 0ms});
+  bus::Writer<msg::LockstepAck> writer(*p, topic);
+  for (int i = 1; i <= 6; ++i) {
+    msg::LockstepAck ack;
+    ack.tick = static_cast<std::uint64_t>(i);
+    ASSERT_TRUE(writer.write(ack));
+  }
+  bus::Reader<msg::LockstepAck> reader(*late, topic);
+  ASSERT_TRUE(eventually([&] { return reader.status().samples >= 4; }));
+  std::vector<std::uint64_t> ticks;
+  reader.onData([&](const msg::LockstepAck& a) { ticks.push_back(a.tick); });
+  // the writer keeps the last 4; all 4 reach the callback, oldest first
+  EXPECT_EQ(ticks, (std::vector<std::uint64_t>{3, 4, 5, 6}));
+}
+
 TEST_P(BusVendorTest, IncompatibleDeadlineGivesEventsOnBothSides) {
   auto p = participant("p");
   auto q = participant("q");

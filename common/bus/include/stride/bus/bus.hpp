@@ -15,6 +15,7 @@
 // No controller code includes a DDS header: the vendors live behind detail::*Backend.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -334,10 +335,20 @@ class Reader final : private detail::ReaderSink {
   }
 
   // Called on the middleware thread (for inproc: the writer's thread) for every accepted sample.
-  // Set it before data flows; samples delivered earlier are only in takeLatest.
+  // Samples accepted before the first onData call (e.g. a transient-local history that arrives
+  // while the Reader is being constructed) are kept, the newest history_depth of them, and
+  // replayed to the callback in this call, in the caller's thread, so none is missed.
   void onData(std::function<void(const T&)> cb) {
     std::lock_guard lock(callback_mutex_);
     callback_ = std::move(cb);
+    if (callback_set_) return;
+    callback_set_ = true;
+    const std::size_t n = backlog_.size();
+    for (std::size_t k = 0; callback_ && k < backlog_count_; ++k) {
+      callback_(backlog_[(backlog_next_ + n - backlog_count_ + k) % n]);
+    }
+    backlog_count_ = 0;
+    backlog_ = {};  // not needed any more
   }
 
   EndpointStatus status() const { return state_->snapshot(); }
@@ -351,6 +362,7 @@ class Reader final : private detail::ReaderSink {
     config_.ops = &detail::typeOps<T>();
     config_.state = std::make_shared<detail::EndpointState>(config_.topic.name);
     state_ = config_.state;
+    backlog_.resize(static_cast<std::size_t>(config_.topic.qos.history_depth));
     backend_ = participant.createReader(config_, *this);
   }
 
@@ -369,7 +381,13 @@ class Reader final : private detail::ReaderSink {
     state_->countSample();
     cv_.notify_all();
     std::lock_guard lock(callback_mutex_);
-    if (callback_) callback_(sample);
+    if (callback_) {
+      callback_(sample);
+    } else if (!callback_set_) {  // keep it for onData (ring of the newest history_depth)
+      backlog_[backlog_next_] = sample;
+      backlog_next_ = (backlog_next_ + 1) % backlog_.size();
+      backlog_count_ = std::min(backlog_count_ + 1, backlog_.size());
+    }
   }
 
   detail::EndpointConfig config_;
@@ -378,8 +396,11 @@ class Reader final : private detail::ReaderSink {
   std::condition_variable cv_;
   T latest_{};
   bool fresh_{false};
-  std::mutex callback_mutex_;
+  std::recursive_mutex callback_mutex_;  // recursive: an inproc callback may write to its topic
   std::function<void(const T&)> callback_;
+  bool callback_set_{false};
+  std::vector<T> backlog_;  // samples accepted before onData was set
+  std::size_t backlog_next_{0}, backlog_count_{0};
   std::unique_ptr<detail::ReaderBackend> backend_;  // last: destroyed first
 };
 
