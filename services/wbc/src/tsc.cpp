@@ -153,6 +153,7 @@ TscReference TaskSpaceController::standingReference(const TscWorkspace& ws,
   center /= 4.0;
   ref.com_position = Eigen::Vector3d(center.x(), center.y(), center.z() + com_height);
   ref.torso_rotation = yawRotation(std::atan2(heading.y(), heading.x()));
+  ref.wrench_follows_com_task = true;
   const double weight = model_.totalMass() * -model_.gravity().z();
   for (auto& u : ref.foot_wrench) {
     u.setZero();
@@ -194,6 +195,37 @@ void TaskSpaceController::buildProblem(const TscReference& ref, TscWorkspace& ws
                                 s.K_D_t.head<3>().cwiseProduct(ref.com_velocity - d.com_velocity);
     b = cmd - bias;
     addTask(p, A, b, s.Q_t);
+    ws.wrench_ref = ref.foot_wrench;
+    if (ref.wrench_follows_com_task) {
+      // the commanded centroidal wrench [m (ṙ_CoM − g); −K_D_CM k_G] about the CoM, distributed
+      // over the stance feet by the minimum-norm solution of Σ_f X_f u_f = W
+      Vector6d W;
+      W.head<3>() = model_.totalMass() * (cmd - model_.gravity());
+      W.tail<3>() = -s.K_D_CM * d.h_G.tail<3>();
+      Eigen::Matrix<double, 6, 12> X = Eigen::Matrix<double, 6, 12>::Zero();
+      const int ns = numStanceFeet(ref.contact);
+      int k = 0;
+      for (int f = 0; f < 2; ++f) {
+        if (!inStance(ref.contact, f)) continue;
+        auto Xf = X.middleCols<6>(6 * k++);
+        Xf.topLeftCorner<3, 3>().setIdentity();
+        Xf.bottomRightCorner<3, 3>().setIdentity();
+        Xf.bottomLeftCorner<3, 3>() = math::skew(ws.X_WF[f].translation - d.com);
+      }
+      if (ns == 1) X.rightCols<6>().setZero();
+      // weighted minimum norm, min uᵀ D u: moments cost 10⁴ times more than forces, so that the
+      // moment about the CoM comes from the normal-force split (a line foot has no roll moment)
+      Eigen::Matrix<double, 12, 1> D_inv;
+      D_inv << 1, 1, 1, 1e-4, 1e-4, 1e-4, 1, 1, 1, 1e-4, 1e-4, 1e-4;
+      const Eigen::Matrix<double, 6, 12> XD = X * D_inv.asDiagonal();
+      const Eigen::Matrix<double, 6, 6> XDXt = XD * X.transpose();
+      const Eigen::Matrix<double, 12, 1> u = XD.transpose() * XDXt.ldlt().solve(W);
+      k = 0;
+      for (int f = 0; f < 2; ++f) {
+        ws.wrench_ref[f].setZero();
+        if (inStance(ref.contact, f)) ws.wrench_ref[f] = u.segment<6>(6 * k++);
+      }
+    }
   }
   // torso task, angular rows; the gains act in the desired torso axes (roll, pitch, yaw)
   {
@@ -289,7 +321,7 @@ void TaskSpaceController::buildProblem(const TscReference& ref, TscWorkspace& ws
     p.u.segment<kCwcRows>(kCwcRows * stance) = cone_.b;
     // R_u ‖u^d − u‖²
     p.P.diagonal().segment<6>(wo).setConstant(s.R_u);
-    p.q.segment<6>(wo) = -s.R_u * ref.foot_wrench[f];
+    p.q.segment<6>(wo) = -s.R_u * ws.wrench_ref[f];
     ++stance;
   }
   if (ns == 2) {

@@ -103,7 +103,10 @@ TEST(WbcClosedLoopInproc, StandsInLockstep) {
   EXPECT_FALSE(out.summary["fell"].get<bool>()) << out.summary.dump(2);
   EXPECT_NEAR(out.summary["sim_time_s"].get<double>(), 3.0, 0.01);
   EXPECT_EQ(out.summary["end_reason"].get<std::string>(), "duration");
-  EXPECT_LT(out.com_drift, 0.02) << "CoM drift (m)";
+  // the standing reference moves the CoM over the centre of the heel/toe points, about 2 cm
+  // behind where the nominal posture puts it; beyond that it must not wander
+  EXPECT_LT(out.com_drift, 0.03) << "CoM drift (m)";
+  EXPECT_GT(out.summary["min_torso_height_m"].get<double>(), 0.55);
   EXPECT_LT(out.summary["max_abs_pitch_rad"].get<double>(), 0.05);
   EXPECT_LT(out.summary["max_abs_roll_rad"].get<double>(), 0.05);
 }

@@ -65,6 +65,11 @@ struct TscReference {
   Eigen::Vector3d torso_omega_dot{Eigen::Vector3d::Zero()};     // ω̇^d in W
   // planned wrench u^d of each foot (used for stance feet only), [F; m] at the sole origin in W
   std::array<Vector6d, 2> foot_wrench{Vector6d::Zero(), Vector6d::Zero()};
+  // Without a planner (standing balance) there is no u^d consistent with the task feedback: a
+  // static weight split would make R_u fight every CoM correction. When set, u^d is the
+  // minimum-norm distribution over the stance feet of the centroidal wrench the tasks command:
+  // force m (ṙ_CoM − g), moment about the CoM −K_D_CM k_G.
+  bool wrench_follows_com_task{false};
   // swing-foot task (single support only)
   SwingSample swing{};
 };
@@ -114,6 +119,7 @@ struct TscWorkspace {
   Eigen::MatrixXd task_A;                            // (max task dim x nv)
   Eigen::VectorXd task_b;                            // (max task dim)
   Eigen::Matrix<double, kNumJoints, 1> q_posture{};  // posture reference (arm swing applied)
+  std::array<Vector6d, 2> wrench_ref{Vector6d::Zero(), Vector6d::Zero()};  // u^d used this tick
   // QPs indexed by number of stance feet − 1
   std::array<qp::DenseQpProblem, 2> problem;
   std::array<std::optional<qp::DenseQpSolver>, 2> solver;
