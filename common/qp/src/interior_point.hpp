@@ -37,6 +37,12 @@ struct ProblemVectors {
   const Eigen::VectorXd* x_upper{};  // may be empty
 };
 
+/// STRIDE_QP_TRACE=1 prints one line per iteration to stderr (read once per process).
+inline bool traceEnabled() {
+  static const bool enabled = std::getenv("STRIDE_QP_TRACE") != nullptr;
+  return enabled;
+}
+
 template <class Backend>
 class InteriorPoint {
  public:
@@ -147,7 +153,7 @@ class InteriorPoint {
         message = "iterates became non-finite";
         break;
       }
-      if (std::getenv("STRIDE_QP_TRACE") != nullptr) {
+      if (traceEnabled()) {
         std::fprintf(
             stderr, "it %2d  obj %+.6e  pres %.2e  dres %.2e  gap %.2e  (rel %.1e %.1e %.1e)\n",
             iter, objective_, primal_norm_, r_dual_norm_, gap_, rel_primal_, rel_dual_, rel_gap_);

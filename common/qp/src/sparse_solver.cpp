@@ -152,7 +152,7 @@ class SparseBackend {
     }
     values_.assign(keys.size(), 0.0);
     ldl_.analyze(N, col_ptr, row_idx);
-    if (std::getenv("STRIDE_QP_TRACE") != nullptr) {
+    if (detail::traceEnabled()) {
       std::fprintf(stderr, "sparse KKT: %d x %d, nnz(upper K) = %zu, nnz(L) = %d\n", N, N,
                    keys.size(), ldl_.nonZerosL());
     }
