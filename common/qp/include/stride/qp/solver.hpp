@@ -17,7 +17,9 @@
 
 namespace stride::qp {
 
-/// Dense path: for small problems with dense P, A, G (the task-space QP).
+/// Dense path: problems given as dense matrices (the task-space QP). The KKT system is factorized
+/// by dense Cholesky + Schur complement, or, for matrices that are mostly zeros (the TSC), through
+/// the sparse LDLᵀ on their nonzero pattern; see QpSettings::dense_factorization.
 class DenseQpSolver {
  public:
   explicit DenseQpSolver(const QpDimensions& dims, const QpSettings& settings = {});

@@ -99,8 +99,9 @@ struct QpSettings {
   // Start from the previous solve's primal and dual point (same dimensions), or from the point
   // given by setWarmStart().
   bool warm_start{false};
-  // Check that P is positive semidefinite before solving (an LDLᵀ of P + εI, cost O(n³) dense);
-  // input size, NaN and l ≤ u checks are always done.
+  // Check that P is positive semidefinite before solving (Cholesky, dense, or sparse LDLᵀ of
+  // P + εI with ε = 1e-9·max(1, max|P|)); input size, NaN, symmetry and l ≤ u checks are always
+  // done.
   bool check_convexity{true};
   // Primal and dual regularization of the KKT system (keeps it quasi-definite for redundant
   // equalities and a zero Hessian); the residuals are always those of the unregularized problem.
