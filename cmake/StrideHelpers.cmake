@@ -38,11 +38,21 @@ function(stride_add_test)
     set(T_TIMEOUT 300)
   endif()
   set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_KIND};${T_AREA}" TIMEOUT ${T_TIMEOUT})
+  stride_sanitizer_environment(${T_NAME})
+endfunction()
+
+# Debian's libfastrtps 2.9 frees an RTPSWriter with a mismatched sized delete inside the library;
+# ASan would abort every test that touches Fast DDS on it, so that one check is off in sanitizer runs.
+function(stride_sanitizer_environment name)
+  if(STRIDE_SANITIZE)
+    set_property(TEST ${name} APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=new_delete_type_mismatch=0")
+  endif()
 endfunction()
 
 # stride_label_test(name KIND AREA) labels a test added by hand with add_test().
 function(stride_label_test name kind area)
   set_tests_properties(${name} PROPERTIES LABELS "${kind};${area}")
+  stride_sanitizer_environment(${name})
 endfunction()
 
 # stride_add_benchmark(NAME name SOURCES ... LIBS ...) builds a Google Benchmark binary in bin/.
