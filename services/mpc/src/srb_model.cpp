@@ -105,16 +105,16 @@ void linearizeZeroOrderHold(const MpcModel& model, const StateVector& x_t, const
   InputMatrix Ju;
   srbJacobians(model, x_t, u_t, J, Ju);
   const StateVector e = srbDynamics(model, x_t, u_t) - J * x_t - Ju * u_t;
-  // Φ = Σ (J T)^n / n!,  Ψ = T Σ (J T)^n / (n + 1)!
+  // Φ = Σ (J T)^n / n!,  Ψ = T Σ (J T)^n / (n + 1)!, summed until the terms vanish (‖J T‖ is
+  // about 1 at extreme operating points, so a fixed low order is not enough)
   StateMatrix term = StateMatrix::Identity();
   StateMatrix Phi = StateMatrix::Identity();
   StateMatrix Psi = T_s * StateMatrix::Identity();
-  double factorial = 1.0;
-  for (int n = 1; n <= 5; ++n) {
-    term = (term * J * T_s).eval();
-    factorial *= n;
-    Phi += term / factorial;
-    Psi += T_s * term / (factorial * (n + 1));
+  for (int n = 1; n <= 30; ++n) {
+    term = (term * J * (T_s / n)).eval();  // (J T)^n / n!
+    Phi += term;
+    Psi += (T_s / (n + 1)) * term;
+    if (term.lpNorm<Eigen::Infinity>() < 1e-16 * Phi.lpNorm<Eigen::Infinity>()) break;
   }
   out.A = Phi;
   out.B = Psi * Ju;

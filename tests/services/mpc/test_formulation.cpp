@@ -95,6 +95,37 @@ TEST(SrbLinearization, DiscreteModelIsExactToFirstOrderAtTheOperatingPoint) {
   }
 }
 
+TEST(SrbLinearization, ZeroOrderHoldMatchesAFineIntegrationOfTheLinearizedModel) {
+  const MpcModel model = testModel();
+  std::mt19937 rng(23);
+  const double T_s = 0.04;
+  for (int trial = 0; trial < 10; ++trial) {
+    StateVector x;
+    ControlVector u;
+    randomOperatingPoint(rng, model, x, u);
+    StateMatrix J;
+    InputMatrix Ju;
+    srbJacobians(model, x, u, J, Ju);
+    const StateVector e = srbDynamics(model, x, u) - J * x - Ju * u;
+    // a different held control, integrated finely on ẋ = J x + J_u u + e
+    ControlVector u_held = u;
+    for (int i = 0; i < kNu; ++i) u_held(i) += uniform(rng, -20.0, 20.0);
+    StateVector z = x;
+    const int steps = 4000;
+    for (int i = 0; i < steps; ++i) {
+      const auto rate = [&](const StateVector& s) { return StateVector(J * s + Ju * u_held + e); };
+      const double h = T_s / steps;
+      const StateVector k1 = rate(z), k2 = rate(z + 0.5 * h * k1), k3 = rate(z + 0.5 * h * k2),
+                        k4 = rate(z + h * k3);
+      z += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+    }
+    LinearDynamics zoh;
+    linearizeZeroOrderHold(model, x, u, T_s, zoh);
+    EXPECT_LT((zoh.A * x + zoh.B * u_held + zoh.d - z).lpNorm<Eigen::Infinity>(), 1e-8)
+        << "trial " << trial;
+  }
+}
+
 // Brute-force membership: decompose into heel/toe point forces, friction on each.
 bool inConeByHeelToe(const ControlVector& uF, double mu, double l_t, double l_h, double Fz_max) {
   if (uF(2) > Fz_max) return false;
@@ -375,6 +406,9 @@ TEST(MpcSettingsFile, BadValuesNameFileKeyAndValue) {
   expectError("gamma_F: 1.5\n", "gamma_F");
   expectError("Tsample: 0.04\n", "Tsample");
   expectError("foothold_reference: raibert\n", "raibert");
+  expectError("discretization: rk4\n", "rk4");
+  expectError("disturbance_gain: 2\n", "disturbance_gain");
+  expectError("warm_start: maybe\n", "maybe");
   EXPECT_THROW((void)loadMpcSettings(dir / "does_not_exist.yaml"), MpcConfigError);
 }
 

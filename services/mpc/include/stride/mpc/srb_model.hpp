@@ -59,9 +59,9 @@ void linearizeDiscrete(const MpcModel& model, const StateVector& x_t, const Cont
                        double T_s, LinearDynamics& out);
 
 /// The same linearization discretized exactly for a control held over T_s (zero-order hold):
-/// A = e^{J_x T_s}, B = Ψ J_u, d = Ψ (f − J_x x_t − J_u u_t), Ψ = ∫₀^{T_s} e^{J_x s} ds (series
-/// to fifth order). It keeps the in-step coupling "CoM moves, so the lever arm of F changes"
-/// that forward Euler drops; an option beside the paper's Euler (see docs/mpc.md).
+/// A = e^{J_x T_s}, B = Ψ J_u, d = Ψ (f − J_x x_t − J_u u_t), Ψ = ∫₀^{T_s} e^{J_x s} ds (power
+/// series summed to convergence). It keeps the in-step coupling "CoM moves, so the lever arm of F
+/// changes" that forward Euler drops; an option beside the paper's Euler (see docs/mpc.md).
 void linearizeZeroOrderHold(const MpcModel& model, const StateVector& x_t, const ControlVector& u_t,
                             double T_s, LinearDynamics& out);
 
