@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -241,9 +242,13 @@ ServiceProcess::ServiceProcess(const std::string& binary, bus::Vendor vendor, in
   for (auto& a : argv_storage) argv.push_back(a.data());
   argv.push_back(nullptr);
 
+  const pid_t parent = getpid();
   pid_ = fork();
   if (pid_ < 0) throw std::runtime_error("ServiceProcess: fork failed for " + binary);
   if (pid_ == 0) {
+    // a test that crashes must not leave its service running (and publishing on the domain)
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(127);  // the parent died before prctl took effect
     setenv("STRIDE_DDS", vendor_name.c_str(), 1);
     setenv("STRIDE_DOMAIN", domain_text.c_str(), 1);
     if (!log_file.empty()) {

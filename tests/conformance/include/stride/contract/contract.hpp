@@ -94,8 +94,9 @@ struct ContractReport {
 ContractReport checkContract(const ServiceContract& contract, const CheckOptions& options);
 
 // A service binary run for a test, stopped with SIGTERM (then SIGKILL) by its pid when the object
-// goes. Started as `binary --dds <vendor> --domain <id> args...`, with STRIDE_DDS and
-// STRIDE_DOMAIN set, stdout and stderr into log_file (or inherited when empty).
+// goes; it also gets SIGTERM when the test process dies (PR_SET_PDEATHSIG), so a crashed test
+// leaves nothing running. Started as `binary --dds <vendor> --domain <id> args...`, with STRIDE_DDS
+// and STRIDE_DOMAIN set, stdout and stderr into log_file (or inherited when empty).
 class ServiceProcess {
  public:
   ServiceProcess(const std::string& binary, bus::Vendor vendor, int domain,
