@@ -9,6 +9,14 @@
 #include "stride/mpc/srb_simulator.hpp"
 #include "test_support.hpp"
 
+// AddressSanitizer owns malloc itself; under it the counter is not installed and the test skips.
+#if defined(__SANITIZE_ADDRESS__)
+#define STRIDE_COUNT_MALLOC 0
+#else
+#define STRIDE_COUNT_MALLOC 1
+#endif
+
+#if STRIDE_COUNT_MALLOC
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
@@ -35,11 +43,17 @@ void* realloc(void* p, std::size_t n) {
 }
 void free(void* p) { __libc_free(p); }
 }
+#else
+namespace {
+std::atomic<long> g_allocations{0};
+}
+#endif
 
 namespace stride::mpc {
 namespace {
 
 TEST(MpcNoAllocation, IterationsAfterSetupDoNotAllocate) {
+  if (!STRIDE_COUNT_MALLOC) GTEST_SKIP() << "malloc counting is not possible under AddressSanitizer";
   const MpcModel model = testing::testModel();
   const MpcSettings s;
   MpcWorkspace ws(s, model);
