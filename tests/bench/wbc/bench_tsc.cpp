@@ -3,12 +3,15 @@
 //
 //   build/bin/bench_wbc_tsc --benchmark_repetitions=1
 //
-// Each benchmark times every tick on its own and reports the median and the 99th percentile as
-// counters (median_us, p99_us) next to Google Benchmark's mean.
+// Each benchmark times every tick on its own and reports the median and the 99th percentile of the
+// wall time (median_us, p99_us) and of the thread's CPU time (cpu_median_us, cpu_p99_us) as
+// counters next to Google Benchmark's mean. On a loaded machine the wall-time tail is preemption.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
+#include <string>
 #include <vector>
 
 #include "stride/model/model.hpp"
@@ -24,16 +27,23 @@ const model::RobotModel& robotModel() {
   return m;
 }
 
-void reportPercentiles(benchmark::State& state, std::vector<double>& samples_us) {
+double threadCpuUs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e6 + ts.tv_nsec * 1e-3;
+}
+
+void reportPercentiles(benchmark::State& state, std::vector<double>& samples_us,
+                       const std::string& prefix = "") {
   if (samples_us.empty()) return;
   std::sort(samples_us.begin(), samples_us.end());
   const auto at = [&](double p) {
     return samples_us[std::min(samples_us.size() - 1,
                                static_cast<std::size_t>(p * (samples_us.size() - 1)))];
   };
-  state.counters["median_us"] = at(0.5);
-  state.counters["p99_us"] = at(0.99);
-  state.counters["max_us"] = samples_us.back();
+  state.counters[prefix + "median_us"] = at(0.5);
+  state.counters[prefix + "p99_us"] = at(0.99);
+  state.counters[prefix + "max_us"] = samples_us.back();
 }
 
 // A slightly disturbed standing state (joint and base velocities), so that the velocity terms and
@@ -64,22 +74,29 @@ void tick(benchmark::State& state, ContactState contact) {
     ref.swing.position = ws.X_WF[sw].translation + Eigen::Vector3d(0.02, 0, 0.04);
     ref.swing.velocity = Eigen::Vector3d(0.3, 0, 0.2);
   }
-  std::vector<double> samples_us;
+  std::vector<double> samples_us, cpu_us;
   samples_us.reserve(1 << 20);
+  cpu_us.reserve(1 << 20);
   int failures = 0;
   for (auto _ : state) {
+    const double c0 = threadCpuUs();
     const auto t0 = std::chrono::steady_clock::now();
     const bool ok = tsc.updateState(q, v, ws);
     const TscStatus status = tsc.solve(ref, ws);
     const auto t1 = std::chrono::steady_clock::now();
+    const double c1 = threadCpuUs();
     benchmark::DoNotOptimize(ws.solution.tau.data());
     failures += (!ok || status != TscStatus::kSolved);
-    if (samples_us.size() < samples_us.capacity())
+    if (samples_us.size() < samples_us.capacity()) {
       samples_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+      cpu_us.push_back(c1 - c0);
+    }
   }
   state.counters["qp_iterations"] = ws.solution.qp_iterations;
   state.counters["failures"] = failures;
   reportPercentiles(state, samples_us);
+  reportPercentiles(state, cpu_us, "cpu_");  // thread CPU time: what the tick costs without
+                                             // preemption by other processes
 }
 
 void BM_TscTickStanding(benchmark::State& state) { tick(state, ContactState::kDoubleSupport); }
