@@ -2,5 +2,7 @@
 # separate processes, which Google Benchmark's single-process loop does not model).
 #   build/bin/stride-bench-bus-latency [--count N] [--rate HZ] [--pairs ...] [--json FILE]
 # Figures and the command are in docs/conformance.md ("Latency").
-add_executable(stride-bench-bus-latency bus_latency.cpp)
-target_link_libraries(stride-bench-bus-latency PRIVATE stride::bus)
+if(STRIDE_BUILD_BENCHMARKS)
+  add_executable(stride-bench-bus-latency bus_latency.cpp)
+  target_link_libraries(stride-bench-bus-latency PRIVATE stride::bus)
+endif()
