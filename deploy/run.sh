@@ -6,8 +6,9 @@
 # Services are added by name to STACK below, in start order. When the plant (the loop's clock) is
 # built, run.sh launches it with every other service of the stack that is built; until then it runs
 # the bus demo (a stand-in plant publishing RobotState at 200 Hz and a listener that reports rate
-# and latency). STRIDE_SERVICES=a,b overrides the choice. Stop with Ctrl-C; logs go to
-# logs/run-<time>/ (or --logs DIR).
+# and latency). STRIDE_SERVICES=a,b overrides the choice. Every service gets --scenario
+# (DEFAULT_SCENARIO below, or STRIDE_SCENARIO). Stop with Ctrl-C; logs go to logs/run-<time>/
+# (or --logs DIR).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${STRIDE_BUILD_DIR:-$root/build}"
@@ -16,6 +17,8 @@ build="${STRIDE_BUILD_DIR:-$root/build}"
 STACK=(plant perception mpc wbc)
 # What runs while the plant is not built yet.
 DEMO=(demo-talker demo-listener)
+# The scenario of the main job (the plant needs one); STRIDE_SCENARIO or --scenario override it.
+DEFAULT_SCENARIO="$root/deploy/scenarios/stand_flat.yaml"
 
 "$root/deploy/install-deps.sh"
 "$root/deploy/build.sh"
@@ -39,8 +42,9 @@ case " $* " in
   *" --logs "*) ;;
   *) args+=(--logs "$root/logs/run-$(date +%Y%m%d-%H%M%S)") ;;
 esac
-# a default scenario, once one exists, unless the caller names one
-if [[ -f "$root/deploy/scenarios/default.yaml" && " $* " != *" --scenario "* ]]; then
-  args+=(--scenario "$root/deploy/scenarios/default.yaml")
+# the scenario, unless the caller names one
+scenario="${STRIDE_SCENARIO:-$DEFAULT_SCENARIO}"
+if [[ " $* " != *" --scenario "* && -f "$scenario" ]]; then
+  args+=(--scenario "$scenario")
 fi
 exec "$root/deploy/launch.sh" "${args[@]}" "$@"
