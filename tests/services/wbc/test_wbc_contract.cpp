@@ -28,6 +28,16 @@ const sc::ServiceContract kWbcContract{"wbc",
 
 namespace {
 
+// Whether any heartbeat from index `from` on has this mode and a reason containing `text`.
+bool anyHealth(const std::vector<msg::ServiceHealth>& health, std::size_t from,
+               msg::HealthMode mode, const std::string& text) {
+  for (std::size_t i = from; i < health.size(); ++i)
+    if (health[i].mode == mode &&
+        std::string(health[i].reason.view()).find(text) != std::string::npos)
+      return true;
+  return false;
+}
+
 msg::RobotState standingState(std::int64_t sim_time_ns) {
   static const auto model = stride::model::loadRobotModel(stride::model::defaultModelPath());
   const Eigen::VectorXd q = model.nominalConfiguration();
@@ -119,6 +129,11 @@ TEST_P(WbcContract, OneCommandPerStateSafeModesAndNan) {
     EXPECT_EQ(answers.rbegin()->first, static_cast<std::uint64_t>(kStates));
   }
 
+  std::size_t health_mark = 0;  // heartbeats before the stream first pauses
+  {
+    std::lock_guard lock(mutex);
+    health_mark = health.size();
+  }
   // 2. NaN: refused at the bus boundary, never answered, and the next good state is answered
   msg::RobotState bad = standingState(sim + 1'000'000);
   bad.joint_velocity[2] = std::numeric_limits<double>::quiet_NaN();
@@ -132,11 +147,8 @@ TEST_P(WbcContract, OneCommandPerStateSafeModesAndNan) {
     std::lock_guard lock(mutex);
     EXPECT_EQ(answers.count(good_seq), 1u) << "the state after a NaN state was not answered";
     EXPECT_EQ(answers.size(), static_cast<std::size_t>(kStates + 1));
-    // standing balance without a plan is reported
-    ASSERT_FALSE(health.empty());
-    EXPECT_EQ(health.back().mode, msg::HealthMode::HEALTH_DEGRADED);
-    EXPECT_NE(std::string(health.back().reason.view()).find("no plan"), std::string::npos)
-        << health.back().reason.view();
+    // standing balance without a plan was reported while the states flowed
+    EXPECT_TRUE(anyHealth(health, 0, msg::HealthMode::HEALTH_DEGRADED, "no plan"));
     damping_commands = 0;
   }
 
@@ -145,10 +157,8 @@ TEST_P(WbcContract, OneCommandPerStateSafeModesAndNan) {
   {
     std::lock_guard lock(mutex);
     EXPECT_GE(damping_commands, 10) << "no joint-damping commands on a stale state stream";
-    ASSERT_FALSE(health.empty());
-    EXPECT_EQ(health.back().mode, msg::HealthMode::HEALTH_SAFE_STOP);
-    EXPECT_NE(std::string(health.back().reason.view()).find("stale"), std::string::npos)
-        << health.back().reason.view();
+    EXPECT_TRUE(anyHealth(health, health_mark, msg::HealthMode::HEALTH_SAFE_STOP, "stale"));
+    health_mark = health.size();
   }
   // 4. the state comes back: answered again, and the heartbeat leaves SAFE_STOP
   sim += 1'000'000;
@@ -158,7 +168,8 @@ TEST_P(WbcContract, OneCommandPerStateSafeModesAndNan) {
   {
     std::lock_guard lock(mutex);
     EXPECT_EQ(answers.count(back_seq), 1u);
-    EXPECT_NE(health.back().mode, msg::HealthMode::HEALTH_SAFE_STOP);
+    // back to standing balance (and, 50 ms later, stale again: this test stops sending)
+    EXPECT_TRUE(anyHealth(health, health_mark, msg::HealthMode::HEALTH_DEGRADED, "no plan"));
   }
   EXPECT_TRUE(wbc.running());
 }
