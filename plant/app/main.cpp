@@ -4,11 +4,13 @@
 //   stride-plant --scenario deploy/scenarios/stand_flat.yaml [--dds fast|cyclone|inproc]
 //                [--domain N] [--mode lockstep|realtime] [--log-dir DIR] [--duration S]
 //                [--model URDF] [--quiet] [--joint-pd KP,KD]
+// Without --scenario: $STRIDE_SCENARIO, else deploy/scenarios/default.yaml.
 // --joint-pd runs without the bus under the plant's own joint PD on the nominal posture (a
 // stand-in controller to check a scenario, its contacts and its log).
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <sstream>
@@ -26,7 +28,7 @@ void onSignal(int) { g_stop.store(true); }
 
 void usage() {
   std::fprintf(stderr,
-               "usage: stride-plant --scenario FILE [--dds fast|cyclone|inproc] [--domain N]\n"
+               "usage: stride-plant [--scenario FILE] [--dds fast|cyclone|inproc] [--domain N]\n"
                "                    [--mode lockstep|realtime] [--log-dir DIR] [--duration S]\n"
                "                    [--model URDF] [--quiet] [--joint-pd KP,KD]\n");
 }
@@ -73,7 +75,11 @@ int main(int argc, char** argv) {
       }
       throw std::invalid_argument("unknown argument '" + a + "'");
     }
-    if (scenario_path.empty()) throw std::invalid_argument("--scenario FILE is required");
+    // no --scenario: $STRIDE_SCENARIO (deploy/launch.sh sets it), else the shipped default
+    if (scenario_path.empty()) {
+      const char* env = std::getenv("STRIDE_SCENARIO");
+      scenario_path = env && *env ? env : STRIDE_PLANT_SCENARIO_DIR "/default.yaml";
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "stride-plant: %s\n", e.what());
     usage();

@@ -38,8 +38,8 @@ fs::path scratchDir(const std::string& name) {
 }
 
 TEST(Scenario, ShippedFilesParse) {
-  for (const char* name :
-       {"stand_flat", "push_paper", "wave_field", "slope", "rough_patches", "drop_flat"}) {
+  for (const char* name : {"default", "stand_flat", "push_paper", "wave_field", "slope",
+                           "rough_patches", "drop_flat"}) {
     SCOPED_TRACE(name);
     const Scenario sc = loadScenario(kScenarioDir + name + ".yaml");
     EXPECT_EQ(sc.name, name);
