@@ -26,7 +26,7 @@ namespace stride::plant {
 enum class StepMethod {
   kWorldStep,  // dWorldStep: the exact (Dantzig LCP) solve, ~160 µs a step here (6× real time)
   kQuickStep,  // dWorldQuickStep: projected Gauss-Seidel, `quickstep_iterations` sweeps; stride's
-               // default at 40 sweeps: ~70 µs (14× real time), accelerations within ~2 % of the
+               // default at 40 sweeps: ~70 µs (14× real time), accelerations within 2.3 % of the
                // exact solve (measurements in docs/plant.md)
 };
 StepMethod stepMethodFromString(const std::string& name);  // "world_step" | "quick_step"
