@@ -15,8 +15,10 @@ ServiceContract mpcServiceContract() {
 }
 
 Observation observeRobotState(const model::RobotModel& robot, model::RobotData& data,
-                              const msg::RobotState& s, int stance_foot, double yaw_hint) {
-  Eigen::VectorXd q(robot.nq()), v(robot.nv());
+                              const msg::RobotState& s, int stance_foot, double yaw_hint,
+                              Eigen::VectorXd& q, Eigen::VectorXd& v) {
+  if (q.size() != robot.nq()) q.resize(robot.nq());
+  if (v.size() != robot.nv()) v.resize(robot.nv());
   for (int i = 0; i < 3; ++i) q(i) = s.base_position[static_cast<std::size_t>(i)];
   for (int i = 0; i < 4; ++i) q(3 + i) = s.base_orientation[static_cast<std::size_t>(i)];
   for (int i = 0; i < 3; ++i) {
@@ -53,6 +55,8 @@ MpcService::MpcService(bus::Participant& participant, const MpcSettings& setting
     : settings_(settings),
       robot_(robot),
       data_(robot),
+      q_(Eigen::VectorXd::Zero(robot.nq())),
+      v_(Eigen::VectorXd::Zero(robot.nv())),
       model_(makeMpcModel(robot)),
       workspace_(settings, model_),
       state_in_(participant, bus::topics::kRobotState),
@@ -134,7 +138,8 @@ bool MpcService::cycle(std::chrono::steady_clock::time_point now) {
     gait_.stance_foot = otherFoot(gait_.stance_foot);
     gait_.stance_start += settings_.T_st;
   }
-  const Observation obs = observeRobotState(robot_, data_, state_, gait_.stance_foot, last_yaw_);
+  const Observation obs =
+      observeRobotState(robot_, data_, state_, gait_.stance_foot, last_yaw_, q_, v_);
   last_yaw_ = obs.x(state::kRpy + 2);
   gait_.stance_yaw = obs.stance_yaw;
 

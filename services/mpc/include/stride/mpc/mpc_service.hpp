@@ -31,9 +31,11 @@ struct Observation {
   double stance_yaw{0.0};
   double time{0.0};
 };
+/// `q` and `v` are scratch of sizes nq and nv (resized when they are not, which allocates).
 [[nodiscard]] Observation observeRobotState(const model::RobotModel& robot, model::RobotData& data,
                                             const msg::RobotState& state, int stance_foot,
-                                            double yaw_hint);
+                                            double yaw_hint, Eigen::VectorXd& q,
+                                            Eigen::VectorXd& v);
 
 class MpcService {
  public:
@@ -53,6 +55,7 @@ class MpcService {
   MpcSettings settings_;
   const model::RobotModel& robot_;
   model::RobotData data_;
+  Eigen::VectorXd q_, v_;  // scratch (nq, nv)
   MpcModel model_;
   MpcWorkspace workspace_;
   MpcPlan plan_{};
