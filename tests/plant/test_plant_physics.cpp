@@ -186,7 +186,7 @@ TEST(PlantFreeFlight, ConservesEnergyAndMomentum) {
 // ODE's acceleration is the finite difference (v_{k+1} − v_k)/h after one warm-up step (ODE keeps
 // J v = 0 at the previous pose, so its first step misses the J̇ v term). The semi-implicit Euler
 // step makes the difference O(h); at h = 0.1 ms we require 0.5 % of ‖v̇‖∞ on every component with
-// the exact solver (it achieves 0.16 %), 5 % with 50 quickstep sweeps (1.3 %: projected
+// the exact solver (it achieves 0.16 %), 5 % with the default 40 quickstep sweeps (2.6 %: projected
 // Gauss-Seidel leaves residual constraint error).
 void crossCheck(StepMethod method, double tolerance, int iterations) {
   const model::RobotModel& robot = robotModel();
@@ -228,7 +228,7 @@ TEST(PlantCrossCheck, OdeAccelerationsMatchModelDynamicsWorldStep) {
 }
 
 TEST(PlantCrossCheck, OdeAccelerationsMatchModelDynamicsQuickStep) {
-  crossCheck(StepMethod::kQuickStep, 5e-2, 50);
+  crossCheck(StepMethod::kQuickStep, 5e-2, PlantSettings{}.quickstep_iterations);
 }
 
 TEST(PlantContact, DropOntoFlatGroundNeitherBouncesNorSinks) {
