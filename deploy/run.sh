@@ -17,8 +17,9 @@ build="${STRIDE_BUILD_DIR:-$root/build}"
 STACK=(plant perception mpc wbc)
 # What runs while the plant is not built yet.
 DEMO=(demo-talker demo-listener)
-# The scenario of the main job (the plant needs one); STRIDE_SCENARIO or --scenario override it.
-DEFAULT_SCENARIO="$root/deploy/scenarios/stand_flat.yaml"
+# The scenario of the main job (the plant needs one): deploy/scenarios/default.yaml (the plant
+# owner's choice); STRIDE_SCENARIO or --scenario override it.
+DEFAULT_SCENARIO="$root/deploy/scenarios/default.yaml"
 
 "$root/deploy/install-deps.sh"
 "$root/deploy/build.sh"
