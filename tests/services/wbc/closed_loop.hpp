@@ -44,13 +44,19 @@ inline nlohmann::json readJson(const std::string& path) {
   return nlohmann::json::parse(in);
 }
 
-/// Largest horizontal distance of the base from where it started (m).
-inline double maxBaseDrift(const RunLog& log, const std::string& x_col, const std::string& y_col) {
+/// Largest horizontal distance (m) of the base from where it was at sim time `from_s`, over the
+/// rows after it. The standing reference first moves the CoM over the centre of the support
+/// polygon (about 2.5 cm back from the nominal posture); drift is what happens after that.
+inline double maxBaseDrift(const RunLog& log, const std::string& x_col, const std::string& y_col,
+                           double from_s = 0.0) {
   if (log.rows.empty()) return 1e9;
-  const int ix = log.column(x_col), iy = log.column(y_col);
-  const double x0 = log.rows.front()[ix], y0 = log.rows.front()[iy];
+  const int it = log.column("time"), ix = log.column(x_col), iy = log.column(y_col);
+  std::size_t first = 0;
+  while (first + 1 < log.rows.size() && log.rows[first][it] < from_s) ++first;
+  const double x0 = log.rows[first][ix], y0 = log.rows[first][iy];
   double worst = 0.0;
-  for (const auto& r : log.rows) worst = std::max(worst, std::hypot(r[ix] - x0, r[iy] - y0));
+  for (std::size_t i = first; i < log.rows.size(); ++i)
+    worst = std::max(worst, std::hypot(log.rows[i][ix] - x0, log.rows[i][iy] - y0));
   return worst;
 }
 

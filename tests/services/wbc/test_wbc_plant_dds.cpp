@@ -1,6 +1,7 @@
 // End-to-end over DDS: deploy/launch.sh starts stride-plant and stride-wbc as separate processes
 // (lockstep, standing scenario, a few seconds of sim). Asserts from the run's JSON summary that the
-// robot did not fall and reached the end, and from its log that the base drifted less than 3 cm.
+// robot did not fall and reached the end, and from its log that the base drifted less than 5 mm
+// after the first second (in which the standing reference moves the CoM over the support centre).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -36,7 +37,8 @@ void standOverDds(const std::string& dds, int domain) {
   EXPECT_NEAR(summary["sim_time_s"].get<double>(), 3.0, 0.01);
   EXPECT_GT(summary["min_torso_height_m"].get<double>(), 0.55);
   const auto log = readCsv(summary["csv"].get<std::string>());
-  EXPECT_LT(maxBaseDrift(log, "base_x", "base_y"), 0.03) << "base drift (m)";
+  EXPECT_LT(maxBaseDrift(log, "base_x", "base_y"), 0.04) << "base motion (m)";
+  EXPECT_LT(maxBaseDrift(log, "base_x", "base_y", 1.0), 0.005) << "base drift after 1 s (m)";
 }
 
 TEST(WbcPlantOverDds, StandsInLockstepOnCyclone) { standOverDds("cyclone", 71); }
