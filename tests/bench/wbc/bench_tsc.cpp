@@ -54,8 +54,13 @@ void standingState(Eigen::VectorXd& q, Eigen::VectorXd& v) {
   for (int i = 0; i < v.size(); ++i) v(i) = 0.05 * std::sin(1.7 * i);
 }
 
+// The settings the service runs with (deploy/config/tsc.yaml: Table II, QP tolerance 1e-6).
+TscSettings deployedSettings() {
+  return loadTscSettings(std::string(STRIDE_SOURCE_DIR) + "/deploy/config/tsc.yaml");
+}
+
 void tick(benchmark::State& state, ContactState contact) {
-  TscSettings settings = TscSettings::paperDefaults();
+  TscSettings settings = deployedSettings();
   settings.safety.qp_dump_dir.clear();
   const TaskSpaceController tsc(robotModel(), settings);
   TscWorkspace ws(robotModel(), tsc.settings());
@@ -104,7 +109,7 @@ void BM_TscTickSingleSupport(benchmark::State& state) { tick(state, ContactState
 
 // The model update alone, for the split of the tick.
 void BM_TscModelUpdate(benchmark::State& state) {
-  const TaskSpaceController tsc(robotModel(), TscSettings::paperDefaults());
+  const TaskSpaceController tsc(robotModel(), deployedSettings());
   TscWorkspace ws(robotModel(), tsc.settings());
   Eigen::VectorXd q, v;
   standingState(q, v);
