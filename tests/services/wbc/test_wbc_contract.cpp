@@ -53,7 +53,8 @@ msg::RobotState standingState(std::int64_t sim_time_ns) {
 
 class WbcContract : public ::testing::TestWithParam<bus::Vendor> {
  protected:
-  int domain() const { return GetParam() == bus::Vendor::kFast ? 60 : 61; }
+  // domains outside those of tests/conformance (10-99) and of the bus tests (100-220)
+  int domain() const { return GetParam() == bus::Vendor::kFast ? 224 : 225; }
   std::string logFile() const {
     return std::string(STRIDE_BINARY_DIR) + "/stride-wbc-contract-" +
            std::string(bus::toString(GetParam())) + ".log";

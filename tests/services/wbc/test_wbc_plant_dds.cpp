@@ -41,9 +41,9 @@ void standOverDds(const std::string& dds, int domain) {
   EXPECT_LT(maxBaseDrift(log, "base_x", "base_y", 1.0), 0.005) << "base drift after 1 s (m)";
 }
 
-TEST(WbcPlantOverDds, StandsInLockstepOnCyclone) { standOverDds("cyclone", 71); }
+TEST(WbcPlantOverDds, StandsInLockstepOnCyclone) { standOverDds("cyclone", 226); }
 TEST(WbcPlantOverDds, StandsInLockstepFastPlantCycloneWbc) {
-  standOverDds("plant=fast,wbc=cyclone", 72);
+  standOverDds("plant=fast,wbc=cyclone", 227);
 }
 
 }  // namespace
