@@ -37,8 +37,9 @@ struct Pattern {
   bool matches(const SpMat& m) const {
     if (m.rows() != rows || m.cols() != cols || !m.isCompressed()) return false;
     if (static_cast<std::size_t>(m.nonZeros()) != inner.size()) return false;
-    return std::memcmp(outer.data(), m.outerIndexPtr(), outer.size() * sizeof(int)) == 0 &&
-           std::memcmp(inner.data(), m.innerIndexPtr(), inner.size() * sizeof(int)) == 0;
+    // std::equal, not memcmp: an empty pattern may have null data pointers
+    return std::equal(outer.begin(), outer.end(), m.outerIndexPtr()) &&
+           std::equal(inner.begin(), inner.end(), m.innerIndexPtr());
   }
 };
 
