@@ -561,7 +561,11 @@ def gen_fastdds(p):
         if f.kind == "enum":
             return f"{d_expr} = static_cast<::{m}::{f.type_name}>({s_expr});"
         if f.kind == "string":
-            return f"{d_expr}.assign({s_expr}.data(), {s_expr}.size());"
+            # not fixed_string::assign(data, size): in Fast DDS 2.9 it does not write the
+            # terminator, so a shorter string over a longer one in the (reused) writer sample goes
+            # out with the old tail ("done" over "written" -> "doneten"); operator=(const char*)
+            # copies up to and including the '\\0' (a BoundedString is always terminated)
+            return f"{d_expr} = {s_expr}.c_str();"
         return f"toVendor({s_expr}, {d_expr});"
 
     def from_elem(f, s_expr, d_expr):

@@ -95,6 +95,26 @@ TEST(Messages, FullLengthStringSurvivesBothVendors) {
   EXPECT_EQ(back_f.source_id.view(), std::string(31, 'x'));
 }
 
+// The writer reuses one vendor sample: a shorter string written over a longer one must go out
+// as itself, not with the longer one's tail (Fast DDS 2.9's fixed_string::assign(data, n) leaves
+// the old terminator; its serializer then sends "doneten" for "done" after "written").
+TEST(Messages, ShorterStringOverLongerOneSerializesAsItself) {
+  LockstepAck first{}, second{};
+  first.service.assign("written");
+  second.service.assign("done");
+  ::stride::LockstepAck vendor;
+  fastdds::toVendor(first, vendor);
+  fastdds::toVendor(second, vendor);
+  ::stride::LockstepAckPubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&vendor)());
+  ASSERT_TRUE(type.serialize(&vendor, &payload));
+  ::stride::LockstepAck received;
+  ASSERT_TRUE(type.deserialize(&payload, &received));
+  LockstepAck back{};
+  fastdds::fromVendor(received, back);
+  EXPECT_EQ(back.service.view(), "done");
+}
+
 TEST(Messages, FiniteCheckFindsNanAndInfInNestedArrays) {
   auto plan = makePattern<LocomotionPlan>(1);
   EXPECT_TRUE(isFinite(plan));

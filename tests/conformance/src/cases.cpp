@@ -122,6 +122,34 @@ CaseResult failAndTell(Channel& channel, std::string message) {
   return fail(std::move(message));
 }
 
+// ---- the closing handshake -----------------------------------------------------------------
+// A side must not leave while the other still needs it: the DDS entities of a side that exits go
+// away with it, and the other side's pending checks (e.g. the writer's incompatible-QoS event,
+// which a Cyclone writer raises only once it has discovered the reader) or the delivery of its
+// last note would then race the exit. So every case ends with the same three steps:
+//   sub: sends its final note ("ok", "missed", ...), then awaits the publisher's "done";
+//   pub: runs its own last checks, then sends "done" (or "fail: ..."), then awaits "bye";
+//   sub: on "done" sends "bye" and leaves.
+// Each note is sent by a side that stays until the note's receipt is confirmed by the next one,
+// except "bye", whose loss costs only the publisher's linger (kByeWait), never a verdict.
+constexpr auto kByeWait = 3s;
+
+// Publisher side, after its verdict is known and it passed.
+CaseResult finishPub(Channel& channel, CaseResult result) {
+  channel.send("done");
+  (void)channel.await("bye", Clock::now() + kByeWait);  // not an assertion: see above
+  return result;
+}
+
+// Subscriber side, after it sent its final note and passed; fails when the publisher fails or
+// never confirms.
+CaseResult finishSub(Channel& channel, CaseResult result, Clock::time_point deadline) {
+  if (auto why = channel.await("done", deadline); !why.empty()) return fail(why);
+  channel.send("bye");
+  std::this_thread::sleep_for(100ms);  // let "bye" leave before the participant goes
+  return result;
+}
+
 std::string describe(const bus::EndpointStatus& s) {
   return "samples=" + std::to_string(s.samples) + " matched=" + std::to_string(s.matched) +
          " matched_total=" + std::to_string(s.matched_total) +
@@ -267,8 +295,8 @@ CaseResult fieldsPub(const CaseOptions& o) {
   if (!outcome)
     return fail("timed out waiting for the other side's '" + std::string(awaited) + "'");
   if (!outcome->empty()) return fail(*outcome);
-  return pass("all " + std::to_string(writers.size()) +
-              " topic types written; subscriber confirmed");
+  return finishPub(channel, pass("all " + std::to_string(writers.size()) +
+                                 " topic types written; subscriber confirmed"));
 }
 
 CaseResult fieldsSub(const CaseOptions& o) {
@@ -306,9 +334,10 @@ CaseResult fieldsSub(const CaseOptions& o) {
     return failAndTell(channel, "no intact sample of both patterns on: " + missing);
   }
   channel.send("ok");
-  std::this_thread::sleep_for(200ms);
-  return pass("every field of all " + std::to_string(checkers.size()) +
-              " topic types arrived intact, both patterns");
+  return finishSub(channel,
+                   pass("every field of all " + std::to_string(checkers.size()) +
+                        " topic types arrived intact, both patterns"),
+                   deadline);
 }
 
 // ---- deadlines -----------------------------------------------------------------------------
@@ -339,8 +368,10 @@ CaseResult deadlineCompatiblePub(const CaseOptions& o) {
     return fail("timed out waiting for the other side's '" + std::string(awaited) + "'");
   if (!outcome->empty()) return fail(*outcome);
   const auto s = writer.status();
-  if (s.incompatible_qos != 0) return fail("writer saw incompatible QoS: " + describe(s));
-  return pass("offered 100 ms / requested 200 ms: data flowed, no incompatible QoS");
+  if (s.incompatible_qos != 0)
+    return failAndTell(channel, "writer saw incompatible QoS: " + describe(s));
+  return finishPub(channel,
+                   pass("offered 100 ms / requested 200 ms: data flowed, no incompatible QoS"));
 }
 
 CaseResult deadlineCompatibleSub(const CaseOptions& o) {
@@ -354,8 +385,9 @@ CaseResult deadlineCompatibleSub(const CaseOptions& o) {
   const auto s = reader.status();
   if (s.incompatible_qos != 0) return failAndTell(channel, "incompatible QoS: " + describe(s));
   channel.send("ok");
-  std::this_thread::sleep_for(200ms);
-  return pass("received " + std::to_string(s.samples) + " samples, no incompatible QoS");
+  return finishSub(channel,
+                   pass("received " + std::to_string(s.samples) + " samples, no incompatible QoS"),
+                   deadline);
 }
 
 // writer offers 200 ms, reader requests 50 ms: incompatible, both sides get the event, no data.
@@ -374,11 +406,14 @@ CaseResult deadlineIncompatiblePub(const CaseOptions& o) {
     return fail("timed out waiting for the other side's '" + std::string(awaited) + "'");
   if (!outcome->empty()) return fail(*outcome);
   if (!waitUntil([&] { return writer.status().incompatible_qos >= 1; }, deadline)) {
-    return fail("writer got no incompatible-QoS event: " + describe(writer.status()));
+    return failAndTell(channel,
+                       "writer got no incompatible-QoS event: " + describe(writer.status()));
   }
-  if (writer.status().matched != 0) return fail("writer matched: " + describe(writer.status()));
-  return pass("offered 200 ms / requested 50 ms: incompatible-QoS event on the writer: " +
-              describe(writer.status()));
+  if (writer.status().matched != 0)
+    return failAndTell(channel, "writer matched: " + describe(writer.status()));
+  return finishPub(channel,
+                   pass("offered 200 ms / requested 50 ms: incompatible-QoS event on the writer: " +
+                        describe(writer.status())));
 }
 
 CaseResult deadlineIncompatibleSub(const CaseOptions& o) {
@@ -395,8 +430,8 @@ CaseResult deadlineIncompatibleSub(const CaseOptions& o) {
     return failAndTell(channel, "incompatible deadlines yet data/match: " + describe(s));
   }
   channel.send("ok");
-  std::this_thread::sleep_for(200ms);
-  return pass("incompatible-QoS event on the reader, no data: " + describe(s));
+  return finishSub(channel, pass("incompatible-QoS event on the reader, no data: " + describe(s)),
+                   deadline);
 }
 
 // both sides 100 ms; the writer stops writing: offered and requested deadline-missed fire.
@@ -425,7 +460,8 @@ CaseResult deadlineMissedPub(const CaseOptions& o) {
         channel, "writer: no offered-deadline-missed after stopping: " + describe(writer.status()));
   }
   if (auto why = channel.await("missed", deadline); !why.empty()) return fail(why);
-  return pass("offered deadline missed after the writer stopped: " + describe(writer.status()));
+  return finishPub(channel, pass("offered deadline missed after the writer stopped: " +
+                                 describe(writer.status())));
 }
 
 CaseResult deadlineMissedSub(const CaseOptions& o) {
@@ -444,8 +480,10 @@ CaseResult deadlineMissedSub(const CaseOptions& o) {
                                     describe(reader.status()));
   }
   channel.send("missed");
-  std::this_thread::sleep_for(200ms);
-  return pass("requested deadline missed after the writer stopped: " + describe(reader.status()));
+  return finishSub(
+      channel,
+      pass("requested deadline missed after the writer stopped: " + describe(reader.status())),
+      deadline);
 }
 
 // ---- durability: a late joiner gets the last sample of a transient-local topic
@@ -460,7 +498,8 @@ CaseResult lateJoinerPub(const CaseOptions& o) {
   // only now may the reader exist: everything it gets comes from the writer's durability
   channel.send("written");
   if (auto why = channel.await("ok", deadline); !why.empty()) return fail(why);
-  return pass("wrote 3 samples before the reader existed; the late joiner got the last");
+  return finishPub(channel,
+                   pass("wrote 3 samples before the reader existed; the late joiner got the last"));
 }
 
 CaseResult lateJoinerSub(const CaseOptions& o) {
@@ -494,8 +533,7 @@ CaseResult lateJoinerSub(const CaseOptions& o) {
                  describe(s).c_str());
   }
   channel.send("ok");
-  std::this_thread::sleep_for(200ms);
-  return pass("late joiner received exactly the last sample (seq 3)");
+  return finishSub(channel, pass("late joiner received exactly the last sample (seq 3)"), deadline);
 }
 
 // ---- domains are isolated --------------------------------------------------------------------
@@ -518,9 +556,11 @@ CaseResult domainsPub(const CaseOptions& o) {
     return fail("timed out waiting for the other side's '" + std::string(awaited) + "'");
   if (!outcome->empty()) return fail(*outcome);
   if (writer.status().matched != 1) {
-    return fail("writer should match exactly the same-domain reader: " + describe(writer.status()));
+    return failAndTell(channel, "writer should match exactly the same-domain reader: " +
+                                    describe(writer.status()));
   }
-  return pass("domain " + std::to_string(o.domain) + " writer matched only its own domain");
+  return finishPub(
+      channel, pass("domain " + std::to_string(o.domain) + " writer matched only its own domain"));
 }
 
 CaseResult domainsSub(const CaseOptions& o) {
@@ -541,10 +581,11 @@ CaseResult domainsSub(const CaseOptions& o) {
                                     std::to_string(o.domain) + ": " + describe(s));
   }
   channel.send("ok");
-  std::this_thread::sleep_for(200ms);
-  return pass("domain " + std::to_string(o.domain + 1) + " reader saw nothing while domain " +
-              std::to_string(o.domain) + " got " + std::to_string(same.status().samples) +
-              " samples");
+  return finishSub(
+      channel,
+      pass("domain " + std::to_string(o.domain + 1) + " reader saw nothing while domain " +
+           std::to_string(o.domain) + " got " + std::to_string(same.status().samples) + " samples"),
+      deadline);
 }
 
 // ---- deleting a writer unmatches it ----------------------------------------------------------
@@ -567,11 +608,11 @@ CaseResult unmatchPub(const CaseOptions& o) {
     return fail("timed out waiting for the other side's '" + std::string(awaited) + "'");
   if (!outcome->empty()) return fail(*outcome);
   if (writer->status().matched != 1)
-    return fail("writer not matched: " + describe(writer->status()));
+    return failAndTell(channel, "writer not matched: " + describe(writer->status()));
   writer.reset();  // deletes the DDS writer; the participant stays
   channel.send("deleted");
   if (auto why = channel.await("unmatched", deadline); !why.empty()) return fail(why);
-  return pass("deleted the writer; the reader reported the unmatch");
+  return finishPub(channel, pass("deleted the writer; the reader reported the unmatch"));
 }
 
 CaseResult unmatchSub(const CaseOptions& o) {
@@ -591,8 +632,9 @@ CaseResult unmatchSub(const CaseOptions& o) {
     return failAndTell(channel, "writer deleted but still matched: " + describe(reader.status()));
   }
   channel.send("unmatched");
-  std::this_thread::sleep_for(200ms);
-  return pass("writer deletion unmatched the reader: " + describe(reader.status()));
+  return finishSub(channel,
+                   pass("writer deletion unmatched the reader: " + describe(reader.status())),
+                   deadline);
 }
 
 constexpr std::array<Case, 7> kCases{{
