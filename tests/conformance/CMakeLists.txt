@@ -7,8 +7,9 @@
 #   test_conformance_inproc  ctest: every case on the in-process backend, both sides in one process
 #   stride_contract          the interface-contract harness library (stride::contract)
 #
-# Domain ids: this folder uses 10..99 (stride::bus unit tests use 100..220), one or two per test,
-# so that ctest -j runs tests in parallel without cross-talk.
+# Domain ids: this folder owns 10..99 of the allocation in common/bus/include/stride/bus/
+# test_domains.hpp (table in docs/bus.md): 10..89 for the pair cases below, two per test, 90/91
+# test_contract_demo, 98 test_netns_interop; so that ctest -j never runs two tests on one domain.
 
 if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3)
@@ -52,6 +53,11 @@ foreach(case_name IN LISTS conformance_cases)
     endforeach()
   endforeach()
 endforeach()
+
+if(conformance_domain GREATER 88)
+  message(FATAL_ERROR "tests/conformance: the pair cases need domains up to ${conformance_domain}, "
+                      "beyond 10..89 (see stride/bus/test_domains.hpp)")
+endif()
 
 # Self-test: a publisher that corrupts one field must make the pair fail, naming the field.
 add_test(NAME conformance.fields.detects_corruption

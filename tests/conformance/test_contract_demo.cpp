@@ -3,6 +3,7 @@
 // worked example of docs/conformance.md.
 #include <gtest/gtest.h>
 
+#include "stride/bus/test_domains.hpp"
 #include "stride/contract/contract.hpp"
 
 namespace sc = stride::contract;
@@ -19,7 +20,8 @@ const sc::ServiceContract kDemoTalker{
 class DemoTalkerContract : public ::testing::TestWithParam<bus::Vendor> {};
 
 TEST_P(DemoTalkerContract, KeepsItsContract) {
-  const int domain = GetParam() == bus::Vendor::kFast ? 90 : 91;
+  const int domain = GetParam() == bus::Vendor::kFast ? bus::test_domains::kTestContractDemoFast
+                                                      : bus::test_domains::kTestContractDemoCyclone;
   sc::ServiceProcess talker(STRIDE_BINARY_DIR "/bin/stride-demo-talker", GetParam(), domain,
                             {"--rate", "200"});
   const auto report = sc::checkContract(

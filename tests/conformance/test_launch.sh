@@ -57,13 +57,13 @@ expect_error "unknown option" "unknown option '--frobnicate'" --services sleeper
 
 # one service dies: the others are stopped, the launcher exits with its status
 "$launch" --bin "$bin" --logs "$work/crash" --services sleeper,crasher \
-  --dds cyclone,sleeper=fast --domain 17 >"$work/crash.out" 2>&1
+  --dds cyclone,sleeper=fast --domain 7 >"$work/crash.out" 2>&1
 status=$?
 check "a dying service's status becomes the launcher's (got $status)" $((status != 3))
 grep -q "got SIGTERM" "$work/crash/sleeper.log"
 check "the surviving service got SIGTERM" $?
-grep -q "args: --dds fast --domain 17" "$work/crash/sleeper.log" &&
-  grep -q "env: dds=fast domain=17 service=sleeper" "$work/crash/sleeper.log"
+grep -q "args: --dds fast --domain 7" "$work/crash/sleeper.log" &&
+  grep -q "env: dds=fast domain=7 service=sleeper" "$work/crash/sleeper.log"
 check "vendor and domain reach the service as flags and environment" $?
 
 # SIGTERM to the launcher: clean stop, exit 0

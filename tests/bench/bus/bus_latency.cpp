@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "stride/bus/bus.hpp"
+#include "stride/bus/test_domains.hpp"
 
 namespace {
 
@@ -249,7 +250,12 @@ int main(int argc, char** argv) {
   }
   if (count <= 0) usage("--count must be positive");
   if (!(rate_hz > 0)) usage("--rate must be positive");
-  if (!domain_given) domain = 230 - static_cast<int>(getpid() % 8);  // away from the tests' ids
+  // the benchmarks' range of stride/bus/test_domains.hpp, away from every test's domain; by pid so
+  // that two benchmark runs at once do not meet
+  if (!domain_given) {
+    constexpr auto kRange = bus::test_domains::kBench;
+    domain = kRange.first + static_cast<int>(getpid() % (kRange.last - kRange.first + 1));
+  }
   try {
     if (role == "pong") {
       const bus::Vendor vendor = bus::parseVendor(dds);

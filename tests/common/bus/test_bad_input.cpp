@@ -11,6 +11,7 @@
 
 #include "stride.h"  // Cyclone's generated C types, to inject what a stride Writer refuses to send
 #include "stride/bus/bus.hpp"
+#include "stride/bus/test_domains.hpp"
 #include "stride/msg/cyclone_convert.hpp"
 
 namespace {
@@ -20,7 +21,8 @@ namespace bus = stride::bus;
 namespace msg = stride::msg;
 using bus::Vendor;
 
-int testDomain() { return 100 + static_cast<int>((getpid() + 60) % 120); }
+// fixed (stride/bus/test_domains.hpp): 110..112
+int testDomain() { return bus::test_domains::kTestBadInput; }
 
 // Runs f, expects a BusError whose one-line message contains every needle.
 template <class F>

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "stride/bus/bus.hpp"
+#include "stride/bus/test_domains.hpp"
 #include "stride/msg/test_pattern.hpp"
 
 namespace {
@@ -22,7 +23,8 @@ namespace msg = stride::msg;
 
 // A domain of its own per test process, so parallel ctest runs (conformance, other engineers)
 // on this host do not cross-talk.
-int testDomain() { return 100 + static_cast<int>(getpid() % 120); }
+// fixed (stride/bus/test_domains.hpp): 100, and 101 for the isolation test
+int testDomain() { return bus::test_domains::kTestBus; }
 
 // Waits until pred() holds or timeout passes; returns pred().
 template <class Pred>

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "stride/bus/bus.hpp"
+#include "stride/bus/test_domains.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -43,7 +44,7 @@ long allocationsPerLoop(bus::Vendor vendor, int n) {
     return 0;
   }
   auto p = bus::makeParticipant(
-      {.vendor = vendor, .domain_id = 100 + static_cast<int>((getpid() + 30) % 120), .name = "a"});
+      {.vendor = vendor, .domain_id = bus::test_domains::kTestNoAlloc, .name = "a"});
   const auto topic = bus::makeTopic<msg::LocomotionPlan>("test/no_alloc", bus::qos::kPlanStream);
   bus::Reader<msg::LocomotionPlan> reader(*p, topic);
   bus::Writer<msg::LocomotionPlan> writer(*p, topic);

@@ -4,7 +4,7 @@
 # usage: test_stride_topic.sh BIN_DIR
 set -u
 tool="$1/stride-topic"
-domain=$((100 + ($$ % 120)))
+domain=125  # kTestStrideTopic in common/bus/include/stride/bus/test_domains.hpp
 failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 

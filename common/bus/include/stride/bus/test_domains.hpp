@@ -1,0 +1,48 @@
+// The DDS domain ids that stride's tests and benchmarks use: the one place where they are
+// allocated (the table in docs/bus.md mirrors it). Tests that ctest runs in parallel (-j2 on CI)
+// must never share a domain, or one test's participants, matches and samples leak into another's
+// assertions. Each test area owns one range; inside its range an area gives each test (each
+// process pair) a fixed domain, so a test never depends on a pid or on chance. The in-process
+// vendor does not cross processes, so inproc tests need no domain from here.
+#pragma once
+
+namespace stride::bus::test_domains {
+
+// [first, last], inclusive; all within [0, kMaxDomainId = 232].
+struct DomainRange {
+  int first;
+  int last;
+  [[nodiscard]] constexpr bool contains(int domain) const {
+    return first <= domain && domain <= last;
+  }
+};
+
+inline constexpr DomainRange kInteractive{0, 9};        // launch.sh/run.sh default 0, manual runs
+inline constexpr DomainRange kConformance{10, 99};      // tests/conformance (CMake gives 10..89 to
+                                                        // the pair cases; 90.. below)
+inline constexpr DomainRange kBusUnit{100, 149};        // tests/common/bus
+inline constexpr DomainRange kPlant{150, 169};          // tests/plant
+inline constexpr DomainRange kWbc{170, 189};            // tests/services/wbc
+inline constexpr DomainRange kMpc{190, 199};            // tests/services/mpc
+inline constexpr DomainRange kOtherServices{200, 214};  // perception, planners
+inline constexpr DomainRange kIntegration{215, 222};    // tests/integration
+inline constexpr DomainRange kBench{223, 232};          // tests/bench (bus latency: 223)
+
+// Fixed domains inside kBusUnit and kConformance (one test, or one process pair, each).
+inline constexpr int kTestBus = 100;          // test_bus: 100, 101 (domain isolation)
+inline constexpr int kTestBadInput = 110;     // test_bus_bad_input: 110..112
+inline constexpr int kTestNoAlloc = 120;      // test_bus_no_alloc
+inline constexpr int kTestStrideTopic = 125;  // test_stride_topic.sh (a shell script: keep in step)
+inline constexpr int kTestContractDemoFast = 90;     // test_contract_demo, Fast DDS
+inline constexpr int kTestContractDemoCyclone = 91;  // test_contract_demo, Cyclone DDS
+inline constexpr int kTestNetnsInterop = 98;         // test_netns_interop (CMake argument)
+inline constexpr int kBenchBusLatency = 223;         // stride-bench-bus-latency default
+
+static_assert(kBusUnit.contains(kTestBus + 1) && kBusUnit.contains(kTestBadInput + 2) &&
+              kBusUnit.contains(kTestNoAlloc) && kBusUnit.contains(kTestStrideTopic));
+static_assert(kConformance.contains(kTestContractDemoFast) &&
+              kConformance.contains(kTestContractDemoCyclone) &&
+              kConformance.contains(kTestNetnsInterop));
+static_assert(kBench.contains(kBenchBusLatency));
+
+}  // namespace stride::bus::test_domains
