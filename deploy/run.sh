@@ -14,7 +14,11 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${STRIDE_BUILD_DIR:-$root/build}"
 
 # The closed loop, plant first. A service joins by adding its name (binary build/bin/stride-NAME).
-STACK=(plant perception mpc wbc)
+# The MPC (stride-mpc) is built and publishes plans, but the full-body walking integration (swing
+# trajectories and touchdown handling between MPC and whole-body controller on the ODE humanoid) is
+# not done yet, so the main job is the standing loop: plant + whole-body controller. Run the MPC
+# beside it with STRIDE_SERVICES=plant,mpc,wbc at your own risk.
+STACK=(plant wbc)
 # What runs while the plant is not built yet.
 DEMO=(demo-talker demo-listener)
 # The scenario of the main job (the plant needs one): deploy/scenarios/default.yaml (the plant
@@ -48,4 +52,19 @@ scenario="${STRIDE_SCENARIO:-$DEFAULT_SCENARIO}"
 if [[ " $* " != *" --scenario "* && -f "$scenario" ]]; then
   args+=(--scenario "$scenario")
 fi
-exec "$root/deploy/launch.sh" "${args[@]}" "$@"
+log_dir=""
+prev=""
+for a in "${args[@]}" "$@"; do
+  [[ "$prev" == "--logs" ]] && log_dir="$a"
+  prev="$a"
+done
+status=0
+"$root/deploy/launch.sh" "${args[@]}" "$@" || status=$?
+# the run's JSON summary, as the plant wrote it (its log names the file)
+summary="$(sed -n 's/.*, summary \(.*\.json\).*/\1/p' "$log_dir/plant.log" 2>/dev/null | tail -n 1)"
+if [[ -n "$summary" && -f "$summary" ]]; then
+  echo "run: summary $summary"
+  cat "$summary"
+  echo
+fi
+exit "$status"
