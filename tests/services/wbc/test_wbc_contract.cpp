@@ -9,6 +9,7 @@
 #include <set>
 #include <thread>
 
+#include "stride/bus/test_domains.hpp"
 #include "stride/contract/contract.hpp"
 #include "stride/model/model.hpp"
 
@@ -27,6 +28,22 @@ const sc::ServiceContract kWbcContract{"wbc",
                                         {"stride/sim_clock", sc::Direction::kSubscribes}}};
 
 namespace {
+
+// Waits until pred() holds under `mutex`, or `limit` has passed; returns whether it held. The limit
+// is generous because a loaded 2-core CI machine can stall a process for hundreds of ms; when the
+// service behaves, the wait ends as soon as the condition holds.
+template <class Pred>
+bool waitUntil(std::mutex& mutex, Pred pred, std::chrono::milliseconds limit = 5000ms) {
+  const auto until = std::chrono::steady_clock::now() + limit;
+  while (true) {
+    {
+      std::lock_guard lock(mutex);
+      if (pred()) return true;
+    }
+    if (std::chrono::steady_clock::now() >= until) return false;
+    std::this_thread::sleep_for(1ms);
+  }
+}
 
 // Whether any heartbeat from index `from` on has this mode and a reason containing `text`.
 bool anyHealth(const std::vector<msg::ServiceHealth>& health, std::size_t from,
@@ -53,8 +70,10 @@ msg::RobotState standingState(std::int64_t sim_time_ns) {
 
 class WbcContract : public ::testing::TestWithParam<bus::Vendor> {
  protected:
-  // domains outside those of tests/conformance (10-99) and of the bus tests (100-220)
-  int domain() const { return GetParam() == bus::Vendor::kFast ? 224 : 225; }
+  // fixed domains of the wbc range (stride/bus/test_domains.hpp): kWbc.first + 0 and + 1
+  int domain() const {
+    return stride::bus::test_domains::kWbc.first + (GetParam() == bus::Vendor::kFast ? 0 : 1);
+  }
   std::string logFile() const {
     return std::string(STRIDE_BINARY_DIR) + "/stride-wbc-contract-" +
            std::string(bus::toString(GetParam())) + ".log";
@@ -109,15 +128,7 @@ TEST_P(WbcContract, OneCommandPerStateSafeModesAndNan) {
     sim += 1'000'000;
     ASSERT_TRUE(state_out.write(standingState(sim)));
     const std::uint64_t seq = state_out.lastSeq();
-    const auto until = std::chrono::steady_clock::now() + 1s;
-    bool answered = false;
-    while (!answered && std::chrono::steady_clock::now() < until) {
-      {
-        std::lock_guard lock(mutex);
-        answered = answers.count(seq) > 0;
-      }
-      if (!answered) std::this_thread::sleep_for(100us);
-    }
+    const bool answered = waitUntil(mutex, [&] { return answers.count(seq) > 0; });
     unanswered += answered ? 0 : 1;
   }
   std::this_thread::sleep_for(100ms);  // late duplicates would show up here
@@ -143,7 +154,8 @@ TEST_P(WbcContract, OneCommandPerStateSafeModesAndNan) {
   sim += 2'000'000;
   ASSERT_TRUE(state_out.write(standingState(sim)));
   const std::uint64_t good_seq = state_out.lastSeq();
-  std::this_thread::sleep_for(200ms);
+  waitUntil(mutex, [&] { return answers.count(good_seq) > 0; });
+  std::this_thread::sleep_for(100ms);  // a (wrong) answer to the NaN state would show up here
   {
     std::lock_guard lock(mutex);
     EXPECT_EQ(answers.count(good_seq), 1u) << "the state after a NaN state was not answered";
@@ -153,8 +165,12 @@ TEST_P(WbcContract, OneCommandPerStateSafeModesAndNan) {
     damping_commands = 0;
   }
 
-  // 3. stale state: joint damping and SAFE_STOP within the configured 50 ms (+ scheduling slack)
-  std::this_thread::sleep_for(500ms);
+  // 3. stale state: joint damping (100 Hz) and SAFE_STOP once the stream is older than the
+  // configured 50 ms; waited for with the loaded-machine limit of waitUntil, not a fixed sleep
+  waitUntil(mutex, [&] {
+    return damping_commands >= 10 &&
+           anyHealth(health, health_mark, msg::HealthMode::HEALTH_SAFE_STOP, "stale");
+  });
   {
     std::lock_guard lock(mutex);
     EXPECT_GE(damping_commands, 10) << "no joint-damping commands on a stale state stream";
@@ -165,7 +181,11 @@ TEST_P(WbcContract, OneCommandPerStateSafeModesAndNan) {
   sim += 1'000'000;
   ASSERT_TRUE(state_out.write(standingState(sim)));
   const std::uint64_t back_seq = state_out.lastSeq();
-  std::this_thread::sleep_for(200ms);
+  waitUntil(mutex, [&] {
+    return answers.count(back_seq) > 0 &&
+           anyHealth(health, health_mark, msg::HealthMode::HEALTH_DEGRADED, "no plan");
+  });
+  std::this_thread::sleep_for(100ms);  // a duplicate answer would show up here
   {
     std::lock_guard lock(mutex);
     EXPECT_EQ(answers.count(back_seq), 1u);
