@@ -97,6 +97,11 @@ int main(int argc, char** argv) {
       else
         throw plant::ScenarioError("--mode = '" + mode + "': expected lockstep or realtime");
     }
+    // logs: --log-dir, else $STRIDE_LOG_DIR (deploy/launch.sh sets it), else the scenario's folder
+    if (log_dir.empty()) {
+      const char* env = std::getenv("STRIDE_LOG_DIR");
+      if (env && *env) log_dir = env;
+    }
     if (!log_dir.empty()) options.scenario.log.folder = log_dir;
     if (!duration.empty()) {
       std::size_t used = 0;

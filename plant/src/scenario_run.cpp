@@ -27,6 +27,8 @@ ScenarioRun::ScenarioRun(const Scenario& scenario, const PlantModel& model)
     writeCsvRow();
   }
   min_torso_height_ = torsoHeight();
+  com_start_xy_ = centerOfMass().head<2>();
+  base_start_xy_ = plant_->state().q.head<2>();
 }
 
 ScenarioRun::~ScenarioRun() {
@@ -56,6 +58,18 @@ VelocityCommandPoint ScenarioRun::velocityCommandAt(double t) const {
   return out;
 }
 
+Eigen::Vector3d ScenarioRun::centerOfMass() const {
+  // Σ m_i p_i / Σ m_i over the ODE bodies (each sits at its link's centre of mass)
+  Eigen::Vector3d weighted = Eigen::Vector3d::Zero();
+  double mass = 0.0;
+  for (int b = 0; b < plant_->model().robot().numBodies(); ++b) {
+    const double m = plant_->bodyMass(b);
+    weighted += m * plant_->bodyComWorld(b);
+    mass += m;
+  }
+  return weighted / mass;
+}
+
 double ScenarioRun::torsoHeight() const {
   const Eigen::VectorXd& q = plant_->state().q;
   return q(2) - terrain_->height(q(0), q(1));
@@ -71,6 +85,8 @@ const PlantState& ScenarioRun::step(const PlantCommand& command) {
   max_abs_roll_ = std::max(max_abs_roll_, std::abs(rpy.x()));
   max_abs_pitch_ = std::max(max_abs_pitch_, std::abs(rpy.y()));
   max_penetration_ = std::max(max_penetration_, s.max_depth);
+  max_com_drift_ = std::max(max_com_drift_, (centerOfMass().head<2>() - com_start_xy_).norm());
+  max_base_drift_ = std::max(max_base_drift_, (s.q.head<2>() - base_start_xy_).norm());
   if (!fell_ && h < scenario_.failure.torso_height_below) {
     fell_ = true;
     fall_time_ = s.time;
@@ -161,6 +177,10 @@ RunSummary ScenarioRun::summary(double wall_seconds, const std::string& end_reas
   r.max_abs_pitch = max_abs_pitch_;
   r.max_abs_roll = max_abs_roll_;
   r.max_penetration = max_penetration_;
+  r.max_com_drift = max_com_drift_;
+  r.final_com_drift = (centerOfMass().head<2>() - com_start_xy_).norm();
+  r.max_base_drift = max_base_drift_;
+  r.final_base_drift = (s.q.head<2>() - base_start_xy_).norm();
   r.saturation_total = s.saturation_total;
   const auto& names = plant_->model().robot().jointNames();
   for (size_t j = 0; j < names.size(); ++j)
@@ -190,6 +210,10 @@ std::string ScenarioRun::writeSummary(const RunSummary& r) const {
   j["max_abs_pitch_rad"] = r.max_abs_pitch;
   j["max_abs_roll_rad"] = r.max_abs_roll;
   j["max_penetration_m"] = r.max_penetration;
+  j["max_com_drift_m"] = r.max_com_drift;
+  j["final_com_drift_m"] = r.final_com_drift;
+  j["max_base_drift_m"] = r.max_base_drift;
+  j["final_base_drift_m"] = r.final_base_drift;
   j["torque_saturation"] = {{"total", r.saturation_total}, {"per_joint", r.saturation_per_joint}};
   j["deadline_misses"] = r.deadline_misses;
   j["realtime_hold_ticks"] = r.hold_ticks;

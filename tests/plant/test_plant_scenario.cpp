@@ -3,14 +3,18 @@
 // exit); a run writes its CSV log and JSON summary, detects a fall, and repeats bit for bit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <vector>
 
 #include "plant_test_util.hpp"
+#include "stride/model/model.hpp"
 #include "stride/plant/scenario.hpp"
 #include "stride/plant/scenario_run.hpp"
 
@@ -39,7 +43,7 @@ fs::path scratchDir(const std::string& name) {
 
 TEST(Scenario, ShippedFilesParse) {
   for (const char* name : {"default", "stand_flat", "push_paper", "wave_field", "slope",
-                           "rough_patches", "drop_flat"}) {
+                           "rough_patches", "drop_flat", "stand_30s", "push_xy"}) {
     SCOPED_TRACE(name);
     const Scenario sc = loadScenario(kScenarioDir + name + ".yaml");
     EXPECT_EQ(sc.name, name);
@@ -177,9 +181,55 @@ TEST(ScenarioRun, WritesTheLogAndSummaryAndAppliesThePush) {
   std::getline(csv, header);
   EXPECT_NE(header.find("dist_fx"), std::string::npos);
   EXPECT_NE(header.find("tau_left_knee"), std::string::npos);
+  // the base drift of the summary is the one the log shows: horizontal distance from row 0
+  std::vector<std::string> columns;
+  std::stringstream header_cells(header);
+  for (std::string c; std::getline(header_cells, c, ',');) columns.push_back(c);
+  const auto column = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(columns.begin(), columns.end(), name) -
+                                    columns.begin());
+  };
+  const std::size_t ix = column("base_x"), iy = column("base_y");
+  ASSERT_LT(iy, columns.size());
   int rows = 0;
-  while (std::getline(csv, line)) ++rows;
+  double x0 = 0.0, y0 = 0.0, max_drift = 0.0, last_drift = 0.0;
+  while (std::getline(csv, line)) {
+    std::vector<double> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(std::stod(c));
+    if (rows == 0) x0 = cells[ix], y0 = cells[iy];
+    last_drift = std::hypot(cells[ix] - x0, cells[iy] - y0);
+    max_drift = std::max(max_drift, last_drift);
+    ++rows;
+  }
   EXPECT_EQ(rows, 1501);
+  EXPECT_NEAR(j["max_base_drift_m"].get<double>(), max_drift, 1e-8);  // the log has 9 digits
+  EXPECT_NEAR(j["final_base_drift_m"].get<double>(), last_drift, 1e-8);
+  // the push (-50 N for 0.5 s) moves the robot: the drift is real, and the final is within the max
+  EXPECT_GT(j["max_com_drift_m"].get<double>(), 1e-3);
+  EXPECT_GE(j["max_com_drift_m"].get<double>(), j["final_com_drift_m"].get<double>());
+  EXPECT_GE(j["max_base_drift_m"].get<double>(), j["final_base_drift_m"].get<double>());
+  fs::remove_all(dir);
+}
+
+TEST(ScenarioRun, CenterOfMassMatchesTheModel) {
+  // the summary's CoM drift uses ODE's bodies; they must agree with common/model's CoM of q
+  const fs::path dir = scratchDir("com");
+  Scenario sc = shortScenario("com", dir, 0.2);
+  sc.log.enabled = false;
+  const PlantModel pm(robotModel(), sc.physics);
+  ScenarioRun run(sc, pm);
+  const PlantCommand pd = test::nominalPd(run.plant());
+  model::RobotData data(robotModel());
+  for (int k = 0; k < 3; ++k) {
+    // exact where the bodies were placed from q; afterwards ODE's joints carry a small
+    // constraint error (soft, ERP-corrected), measured ~2e-5 m, so q no longer places the bodies
+    // exactly: 0.1 mm is two orders below the drifts the summary is for (mm to cm)
+    const double tolerance = k == 0 ? 1e-9 : 1e-4;
+    const Eigen::Vector3d expected = model::centerOfMass(robotModel(), data, run.state().q);
+    EXPECT_LT((run.centerOfMass() - expected).norm(), tolerance) << "tick " << run.state().tick;
+    for (int i = 0; i < 50; ++i) run.step(pd);
+  }
   fs::remove_all(dir);
 }
 

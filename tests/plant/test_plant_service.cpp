@@ -17,6 +17,7 @@
 #include "plant_test_util.hpp"
 #include "service.hpp"
 #include "stride/bus/bus.hpp"
+#include "stride/bus/test_domains.hpp"
 #include "stride/plant/scenario.hpp"
 
 namespace stride::plant {
@@ -263,11 +264,13 @@ TEST(PlantService, LockstepAcrossProcessesOverDds) {
   for (const Pair& pair : {Pair{"fast", bus::Vendor::kFast}, Pair{"cyclone", bus::Vendor::kCyclone},
                            Pair{"fast", bus::Vendor::kCyclone}}) {
     SCOPED_TRACE(std::string("plant on ") + pair.plant);
-    const int domain = 100 + static_cast<int>(::getpid() % 50) * 2 + (offset++ % 2);
+    // a fixed domain of the plant range per vendor pair (stride/bus/test_domains.hpp)
+    const int domain = bus::test_domains::kPlant.first + offset++;
     fs::remove(dir / "dds_run_summary.json");
     PdController controller(domain, std::chrono::hours(1), {}, pair.controller);
-    const std::string cmd = bin + " --quiet --dds " + pair.plant + " --domain " +
-                            std::to_string(domain) + " --scenario " + file.string();
+    // without STRIDE_LOG_DIR, which would move the logs away from the scenario's folder
+    const std::string cmd = "env -u STRIDE_LOG_DIR " + bin + " --quiet --dds " + pair.plant +
+                            " --domain " + std::to_string(domain) + " --scenario " + file.string();
     const int status = std::system(cmd.c_str());
     ASSERT_TRUE(WIFEXITED(status));
     ASSERT_EQ(WEXITSTATUS(status), 0) << cmd;

@@ -32,6 +32,9 @@ struct RunSummary {
   double max_abs_pitch{0.0};     // rad
   double max_abs_roll{0.0};      // rad
   double max_penetration{0.0};   // m, deepest contact point seen
+  // horizontal (x, y) distance from where the run started: the largest seen, and at the end (m)
+  double max_com_drift{0.0}, final_com_drift{0.0};    // whole-body centre of mass
+  double max_base_drift{0.0}, final_base_drift{0.0};  // base (torso) origin
   uint64_t saturation_total{0};
   std::map<std::string, uint64_t> saturation_per_joint;
   std::map<std::string, uint64_t> deadline_misses;  // per topic
@@ -75,6 +78,8 @@ class ScenarioRun {
   /// Duration reached, or fell with stop_on_fall.
   bool finished() const;
   double torsoHeight() const;  // m, base origin above the terrain under it
+  /// Whole-body centre of mass from ODE's bodies, world frame (m).
+  Eigen::Vector3d centerOfMass() const;
 
   // bookkeeping from the service shell
   void countDeadlineMiss(const std::string& topic) { ++deadline_misses_[topic]; }
@@ -104,6 +109,8 @@ class ScenarioRun {
   double fall_time_{-1.0};
   double min_torso_height_{1e9};
   double max_abs_pitch_{0.0}, max_abs_roll_{0.0}, max_penetration_{0.0};
+  Eigen::Vector2d com_start_xy_{Eigen::Vector2d::Zero()}, base_start_xy_{Eigen::Vector2d::Zero()};
+  double max_com_drift_{0.0}, max_base_drift_{0.0};
   std::map<std::string, uint64_t> deadline_misses_;
   uint64_t hold_ticks_{0}, damping_ticks_{0}, invalid_commands_{0};
   std::string csv_path_;

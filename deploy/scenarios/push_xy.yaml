@@ -1,5 +1,5 @@
 # stride-wbc end-to-end: 20 N pushes at the torso for 0.2 s, in x then in y (issue 6).
-name: wbc_push_xy
+name: push_xy
 duration: 6.0            # s of sim time
 mode: lockstep           # lockstep | realtime
 rates:
@@ -43,5 +43,5 @@ realtime:
   grace_period_s: 0.05
   fallback_damping: 5.0
 log:
-  folder: logs/wbc_push_xy
+  folder: logs/push_xy
   decimation: 1

@@ -1,5 +1,5 @@
 # stride-wbc end-to-end: stand 30 s on flat ground (issue 6).
-name: wbc_stand_30s
+name: stand_30s
 duration: 30.0           # s of sim time
 mode: lockstep           # lockstep | realtime
 rates:
@@ -40,5 +40,5 @@ realtime:
   grace_period_s: 0.05
   fallback_damping: 5.0
 log:
-  folder: logs/wbc_stand_30s
+  folder: logs/stand_30s
   decimation: 1
