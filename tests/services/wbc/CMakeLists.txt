@@ -26,6 +26,12 @@ endif()
 # plant and wbc as separate processes over DDS through deploy/launch.sh (lockstep, 3 s of sim)
 if(TARGET stride-wbc AND TARGET stride-plant)
   stride_add_test(NAME test_wbc_plant_dds SOURCES test_wbc_plant_dds.cpp
-                  LIBS nlohmann_json::nlohmann_json KIND integration AREA wbc TIMEOUT 180)
+                  LIBS stride::bus nlohmann_json::nlohmann_json KIND integration AREA wbc
+                  TIMEOUT 180)
   add_dependencies(test_wbc_plant_dds stride-wbc stride-plant)
+  # the same processes, four runs of 2 s: logs byte-identical on repeat and across vendors
+  stride_add_test(NAME test_wbc_lockstep_determinism SOURCES test_wbc_lockstep_determinism.cpp
+                  LIBS stride::bus nlohmann_json::nlohmann_json KIND integration AREA wbc
+                  TIMEOUT 240)
+  add_dependencies(test_wbc_lockstep_determinism stride-wbc stride-plant)
 endif()

@@ -4,7 +4,6 @@
 // torso for 0.2 s in x and in y is survived.
 #include <gtest/gtest.h>
 
-#include <Eigen/Core>
 #include <atomic>
 #include <filesystem>
 #include <thread>
@@ -19,41 +18,12 @@
 namespace {
 
 namespace fs = std::filesystem;
-using stride::wbc::testing::readCsv;
 using stride::wbc::testing::readJson;
 
 struct Outcome {
   nlohmann::json summary;
-  double com_drift{1e9};     // max horizontal CoM distance from its start (m)
-  double min_com_height{0};  // m
+  double com_drift{1e9};  // max horizontal CoM distance from its start (m), from the summary
 };
-
-// Computes the CoM of every logged configuration with stride::model and writes time + CoM next to
-// the log (<csv>.com.csv, for plotting).
-void comFromLog(const std::string& csv, Outcome& out) {
-  const auto log = readCsv(csv);
-  ASSERT_FALSE(log.rows.empty()) << csv;
-  const auto& m = stride::model::loadRobotModel(stride::model::defaultModelPath());
-  stride::model::RobotData data(m);
-  std::vector<int> qcol;
-  for (const char* c : {"base_x", "base_y", "base_z", "quat_w", "quat_x", "quat_y", "quat_z"})
-    qcol.push_back(log.column(c));
-  for (const auto& name : m.jointNames()) qcol.push_back(log.column("q_" + name));
-  std::ofstream com_out(csv + ".com.csv");
-  com_out << "time,com_x,com_y,com_z\n";
-  Eigen::VectorXd q(m.nq());
-  Eigen::Vector3d start = Eigen::Vector3d::Zero();
-  out.com_drift = 0.0;
-  out.min_com_height = 1e9;
-  for (std::size_t r = 0; r < log.rows.size(); ++r) {
-    for (int i = 0; i < m.nq(); ++i) q(i) = log.rows[r][qcol[i]];
-    const Eigen::Vector3d c = stride::model::centerOfMass(m, data, q);
-    if (r == 0) start = c;
-    out.com_drift = std::max(out.com_drift, (c - start).head<2>().norm());
-    out.min_com_height = std::min(out.min_com_height, c.z());
-    com_out << log.rows[r][0] << "," << c.x() << "," << c.y() << "," << c.z() << "\n";
-  }
-}
 
 Outcome runClosedLoop(const std::string& scenario_yaml_extra, double duration_s,
                       const std::string& tag) {
@@ -93,7 +63,7 @@ Outcome runClosedLoop(const std::string& scenario_yaml_extra, double duration_s,
   EXPECT_TRUE(fs::exists(summary)) << summary;
   if (!fs::exists(summary)) return out;
   out.summary = readJson(summary.string());
-  comFromLog(out.summary["csv"].get<std::string>(), out);
+  out.com_drift = out.summary["max_com_drift_m"].get<double>();
   return out;
 }
 
