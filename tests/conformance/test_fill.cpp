@@ -29,6 +29,8 @@ TEST(Fill, PatternsSetEveryLeafAndDifferBetweenSeeds) {
   EXPECT_NE(a.next_footsteps[1].liftoff_time_ns, 0);
   EXPECT_EQ(pattern<msg::ServiceHealth>(0).reason.size(), 127u);
   EXPECT_EQ(pattern<msg::RobotState>(0).header.source_id.size(), 31u);
+  // pattern 1 carries shorter strings, so a short string follows a long one on the wire
+  EXPECT_EQ(pattern<msg::RobotState>(1).header.source_id.size(), 15u);
 }
 
 TEST(Fill, FirstDifferenceNamesTheField) {

@@ -47,15 +47,19 @@ class Filler {
     return count <= 1 ? 0u : static_cast<std::uint32_t>(1 + k % (count - 1));
   }
 
-  // Fills a bounded string to its full capacity with printable characters that depend on k.
+  // Fills a bounded string with printable characters that depend on k: to its full capacity with
+  // seed 0, to half of it with other seeds. Patterns alternate on the wire, so a shorter string
+  // follows a longer one in the writer's reused vendor sample (Fast DDS 2.9 once sent the longer
+  // one's tail there).
   template <std::size_t N>
   void putString(msg::BoundedString<N>& s) {
     const std::uint64_t k = ++k_;
+    const std::size_t length = seed_ == 0 ? N : N / 2;
     char text[N];
-    for (std::size_t i = 0; i < N; ++i) {
+    for (std::size_t i = 0; i < length; ++i) {
       text[i] = static_cast<char>('!' + (k * 7 + i * 13) % 94);
     }
-    s.assign(std::string_view(text, N));
+    s.assign(std::string_view(text, length));
   }
 
  private:
