@@ -5,6 +5,8 @@
 //                [--domain N] [--mode lockstep|realtime] [--log-dir DIR] [--duration S]
 //                [--model URDF] [--quiet] [--joint-pd KP,KD]
 // Without --scenario: $STRIDE_SCENARIO, else deploy/scenarios/default.yaml.
+// Logs (CSV + JSON summary): --log-dir, else $STRIDE_LOG_DIR (deploy/launch.sh sets it), else the
+// scenario's log.folder.
 // --joint-pd runs without the bus under the plant's own joint PD on the nominal posture (a
 // stand-in controller to check a scenario, its contacts and its log).
 #include <atomic>
@@ -30,7 +32,8 @@ void usage() {
   std::fprintf(stderr,
                "usage: stride-plant [--scenario FILE] [--dds fast|cyclone|inproc] [--domain N]\n"
                "                    [--mode lockstep|realtime] [--log-dir DIR] [--duration S]\n"
-               "                    [--model URDF] [--quiet] [--joint-pd KP,KD]\n");
+               "                    [--model URDF] [--quiet] [--joint-pd KP,KD]\n"
+               "logs go to --log-dir, else $STRIDE_LOG_DIR, else the scenario's log.folder\n");
 }
 
 // --key value or --key=value
