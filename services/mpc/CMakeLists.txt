@@ -1,6 +1,5 @@
 # stride_mpc: the orientation-aware MPC as a plain library (no DDS inside).
 add_library(stride_mpc
-  src/contact_wrench_cone.cpp
   src/mpc.cpp
   src/reference.cpp
   src/settings.cpp

@@ -6,7 +6,6 @@ endif()
 
 add_library(stride_wbc
   src/settings.cpp
-  src/contact_wrench_cone.cpp
   src/swing_trajectory.cpp
   src/tsc.cpp
   src/plan_reference.cpp

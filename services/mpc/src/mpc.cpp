@@ -173,15 +173,16 @@ void assemble(const MpcSettings& s, const MpcModel& model, const MpcInput& in, M
   // ---- inequalities
   row = 0;
   // line-foot CWC, eq. (CWC_constraint), in the yaw frame of the foot carrying u_k
-  Eigen::Matrix<double, kCwcRows, kNu> A_world;
+  math::LineFootConeRows A_world;
   for (int k = 0; k < N; ++k) {
-    rotateConeToWorld(ws.cone, ref.stage_foot_yaw[static_cast<std::size_t>(k)], A_world);
-    for (int r = 0; r < kCwcRows; ++r) {
+    math::rotateLineFootConeToWorld(ws.cone, ref.stage_foot_yaw[static_cast<std::size_t>(k)],
+                                    A_world);
+    for (int r = 0; r < math::kLineFootConeRows; ++r) {
       for (int c = 0; c < kNu; ++c) G.add(row + r, L.u(k) + c, A_world(r, c));
-      qp.l(row + r) = ws.cone.lower(r);
-      qp.u(row + r) = ws.cone.upper(r);
+      qp.l(row + r) = -kInf;
+      qp.u(row + r) = ws.cone.b(r);
     }
-    row += kCwcRows;
+    row += math::kLineFootConeRows;
   }
   // eq. (step_size) in the yaw frame of the foot the step starts from, and the leg-crossing guard:
   // the landing foot ends on its own side of that foot by at least w_min
@@ -295,7 +296,8 @@ MpcWorkspace::MpcWorkspace(const MpcSettings& settings, const MpcModel& model) {
   validateMpcSettings(settings);
   layout.N = settings.N;
   layout.N_le = std::min(settings.N_le, settings.N - 1);
-  cone = makeLineFootCone(settings.mu, model.l_t, model.l_h, settings.F_z_max);
+  cone = math::lineFootCone(
+      {.mu = settings.mu, .l_t = model.l_t, .l_h = model.l_h, .F_z_max = settings.F_z_max});
   const qp::QpDimensions dims{layout.numVariables(), layout.numEqualities(),
                               layout.numInequalities()};
   qp = qp::SparseQpProblem(dims);

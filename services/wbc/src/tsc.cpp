@@ -62,7 +62,7 @@ TscWorkspace::TscWorkspace(const model::RobotModel& model, const TscSettings& se
   J_base.setZero();
   J_contact.setZero();
   for (int feet = 1; feet <= 2; ++feet) {
-    const qp::QpDimensions dims{nv + nj + 6 * feet, nv + 7 * feet, kCwcRows * feet};
+    const qp::QpDimensions dims{nv + nj + 6 * feet, nv + 7 * feet, math::kLineFootConeRows * feet};
     problem[feet - 1] = qp::DenseQpProblem(dims);
     problem[feet - 1].x_lower.setConstant(-qp::kInf);
     problem[feet - 1].x_upper.setConstant(qp::kInf);
@@ -80,7 +80,9 @@ TaskSpaceController::TaskSpaceController(const model::RobotModel& model, TscSett
   // the heel/toe geometry is a fact of the model; both feet are alike
   settings_.contact.l_h = model.lHeel(model::Foot::kRight);
   settings_.contact.l_t = model.lToe(model::Foot::kRight);
-  cone_ = lineFootWrenchCone(settings_.contact);
+  const ContactSettings& contact = settings_.contact;
+  cone_ = math::lineFootCone(
+      {.mu = contact.mu, .l_t = contact.l_t, .l_h = contact.l_h, .F_z_max = contact.F_z_max});
   if (settings_.q_nominal_from_model)
     settings_.q_nominal = model.nominalConfiguration().tail(kNumJoints);
   hip_pitch_ = {model.jointIndex("right_hip_pitch"), model.jointIndex("left_hip_pitch")};
@@ -314,11 +316,11 @@ void TaskSpaceController::buildProblem(const TscReference& ref, TscWorkspace& ws
     // ^F m_x = x_Fᵀ m_W = 0
     p.A.block<1, 3>(mx_row + stance, wo + kAngular) = R.col(0).transpose();
     // cone rows on ^F u = diag(Rᵀ, Rᵀ) u
-    auto Gf = p.G.block<kCwcRows, 6>(kCwcRows * stance, wo);
-    Gf.leftCols<3>().noalias() = cone_.A.leftCols<3>() * R.transpose();
-    Gf.rightCols<3>().noalias() = cone_.A.rightCols<3>() * R.transpose();
-    p.l.segment<kCwcRows>(kCwcRows * stance).setConstant(-qp::kInf);
-    p.u.segment<kCwcRows>(kCwcRows * stance) = cone_.b;
+    constexpr int kRows = math::kLineFootConeRows;
+    auto Gf = p.G.block<kRows, 6>(kRows * stance, wo);
+    math::rotateLineFootConeToWorld(cone_, R, Gf);
+    p.l.segment<kRows>(kRows * stance).setConstant(-qp::kInf);
+    p.u.segment<kRows>(kRows * stance) = cone_.b;
     // R_u ‖u^d − u‖²
     p.P.diagonal().segment<6>(wo).setConstant(s.R_u);
     p.q.segment<6>(wo) = -s.R_u * ws.wrench_ref[f];

@@ -126,66 +126,18 @@ TEST(SrbLinearization, ZeroOrderHoldMatchesAFineIntegrationOfTheLinearizedModel)
   }
 }
 
-// Brute-force membership: decompose into heel/toe point forces, friction on each.
-bool inConeByHeelToe(const ControlVector& uF, double mu, double l_t, double l_h, double Fz_max) {
-  if (uF(2) > Fz_max) return false;
-  const HeelToeForces f = decomposeHeelToe(uF, l_t, l_h);
-  if (f.heel.z() < 0.0 || f.toe.z() < 0.0) return false;
-  if (std::abs(f.heel.y()) > mu * f.heel.z() || std::abs(f.toe.y()) > mu * f.toe.z()) return false;
-  // F_x splits freely between the two points: feasible iff |F_x| ≤ μ (F_z^h + F_z^t)
-  return std::abs(uF(0)) <= mu * (f.heel.z() + f.toe.z());
-}
-
-TEST(LineFootCone, RowsAgreeWithHeelToeDecomposition) {
-  const double mu = 0.5, l_t = 0.085, l_h = 0.05, Fz_max = 1000.0;
-  const LineFootCone cone = makeLineFootCone(mu, l_t, l_h, Fz_max);
-  std::mt19937 rng(3);
-  int inside = 0, outside = 0;
-  for (int trial = 0; trial < 20000; ++trial) {
-    ControlVector uF;
-    const double Fz = uniform(rng, -50.0, 1100.0);
-    uF << uniform(rng, -0.7, 0.7) * std::abs(Fz), uniform(rng, -0.7, 0.7) * std::abs(Fz), Fz, 0.0,
-        uniform(rng, -0.12, 0.08) * std::abs(Fz), uniform(rng, -0.06, 0.06) * std::abs(Fz);
-    const Eigen::Matrix<double, kCwcRows, 1> Au = cone.A * uF;
-    // skip samples within rounding of a face, where either answer is right
-    const double margin = ((Au - cone.upper).cwiseAbs().minCoeff());
-    const double margin_lo = ((Au - cone.lower).cwiseAbs().minCoeff());
-    if (std::min(margin, margin_lo) < 1e-9) continue;
-    const bool by_rows =
-        ((Au - cone.upper).array() <= 0.0).all() && ((Au - cone.lower).array() >= 0.0).all();
-    const bool by_points = inConeByHeelToe(uF, mu, l_t, l_h, Fz_max);
-    ASSERT_EQ(by_rows, by_points) << "wrench " << uF.transpose();
-    (by_rows ? inside : outside)++;
-  }
-  // the samples must exercise both answers
-  EXPECT_GT(inside, 1000);
-  EXPECT_GT(outside, 1000);
-}
-
-TEST(LineFootCone, PaperSignConventionForPitchMoment) {
-  // all weight on the heel (behind the origin) gives m_y = +F_z l_h, on the toe −F_z l_t
-  const double l_t = 0.085, l_h = 0.05;
-  const LineFootCone cone = makeLineFootCone(0.5, l_t, l_h, 1000.0);
-  ControlVector heel_loaded, toe_loaded;
-  heel_loaded << 0, 0, 100, 0, 100 * l_h, 0;
-  toe_loaded << 0, 0, 100, 0, -100 * l_t, 0;
-  EXPECT_NEAR(decomposeHeelToe(heel_loaded, l_t, l_h).toe.z(), 0.0, 1e-12);
-  EXPECT_NEAR(decomposeHeelToe(toe_loaded, l_t, l_h).heel.z(), 0.0, 1e-12);
-  EXPECT_LE((cone.A * heel_loaded - cone.upper).maxCoeff(), 1e-9);
-  ControlVector beyond = heel_loaded;
-  beyond(4) *= 1.01;
-  EXPECT_GT((cone.A * beyond - cone.upper).maxCoeff(), 0.0);
-}
-
+// The cone's rows themselves are tested in tests/common/math/test_line_foot_cone.cpp; here, that
+// the rows the MPC puts on u_k act on the wrench in the yaw frame of the foot carrying it.
 TEST(LineFootCone, WorldRowsActOnTheYawFrameWrench) {
-  const LineFootCone cone = makeLineFootCone(0.5, 0.085, 0.05, 1000.0);
+  const math::LineFootCone cone =
+      math::lineFootCone({.mu = 0.5, .l_t = 0.085, .l_h = 0.05, .F_z_max = 1000.0});
   std::mt19937 rng(5);
   for (int trial = 0; trial < 20; ++trial) {
     const double yaw = uniform(rng, -3.0, 3.0);
     ControlVector uW;
     for (int i = 0; i < kNu; ++i) uW(i) = uniform(rng, -50, 50);
-    Eigen::Matrix<double, kCwcRows, kNu> A_world;
-    rotateConeToWorld(cone, yaw, A_world);
+    math::LineFootConeRows A_world;
+    math::rotateLineFootConeToWorld(cone, yaw, A_world);
     const Mat3 R = math::rpyToRotation(Vec3(0, 0, yaw));
     ControlVector uF;
     uF << R.transpose() * uW.head<3>(), R.transpose() * uW.tail<3>();
@@ -233,7 +185,7 @@ void expectPlanSatisfiesConstraints(const MpcSettings& s, const MpcModel& model,
     ControlVector uF;
     uF << R.transpose() * plan.u[k].head<3>(), R.transpose() * plan.u[k].tail<3>();
     EXPECT_NEAR(uF(3), 0.0, tol) << "m_x at k=" << k;
-    const HeelToeForces f = decomposeHeelToe(uF, model.l_t, model.l_h);
+    const math::HeelToeForces f = math::decomposeHeelToe(uF, model.l_t, model.l_h);
     EXPECT_GE(f.heel.z(), -tol) << k;
     EXPECT_GE(f.toe.z(), -tol) << k;
     EXPECT_LE(std::abs(f.heel.y()), s.mu * f.heel.z() + tol) << k;

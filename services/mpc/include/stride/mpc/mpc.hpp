@@ -16,7 +16,7 @@
 #include <string_view>
 #include <vector>
 
-#include "stride/mpc/contact_wrench_cone.hpp"
+#include "stride/math/line_foot_cone.hpp"
 #include "stride/mpc/reference.hpp"
 #include "stride/mpc/settings.hpp"
 #include "stride/mpc/srb_model.hpp"
@@ -95,7 +95,7 @@ struct QpLayout {
   [[nodiscard]] int numVariables() const { return N * stageSize() + 3 * kMaxFootsteps; }
   [[nodiscard]] int numEqualities() const { return N * kNx + N + 2; }  // dynamics, m_x, plane
   [[nodiscard]] int numInequalities() const {
-    return N * kCwcRows + kMaxFootsteps * 4 + 2 * N_le;  // CWC, step + crossing, leg
+    return N * math::kLineFootConeRows + kMaxFootsteps * 4 + 2 * N_le;  // CWC, step + crossing, leg
   }
 };
 
@@ -134,7 +134,7 @@ class MpcWorkspace {
   QpLayout layout{};
   LinearDynamics linear{};
   MpcReference reference{};
-  LineFootCone cone{};
+  math::LineFootCone cone{};
   qp::SparseQpProblem qp{};
   qp::SparseQpSolver solver{};
   SparseFiller fill_P{}, fill_A{}, fill_G{};

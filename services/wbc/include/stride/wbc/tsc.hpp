@@ -25,9 +25,9 @@
 #include <optional>
 #include <string>
 
+#include "stride/math/line_foot_cone.hpp"
 #include "stride/model/model.hpp"
 #include "stride/qp/qp.hpp"
-#include "stride/wbc/contact_wrench_cone.hpp"
 #include "stride/wbc/settings.hpp"
 #include "stride/wbc/swing_trajectory.hpp"
 
@@ -163,7 +163,7 @@ class TaskSpaceController {
 
   [[nodiscard]] const TscSettings& settings() const { return settings_; }
   [[nodiscard]] const model::RobotModel& model() const { return model_; }
-  [[nodiscard]] const ContactWrenchCone& cone() const { return cone_; }
+  [[nodiscard]] const math::LineFootCone& cone() const { return cone_; }
   /// Size of the decision vector for a contact state.
   [[nodiscard]] int numVariables(ContactState c) const;
 
@@ -180,7 +180,7 @@ class TaskSpaceController {
 
   const model::RobotModel& model_;
   TscSettings settings_;
-  ContactWrenchCone cone_;
+  math::LineFootCone cone_;
   int nv_{0};
   int nj_{0};
   // joint indices used by the arm-swing heuristic
