@@ -3,10 +3,13 @@
 // deploy/launch.sh, 2 s of sim of standing with a 20 N push (push_xy.yaml's first push), twice on
 // the same vendor and then on the other vendor and across vendors. Asserts that the plant's CSV
 // logs (9 significant digits of every state, torque, contact and disturbance column, every tick)
-// are byte-identical: nothing in the loop may depend on wall-clock timing, discovery order or
+// are byte-identical, also for a run in which the wbc starts late (re-sent states, a missed
+// SimClock): nothing in the loop may depend on wall-clock timing, discovery order or
 // re-sent samples, only on the messages.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -18,9 +21,10 @@ namespace {
 
 using stride::wbc::testing::launchPlantAndWbc;
 
-// fixed domains of the wbc range (stride/bus/test_domains.hpp): +4 .. +7
+// fixed domains of the wbc range (stride/bus/test_domains.hpp): +4 .. +8
 constexpr int kFirstDomain = stride::bus::test_domains::kWbc.first + 4;
-static_assert(stride::bus::test_domains::kWbc.contains(kFirstDomain + 3));
+constexpr int kLateWbcDomain = kFirstDomain + 4;
+static_assert(stride::bus::test_domains::kWbc.contains(kLateWbcDomain));
 
 std::string readFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -71,6 +75,31 @@ TEST(WbcLockstepDeterminism, SameLogsOnRepeatAndAcrossVendors) {
     EXPECT_TRUE(csv == reference) << c.tag << " differs from " << reference_tag << " at "
                                   << firstDifference(reference, csv);
   }
+
+  // The timing paths: the wbc starts 0.5 s after the plant, so the plant re-sends tick 0's state
+  // every 100 ms until the wbc has matched, and the wbc misses the first SimClock (its wall-clock
+  // stale check is on until the next one); then the wbc is stopped for 0.3 s mid-run, so the
+  // plant re-sends that tick's state to a matched reader and gets several answers to copies of
+  // it. The trajectory must not notice.
+  namespace fs = std::filesystem;
+  const fs::path folder = fs::temp_directory_path() / "stride_wbc_det_late_wbc";
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  const std::string bin = std::string(STRIDE_BINARY_DIR) + "/bin/",
+                    domain_arg = " --dds cyclone --domain " + std::to_string(kLateWbcDomain);
+  const std::string cmd =
+      "env -u STRIDE_LOG_DIR " + bin + "stride-plant" + domain_arg + " --scenario " +
+      STRIDE_SOURCE_DIR + "/deploy/scenarios/push_xy.yaml --duration 2 --log-dir " +
+      (folder / "run").string() + " > " + (folder / "plant.log").string() +
+      " 2>&1 & p=$!; sleep 0.5; " + bin + "stride-wbc" + domain_arg + " --duration 120 > " +
+      (folder / "wbc.log").string() +
+      " 2>&1 & w=$!; sleep 0.8; kill -STOP $w; sleep 0.3; kill -CONT $w; wait $p; rc=$?; "
+      "kill $w; wait $w; exit $rc";
+  const int status = std::system(("/bin/bash -c '" + cmd + "'").c_str());
+  EXPECT_EQ(status, 0) << cmd;
+  const std::string late = readFile((folder / "run" / "push_xy.csv").string());
+  EXPECT_TRUE(late == reference) << "late wbc differs from " << reference_tag << " at "
+                                 << firstDifference(reference, late) << "\nsee " << folder;
 }
 
 }  // namespace
