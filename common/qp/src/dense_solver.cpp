@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "interior_point.hpp"
+#include "problem_products.hpp"
 #include "stride/qp/solver.hpp"
 #include "validation.hpp"
 
@@ -18,7 +19,7 @@ using Eigen::VectorXd;
 using VecRef = Eigen::Ref<VectorXd>;
 using ConstVecRef = Eigen::Ref<const VectorXd>;
 
-class DenseBackend {
+class DenseBackend : public detail::ProblemProducts<DenseQpProblem> {
  public:
   void resize(const QpDimensions& d) {
     h_.setZero(d.n, d.n);
@@ -30,26 +31,6 @@ class DenseBackend {
     w_.setZero(d.n_eq);
   }
   void bind(const DenseQpProblem& p) { p_ = &p; }
-
-  void multiplyP(ConstVecRef x, VecRef out) const { out.noalias() = p_->P * x; }
-  void multiplyA(ConstVecRef x, VecRef out) const {
-    if (out.size()) out.noalias() = p_->A * x;
-  }
-  void multiplyAt(ConstVecRef y, VecRef out) const {
-    if (y.size())
-      out.noalias() = p_->A.transpose() * y;
-    else
-      out.setZero();
-  }
-  void multiplyG(ConstVecRef x, VecRef out) const {
-    if (out.size()) out.noalias() = p_->G * x;
-  }
-  void multiplyGt(ConstVecRef z, VecRef out) const {
-    if (z.size())
-      out.noalias() = p_->G.transpose() * z;
-    else
-      out.setZero();
-  }
 
   // P + εI is positive definite (Cholesky succeeds) iff P has no eigenvalue below −ε; returns the
   // failing column or −1
@@ -101,7 +82,6 @@ class DenseBackend {
   }
 
  private:
-  const DenseQpProblem* p_{};
   MatrixXd h_, scaled_g_, v_, s_;
   VectorXd sqrt_d_, t_, w_;
 };

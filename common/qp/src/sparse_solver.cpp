@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "interior_point.hpp"
+#include "problem_products.hpp"
 #include "sparse_ldl.hpp"
 #include "stride/qp/solver.hpp"
 #include "validation.hpp"
@@ -43,7 +44,7 @@ struct Pattern {
   }
 };
 
-class SparseBackend {
+class SparseBackend : public detail::ProblemProducts<SparseQpProblem> {
  public:
   void setup(const SparseQpProblem& p) {
     n_ = static_cast<int>(p.q.size());
@@ -214,26 +215,6 @@ class SparseBackend {
     return -1;
   }
 
-  void multiplyP(ConstVecRef x, VecRef out) const { out.noalias() = p_->P * x; }
-  void multiplyA(ConstVecRef x, VecRef out) const {
-    if (out.size()) out.noalias() = p_->A * x;
-  }
-  void multiplyAt(ConstVecRef y, VecRef out) const {
-    if (y.size())
-      out.noalias() = p_->A.transpose() * y;
-    else
-      out.setZero();
-  }
-  void multiplyG(ConstVecRef x, VecRef out) const {
-    if (out.size()) out.noalias() = p_->G * x;
-  }
-  void multiplyGt(ConstVecRef z, VecRef out) const {
-    if (z.size())
-      out.noalias() = p_->G.transpose() * z;
-    else
-      out.setZero();
-  }
-
   bool factor(ConstVecRef d_ineq, ConstVecRef d_bound, double rho, double delta) {
     std::fill(values_.begin(), values_.end(), 0.0);
     const double* pv = p_->P.valuePtr();
@@ -338,7 +319,6 @@ class SparseBackend {
     p_ldl_.analyze(n_, col_ptr, row_idx);
   }
 
-  const SparseQpProblem* p_{};
   int n_{}, me_{}, mi_{};
   Pattern pattern_p_, pattern_a_, pattern_g_;
   std::vector<int> new_index_;
