@@ -89,6 +89,15 @@ bool SparseLdl::factor(const double* values, const double* expected_sign, double
   return true;
 }
 
+double SparseLdl::factorFlops() const {
+  double flops = 0.0;
+  for (int j = 0; j < n_; ++j) {
+    const double c = l_ptr_[j + 1] - l_ptr_[j];
+    flops += c * (c + 2.0);
+  }
+  return flops;
+}
+
 void SparseLdl::solveInPlace(double* x) const {
   for (int j = 0; j < n_; ++j) {
     const double xj = x[j];

@@ -32,6 +32,10 @@ class SparseLdl {
   [[nodiscard]] int regularizedPivots() const { return regularized_; }
   [[nodiscard]] int size() const { return n_; }
   [[nodiscard]] int nonZerosL() const { return l_ptr_.empty() ? 0 : l_ptr_.back(); }
+  /// Floating-point operations of one factor() (a multiply-add counts 2): column j of L with c_j
+  /// entries costs c_j(c_j − 1) in the updates of later rows plus 3c_j for its own entries and
+  /// pivot, so Σ c_j(c_j + 2). Known after analyze().
+  [[nodiscard]] double factorFlops() const;
 
  private:
   int n_{};

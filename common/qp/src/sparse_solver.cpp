@@ -5,6 +5,7 @@
 #include <Eigen/OrderingMethods>
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -43,6 +44,95 @@ struct Pattern {
            std::equal(inner.begin(), inner.end(), m.innerIndexPtr());
   }
 };
+
+// How the reduced KKT matrix is ordered before its LDLᵀ. Measured on the MPC problems in docs/qp.md
+// ("MPC factorization and warm start"); STRIDE_QP_KKT_ORDER=amd|stagewise overrides the default at
+// setup, for the benchmarks.
+enum class KktOrdering : std::uint8_t {
+  kAmd,        // approximate minimum degree of the whole pattern (Eigen's AMDOrdering)
+  kStageWise,  // the variables in their own order, each equality row after its last variable
+};
+
+constexpr KktOrdering kDefaultKktOrdering = KktOrdering::kAmd;
+
+const char* toString(KktOrdering ordering) {
+  return ordering == KktOrdering::kAmd ? "AMD" : "stage-wise";
+}
+
+KktOrdering kktOrderingFromEnvironment() {
+  const char* value = std::getenv("STRIDE_QP_KKT_ORDER");
+  if (value != nullptr && std::strcmp(value, "stagewise") == 0) return KktOrdering::kStageWise;
+  if (value != nullptr && std::strcmp(value, "amd") == 0) return KktOrdering::kAmd;
+  return kDefaultKktOrdering;
+}
+
+// A variable "reaches back" to the lowest-indexed variable it is coupled with (through P, a row
+// of G or a row of A). In a stage-wise problem most variables reach back about one stage; the few
+// that reach much further (the MPC's δc, coupled to every stage after the touchdown) are the arrow.
+constexpr int kArrowReachFactor = 4;
+
+// The stage-wise order of the KKT unknowns [x; y]: the variables that are not arrow variables in
+// their own order, each equality row placed right after the last of them it touches, then the
+// arrow variables, then the rows that touch only arrow variables. For the MPC's order [u_0, x_1,
+// …, x_N, δc] this makes K block-banded (bandwidth about one stage) with a border of the δc
+// columns, the structure a Riccati recursion exploits; the LDLᵀ then fills only inside the band and
+// the border.
+std::vector<int> stageWiseOrder(const SparseQpProblem& p,
+                                const std::vector<std::pair<int, int>>& entries) {
+  const int n = static_cast<int>(p.q.size()), me = static_cast<int>(p.b.size());
+  std::vector<int> lowest(n), row_lowest(me, n);
+  for (int j = 0; j < n; ++j) lowest[j] = j;
+  for (int c = 0; c < n; ++c) {
+    for (int k = p.A.outerIndexPtr()[c]; k < p.A.outerIndexPtr()[c + 1]; ++k) {
+      int& low = row_lowest[p.A.innerIndexPtr()[k]];
+      low = std::min(low, c);
+    }
+  }
+  for (const auto& [r, c] : entries) {
+    if (r >= n) continue;  // the diagonal of the equality block
+    if (c < n) {
+      lowest[c] = std::min(lowest[c], r);  // P or a G row pair, r ≤ c
+    } else {
+      lowest[r] = std::min(lowest[r], row_lowest[c - n]);  // A(c − n, r)
+    }
+  }
+  std::vector<int> reach(n);
+  for (int j = 0; j < n; ++j) reach[j] = j - lowest[j];
+  std::vector<int> sorted = reach;
+  std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+  const int typical = n > 0 ? std::max(sorted[n / 2], 1) : 1;
+  std::vector<char> arrow(n);
+  for (int j = 0; j < n; ++j) arrow[j] = reach[j] > kArrowReachFactor * typical ? 1 : 0;
+  // each row's last non-arrow variable (−1: the row touches arrow variables only)
+  std::vector<int> row_last(me, -1);
+  for (int c = 0; c < n; ++c) {
+    if (arrow[c]) continue;
+    for (int k = p.A.outerIndexPtr()[c]; k < p.A.outerIndexPtr()[c + 1]; ++k) {
+      int& last = row_last[p.A.innerIndexPtr()[k]];
+      last = std::max(last, c);
+    }
+  }
+  std::vector<std::vector<int>> rows_after(n);
+  std::vector<int> arrow_rows;
+  for (int i = 0; i < me; ++i) {
+    if (row_last[i] >= 0)
+      rows_after[row_last[i]].push_back(i);
+    else
+      arrow_rows.push_back(i);
+  }
+  std::vector<int> new_to_old;
+  new_to_old.reserve(n + me);
+  for (int j = 0; j < n; ++j) {
+    if (arrow[j]) continue;
+    new_to_old.push_back(j);
+    for (int i : rows_after[j]) new_to_old.push_back(n + i);
+  }
+  for (int j = 0; j < n; ++j) {
+    if (arrow[j]) new_to_old.push_back(j);
+  }
+  for (int i : arrow_rows) new_to_old.push_back(n + i);
+  return new_to_old;
+}
 
 class SparseBackend : public detail::ProblemProducts<SparseQpProblem> {
  public:
@@ -91,13 +181,19 @@ class SparseBackend : public detail::ProblemProducts<SparseQpProblem> {
       triplets.emplace_back(r, c, 1.0);
       if (r != c) triplets.emplace_back(c, r, 1.0);
     }
-    SpMat full(N, N);
-    full.setFromTriplets(triplets.begin(), triplets.end());
-    Eigen::AMDOrdering<int> amd;
-    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> new_to_old;
-    amd(full, new_to_old);
+    ordering_ = kktOrderingFromEnvironment();
     new_index_.assign(N, 0);
-    for (int k = 0; k < N; ++k) new_index_[new_to_old.indices()[k]] = k;
+    if (ordering_ == KktOrdering::kStageWise) {
+      const std::vector<int> new_to_old = stageWiseOrder(p, entries);
+      for (int k = 0; k < N; ++k) new_index_[new_to_old[k]] = k;
+    } else {
+      SpMat full(N, N);
+      full.setFromTriplets(triplets.begin(), triplets.end());
+      Eigen::AMDOrdering<int> amd;
+      Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> new_to_old;
+      amd(full, new_to_old);
+      for (int k = 0; k < N; ++k) new_index_[new_to_old.indices()[k]] = k;
+    }
     sign_.assign(N, 1.0);
     for (int j = n_; j < N; ++j) sign_[new_index_[j]] = -1.0;
 
@@ -155,8 +251,10 @@ class SparseBackend : public detail::ProblemProducts<SparseQpProblem> {
     values_.assign(keys.size(), 0.0);
     ldl_.analyze(N, col_ptr, row_idx);
     if (detail::traceEnabled()) {
-      std::fprintf(stderr, "sparse KKT: %d x %d, nnz(upper K) = %zu, nnz(L) = %d\n", N, N,
-                   keys.size(), ldl_.nonZerosL());
+      std::fprintf(stderr,
+                   "sparse KKT: %d x %d, %s order, nnz(upper K) = %zu, nnz(L) = %d, "
+                   "factorization %.0f flops\n",
+                   N, N, toString(ordering_), keys.size(), ldl_.nonZerosL(), ldl_.factorFlops());
     }
     rhs_.assign(N, 0.0);
     sol_.assign(N, 0.0);
@@ -320,6 +418,7 @@ class SparseBackend : public detail::ProblemProducts<SparseQpProblem> {
   }
 
   int n_{}, me_{}, mi_{};
+  KktOrdering ordering_{kDefaultKktOrdering};
   Pattern pattern_p_, pattern_a_, pattern_g_;
   std::vector<int> new_index_;
   std::vector<double> sign_;

@@ -5,6 +5,7 @@
 //
 //   build/bin/bench_qp --benchmark_min_time=2
 #include <benchmark/benchmark.h>
+#include <stdlib.h>
 #include <time.h>
 
 #include <algorithm>
@@ -20,6 +21,11 @@ using namespace stride::qp;
 const ProblemFile& mpcFile() {
   static const ProblemFile f =
       readProblemFile(std::string(STRIDE_SOURCE_DIR) + "/tests/data/qp_mpc_midstance.json");
+  return f;
+}
+const ProblemFile& plannerFile() {
+  static const ProblemFile f =
+      readProblemFile(std::string(STRIDE_SOURCE_DIR) + "/tests/data/qp_mpc_from_planner.json");
   return f;
 }
 const ProblemFile& tscFile() {
@@ -75,6 +81,22 @@ void BM_MpcSparse(benchmark::State& state) {
   run(state, solver, mpcFile().problem);
 }
 BENCHMARK(BM_MpcSparse)->Unit(benchmark::kMicrosecond);
+
+// the two MPC QPs (0: qp_mpc_midstance, 1: qp_mpc_from_planner) with the KKT matrix in either
+// order of the sparse LDLᵀ (0: AMD, 1: stage-wise), chosen through STRIDE_QP_KKT_ORDER at setup;
+// nnz(L) and the flops per factorization are printed at setup with STRIDE_QP_TRACE=1
+void BM_MpcSparseOrdering(benchmark::State& state) {
+  const SparseQpProblem& problem = (state.range(0) == 0 ? mpcFile() : plannerFile()).problem;
+  setenv("STRIDE_QP_KKT_ORDER", state.range(1) == 0 ? "amd" : "stagewise", 1);
+  SparseQpSolver solver(problem);
+  unsetenv("STRIDE_QP_KKT_ORDER");
+  solver.settings().check_convexity = false;
+  run(state, solver, problem);
+}
+BENCHMARK(BM_MpcSparseOrdering)
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->ArgNames({"planner_problem", "stagewise"})
+    ->Unit(benchmark::kMicrosecond);
 
 // baseline: the same MPC QP on the dense Schur-complement path
 void BM_MpcDense(benchmark::State& state) {

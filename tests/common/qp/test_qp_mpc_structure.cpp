@@ -1,6 +1,7 @@
 // The dense and the structure-exploiting path on the committed MPC-shaped problem, and the
 // allocation-free solve of both paths.
 #include <gtest/gtest.h>
+#include <stdlib.h>
 
 #include <atomic>
 #include <cstdlib>
@@ -59,6 +60,26 @@ TEST(QpStructure, DenseAndSparsePathsAgreeOnTheMpcProblem) {
   evaluateKkt(mpc().problem, check);
   EXPECT_LE(check.relative_primal_residual, 1e-9);
   EXPECT_LE(check.relative_dual_residual, 1e-9);
+}
+
+TEST(QpStructure, BothKktOrderingsGiveTheSameMpcSolution) {
+  // the stage-wise order (the benchmarks' alternative to AMD, chosen by STRIDE_QP_KKT_ORDER at
+  // setup) factorizes the same KKT matrix: same answer to the (tight) tolerance
+  QpSettings tight;
+  tight.primal_tolerance = tight.dual_tolerance = tight.gap_tolerance = 1e-9;
+  for (const char* name : {"qp_mpc_midstance.json", "qp_mpc_from_planner.json"}) {
+    const SparseQpProblem problem =
+        readProblemFile(std::string(STRIDE_SOURCE_DIR) + "/tests/data/" + name).problem;
+    setenv("STRIDE_QP_KKT_ORDER", "amd", 1);
+    SparseQpSolver amd(problem, tight);
+    setenv("STRIDE_QP_KKT_ORDER", "stagewise", 1);
+    SparseQpSolver stage_wise(problem, tight);
+    unsetenv("STRIDE_QP_KKT_ORDER");
+    ASSERT_EQ(amd.solve(problem), QpStatus::kSolved) << name;
+    ASSERT_EQ(stage_wise.solve(problem), QpStatus::kSolved) << name;
+    EXPECT_NEAR(stage_wise.result().iterations, amd.result().iterations, 1) << name;
+    EXPECT_LT((stage_wise.result().x - amd.result().x).lpNorm<Eigen::Infinity>(), 1e-4) << name;
+  }
 }
 
 TEST(QpStructure, InfeasibleControllerProblemsAreReportedPrimalInfeasible) {
