@@ -3,7 +3,8 @@ add_library(stride_qp
   src/dense_solver.cpp
   src/sparse_solver.cpp
   src/sparse_ldl.cpp
-  src/problem_file.cpp)
+  src/problem_file.cpp
+  src/active_set_solver.cpp)
 add_library(stride::qp ALIAS stride_qp)
 target_include_directories(stride_qp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(stride_qp PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <vector>
 
+#include "kkt.hpp"
 #include "stride/qp/types.hpp"
 #include "validation.hpp"
 
@@ -95,6 +96,16 @@ std::string_view toString(QpStatus status) {
   return "unknown";
 }
 
+std::string_view toString(QpAlgorithm algorithm) {
+  switch (algorithm) {
+    case QpAlgorithm::kInteriorPoint:
+      return "interior_point";
+    case QpAlgorithm::kActiveSet:
+      return "active_set";
+  }
+  return "unknown";
+}
+
 namespace {
 
 ValidationReport fail(const std::string& message) { return {false, message}; }
@@ -108,6 +119,7 @@ std::string fmt(double v) {
 
 // every entry of a dense matrix or sparse matrix must be finite
 ValidationReport checkFinite(const char* name, const Eigen::MatrixXd& m) {
+  if (m.allFinite()) return {};  // the vectorized common case; the scan below names the entry
   for (Eigen::Index c = 0; c < m.cols(); ++c) {
     for (Eigen::Index r = 0; r < m.rows(); ++r) {
       if (!std::isfinite(m(r, c))) {
@@ -132,6 +144,7 @@ ValidationReport checkFinite(const char* name, const Eigen::SparseMatrix<double>
 }
 
 ValidationReport checkFiniteVector(const char* name, const Eigen::VectorXd& v) {
+  if (v.allFinite()) return {};
   for (Eigen::Index i = 0; i < v.size(); ++i) {
     if (!std::isfinite(v[i])) {
       return fail(std::string(name) + "[" + std::to_string(i) + "] = " + fmt(v[i]) +
@@ -298,20 +311,23 @@ ValidationReport validate(const SparseQpProblem& p, bool check_convexity) {
   return {};
 }
 
-namespace {
+namespace detail {
 
 // the residual definitions documented in types.hpp, from precomputed products
-void fillKkt(const Eigen::VectorXd& q, const Eigen::VectorXd& b, const Eigen::VectorXd& l,
-             const Eigen::VectorXd& u, const Eigen::VectorXd& xl, const Eigen::VectorXd& xu,
-             const Eigen::VectorXd& Px, const Eigen::VectorXd& Ax, const Eigen::VectorXd& Gx,
-             const Eigen::VectorXd& Aty, const Eigen::VectorXd& Gtz, QpResult& r) {
+void fillKktResiduals(const Eigen::VectorXd& q, const Eigen::VectorXd& b, const Eigen::VectorXd& l,
+                      const Eigen::VectorXd& u, const Eigen::VectorXd& xl,
+                      const Eigen::VectorXd& xu, const Eigen::VectorXd& Px,
+                      const Eigen::VectorXd& Ax, const Eigen::VectorXd& Gx,
+                      const Eigen::VectorXd& Aty, const Eigen::VectorXd& Gtz,
+                      Eigen::VectorXd& stationarity, QpResult& r) {
   const Eigen::VectorXd& x = r.x;
   const auto inf_norm = [](const Eigen::VectorXd& v) {
     return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0;
   };
   r.objective = 0.5 * x.dot(Px) + q.dot(x);
 
-  double primal = b.size() ? (Ax - b).lpNorm<Eigen::Infinity>() : 0.0;
+  double primal = 0.0;
+  for (Eigen::Index i = 0; i < b.size(); ++i) primal = std::max(primal, std::abs(Ax[i] - b[i]));
   double gap = 0.0;
   double sign_violation = 0.0;
   // one side pair (lo, up) with value v and net multiplier z
@@ -335,7 +351,11 @@ void fillKkt(const Eigen::VectorXd& q, const Eigen::VectorXd& b, const Eigen::Ve
   for (Eigen::Index j = 0; j < x.size(); ++j) {
     side(x[j], xl.size() ? xl[j] : -kInf, xu.size() ? xu[j] : kInf, r.z_bound[j]);
   }
-  const Eigen::VectorXd stationarity = Px + q + Aty + Gtz + r.z_bound;
+  stationarity = Px;
+  stationarity += q;
+  stationarity += Aty;
+  stationarity += Gtz;
+  stationarity += r.z_bound;
   r.primal_residual = primal;
   r.dual_residual = std::max(inf_norm(stationarity), sign_violation);
   r.complementarity_gap = gap;
@@ -348,6 +368,10 @@ void fillKkt(const Eigen::VectorXd& q, const Eigen::VectorXd& b, const Eigen::Ve
   r.relative_gap = r.complementarity_gap / (1.0 + std::abs(r.objective));
 }
 
+}  // namespace detail
+
+namespace {
+
 void defaultMultipliers(Eigen::Index n_eq, Eigen::Index n_ineq, Eigen::Index n, QpResult& r) {
   if (r.y_eq.size() != n_eq) r.y_eq = Eigen::VectorXd::Zero(n_eq);
   if (r.z_ineq.size() != n_ineq) r.z_ineq = Eigen::VectorXd::Zero(n_ineq);
@@ -358,8 +382,10 @@ void defaultMultipliers(Eigen::Index n_eq, Eigen::Index n_ineq, Eigen::Index n, 
 
 void evaluateKkt(const DenseQpProblem& p, QpResult& r) {
   defaultMultipliers(p.b.size(), p.l.size(), p.q.size(), r);
-  fillKkt(p.q, p.b, p.l, p.u, p.x_lower, p.x_upper, p.P * r.x, p.A * r.x, p.G * r.x,
-          p.A.transpose() * r.y_eq, p.G.transpose() * r.z_ineq, r);
+  Eigen::VectorXd stationarity(p.q.size());
+  detail::fillKktResiduals(p.q, p.b, p.l, p.u, p.x_lower, p.x_upper, p.P * r.x, p.A * r.x,
+                           p.G * r.x, p.A.transpose() * r.y_eq, p.G.transpose() * r.z_ineq,
+                           stationarity, r);
 }
 
 void evaluateKkt(const SparseQpProblem& p, QpResult& r) {
@@ -369,7 +395,9 @@ void evaluateKkt(const SparseQpProblem& p, QpResult& r) {
   const Eigen::VectorXd Gx = p.G * r.x;
   const Eigen::VectorXd Aty = p.A.transpose() * r.y_eq;
   const Eigen::VectorXd Gtz = p.G.transpose() * r.z_ineq;
-  fillKkt(p.q, p.b, p.l, p.u, p.x_lower, p.x_upper, Px, Ax, Gx, Aty, Gtz, r);
+  Eigen::VectorXd stationarity(p.q.size());
+  detail::fillKktResiduals(p.q, p.b, p.l, p.u, p.x_lower, p.x_upper, Px, Ax, Gx, Aty, Gtz,
+                           stationarity, r);
 }
 
 }  // namespace stride::qp

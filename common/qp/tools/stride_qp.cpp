@@ -1,6 +1,6 @@
 // stride-qp: replay QP problem files.
 //
-//   stride-qp solve FILE [--dense] [--max-iter N] [--tol T] [--repeat R]
+//   stride-qp solve FILE [--dense | --active-set] [--max-iter N] [--tol T] [--repeat R]
 //
 // Prints status, objective, residuals, iterations and solve time, and compares with the answer
 // stored in the file if there is one. Exit code: 0 solved, 1 not solved, 2 bad usage or file.
@@ -16,12 +16,15 @@
 namespace {
 
 int usage() {
-  std::fprintf(stderr,
-               "usage: stride-qp solve FILE [--dense] [--max-iter N] [--tol T] [--repeat R]\n"
-               "  --dense       use the dense solver (default: sparse)\n"
-               "  --max-iter N  iteration limit (default 60)\n"
-               "  --tol T       primal, dual and gap tolerance (default 1e-6)\n"
-               "  --repeat R    solve R times and report the median time\n");
+  std::fprintf(
+      stderr,
+      "usage: stride-qp solve FILE [--dense | --active-set] [--max-iter N] [--tol T] "
+      "[--repeat R]\n"
+      "  --dense       use the dense interior point (default: the sparse one)\n"
+      "  --active-set  use the dense active-set solver (falls back to the interior point)\n"
+      "  --max-iter N  iteration limit (default 60)\n"
+      "  --tol T       primal, dual and gap tolerance (default 1e-6)\n"
+      "  --repeat R    solve R times and report the median time\n");
   return 2;
 }
 
@@ -33,6 +36,7 @@ int main(int argc, char** argv) {
   const std::string path = argv[2];
   QpSettings settings;
   bool dense = false;
+  bool active_set = false;
   int repeat = 1;
   for (int i = 3; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -46,6 +50,8 @@ int main(int argc, char** argv) {
     try {
       if (arg == "--dense") {
         dense = true;
+      } else if (arg == "--active-set") {
+        active_set = true;
       } else if (arg == "--max-iter") {
         const char* v = value("--max-iter");
         if (v == nullptr) return 2;
@@ -85,7 +91,22 @@ int main(int argc, char** argv) {
 
   QpResult result;
   std::vector<double> times;
-  if (dense) {
+  std::string solver_name = "sparse interior point";
+  if (active_set) {
+    const DenseQpProblem problem = toDense(file.problem);
+    ActiveSetQpSolver solver(dims, settings);
+    for (int k = 0; k < repeat; ++k) {
+      (void)solver.solve(problem);
+      times.push_back(solver.result().solve_time_s);
+    }
+    result = solver.result();
+    solver_name =
+        result.algorithm == QpAlgorithm::kActiveSet
+            ? "dense active set (" + std::to_string(result.active_constraints) +
+                  " active constraints)"
+            : "dense interior point, after the active set gave up: " + solver.lastFallbackReason();
+  } else if (dense) {
+    solver_name = "dense interior point";
     const DenseQpProblem problem = toDense(file.problem);
     DenseQpSolver solver(dims, settings);
     for (int k = 0; k < repeat; ++k) {
@@ -105,7 +126,7 @@ int main(int argc, char** argv) {
   std::sort(times.begin(), times.end());
   const double median = times[times.size() / 2];
 
-  std::printf("solver       %s interior point\n", dense ? "dense" : "sparse");
+  std::printf("solver       %s\n", solver_name.c_str());
   std::printf("status       %s\n", std::string(toString(result.status)).c_str());
   if (!result.message.empty()) std::printf("message      %s\n", result.message.c_str());
   std::printf("objective    %.12g\n", result.objective);

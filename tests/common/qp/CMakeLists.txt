@@ -19,6 +19,9 @@ target_compile_options(stride_qp_nomalloc PRIVATE -UNDEBUG)
 stride_add_test(NAME test_qp_mpc_structure SOURCES test_qp_mpc_structure.cpp LIBS stride_qp_nomalloc
                 KIND unit AREA qp)
 target_compile_options(test_qp_mpc_structure PRIVATE -UNDEBUG)
+stride_add_test(NAME test_qp_active_set SOURCES test_qp_active_set.cpp LIBS stride_qp_nomalloc
+                KIND unit AREA qp)
+target_compile_options(test_qp_active_set PRIVATE -UNDEBUG)
 
 # the replay tool on a committed problem: exit code 0 means solved
 add_test(NAME test_qp_tool_solve

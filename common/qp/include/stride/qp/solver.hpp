@@ -12,6 +12,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 
 #include "stride/qp/types.hpp"
 
@@ -73,6 +74,47 @@ class SparseQpSolver {
   [[nodiscard]] const QpSettings& settings() const;
   [[nodiscard]] QpSettings& settings();
   [[nodiscard]] const QpDimensions& dimensions() const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Dense active-set path for small, strictly convex problems solved at a high rate (the 1 kHz
+/// task-space QP). The equalities are eliminated by a null-space basis (column singletons of A,
+/// such as joint torques that appear in one dynamics row only, are eliminated directly; the other
+/// rows by a column-pivoted Householder QR), and the inequalities and bounds of the reduced problem
+/// are solved by the dual active-set method of Goldfarb & Idnani (1983), which is exact once the
+/// active set is right and needs no interior starting point.
+///
+/// The method needs the Hessian reduced to the null space of A to be positive definite. A problem
+/// without that (an LP, a zero-curvature direction), one that it finds infeasible, or one whose
+/// answer misses the tolerances is solved again by the interior point (DenseQpSolver), and that
+/// answer is reported: result().algorithm says which method answered, and fallbacks() counts the
+/// hand-overs. So the status has the same meaning, and the same certificates, as DenseQpSolver's.
+///
+/// With settings().warm_start, the constraints active at the previous solve are tried first.
+/// Sized once like the other solvers: solve() on a problem of the same dimensions and nonzero
+/// pattern does no heap allocation (a fallback to the interior point may allocate on its first
+/// use).
+class ActiveSetQpSolver {
+ public:
+  explicit ActiveSetQpSolver(const QpDimensions& dims, const QpSettings& settings = {});
+  ~ActiveSetQpSolver();
+  ActiveSetQpSolver(ActiveSetQpSolver&&) noexcept;
+  ActiveSetQpSolver& operator=(ActiveSetQpSolver&&) noexcept;
+
+  /// Solves the problem; the answer is in result(). Never throws for bad input.
+  [[nodiscard]] QpStatus solve(const DenseQpProblem& problem);
+
+  [[nodiscard]] const QpResult& result() const;
+  [[nodiscard]] const QpSettings& settings() const;
+  [[nodiscard]] QpSettings& settings();
+  [[nodiscard]] const QpDimensions& dimensions() const;
+  /// Solves handed to the interior point so far, and why the last one was.
+  [[nodiscard]] long fallbacks() const;
+  [[nodiscard]] const std::string& lastFallbackReason() const;
 
   struct Impl;
 

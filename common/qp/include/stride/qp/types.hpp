@@ -124,6 +124,14 @@ enum class QpStatus : std::uint8_t {
 
 [[nodiscard]] std::string_view toString(QpStatus status);
 
+/// Which method produced a result.
+enum class QpAlgorithm : std::uint8_t {
+  kInteriorPoint,  // DenseQpSolver, SparseQpSolver (and ActiveSetQpSolver's fallback)
+  kActiveSet,      // ActiveSetQpSolver's Goldfarb–Idnani dual active-set method
+};
+
+[[nodiscard]] std::string_view toString(QpAlgorithm algorithm);
+
 /// The answer of a solve, with the KKT residuals that justify its status.
 ///
 ///   primal_residual     = max(‖Ax − b‖∞, ‖dist(Gx, [l, u])‖∞, ‖dist(x, [x_lower, x_upper])‖∞)
@@ -145,9 +153,11 @@ struct QpResult {
   double relative_primal_residual{};
   double relative_dual_residual{};
   double relative_gap{};
-  int iterations{};
-  double solve_time_s{};  // wall time of solve(), validation included
-  std::string message;    // why the problem is invalid or unsolved; empty when solved
+  int iterations{};  // interior point: iterations; active set: constraint additions and drops
+  QpAlgorithm algorithm{QpAlgorithm::kInteriorPoint};
+  int active_constraints{};  // active set: the size of the final active set (0 otherwise)
+  double solve_time_s{};     // wall time of solve(), validation included
+  std::string message;       // why the problem is invalid or unsolved; empty when solved
 };
 
 /// Outcome of validate(): ok, or a message naming the field, index and value at fault.
