@@ -44,5 +44,8 @@ safety:
   max_qp_dumps: 5
 
 qp:
+  # active_set: Goldfarb–Idnani on the equality-reduced QP (hands a problem it cannot answer to the
+  # interior point); interior_point: the Mehrotra interior point on every tick (docs/qp.md)
+  solver: active_set
   max_iterations: 60
   tolerance: 1.0e-6

@@ -61,7 +61,9 @@ int runWbcService(const RunOptions& options, const model::RobotModel& robot,
     const auto h = service.health();
     std::cerr << "stride-wbc: stopped: " << h.messages_in << " in, " << h.messages_out << " out, "
               << h.fallbacks << " fallback cycles, " << h.solver_failures << " QP failures, "
-              << h.rejected_invalid << " rejected, mode " << toString(service.mode()) << "\n";
+              << service.workspace().qp_fallbacks
+              << " QPs handed from the active set to the interior point, " << h.rejected_invalid
+              << " rejected, mode " << toString(service.mode()) << "\n";
   }
   return 0;
 }

@@ -189,7 +189,7 @@ TscSettings parseTscSettings(const std::string& yaml_text, const std::string& or
   r.rejectUnknown(c["swing"], "swing", {"height"});
   r.rejectUnknown(c["safety"], "safety",
                   {"state_stale_s", "damping_kd", "qp_dump_dir", "max_qp_dumps"});
-  r.rejectUnknown(c["qp"], "qp", {"max_iterations", "tolerance"});
+  r.rejectUnknown(c["qp"], "qp", {"solver", "max_iterations", "tolerance"});
 
   r.vector("K_P_t", s.K_P_t, 0.0, 1e6);
   r.vector("K_D_t", s.K_D_t, 0.0, 1e6);
@@ -220,6 +220,18 @@ TscSettings parseTscSettings(const std::string& yaml_text, const std::string& or
   }
   r.scalar("arm_swing_gain", s.arm_swing_gain, -10.0, 10.0);
   r.scalar("standing_com_height", s.standing_com_height, -kInf, 5.0);
+  {
+    std::string solver =
+        s.qp_solver == TscSettings::QpSolver::kActiveSet ? "active_set" : "interior_point";
+    r.text("qp.solver", solver);
+    if (solver == "active_set") {
+      s.qp_solver = TscSettings::QpSolver::kActiveSet;
+    } else if (solver == "interior_point") {
+      s.qp_solver = TscSettings::QpSolver::kInteriorPoint;
+    } else {
+      r.fail("qp.solver", solver, "expected active_set or interior_point");
+    }
+  }
   r.integer("qp.max_iterations", s.qp_max_iterations, 1, 1000000);
   r.scalar("qp.tolerance", s.qp_tolerance, 1e-14, 1.0);
   return s;

@@ -66,7 +66,11 @@ TscWorkspace::TscWorkspace(const model::RobotModel& model, const TscSettings& se
     problem[feet - 1] = qp::DenseQpProblem(dims);
     problem[feet - 1].x_lower.setConstant(-qp::kInf);
     problem[feet - 1].x_upper.setConstant(qp::kInf);
-    solver[feet - 1].emplace(dims, solverSettings(settings));
+    if (settings.qp_solver == TscSettings::QpSolver::kActiveSet) {
+      active_set_solver[feet - 1].emplace(dims, solverSettings(settings));
+    } else {
+      interior_point_solver[feet - 1].emplace(dims, solverSettings(settings));
+    }
   }
   solution.qdd.setZero(nv);
   solution.tau.setZero(nj);
@@ -367,13 +371,22 @@ TscStatus TaskSpaceController::solve(const TscReference& ref, TscWorkspace& ws) 
   }
   const int k = numStanceFeet(ref.contact) - 1;
   qp::DenseQpProblem& p = ws.problem[static_cast<std::size_t>(k)];
-  qp::DenseQpSolver& solver = *ws.solver[static_cast<std::size_t>(k)];
   buildProblem(ref, ws, p);
-  const qp::QpStatus status = solver.solve(p);
-  const qp::QpResult& r = solver.result();
+  const auto slot = static_cast<std::size_t>(k);
+  qp::QpStatus status{};
+  if (ws.active_set_solver[slot]) {
+    status = ws.active_set_solver[slot]->solve(p);
+  } else {
+    status = ws.interior_point_solver[slot]->solve(p);
+  }
+  const qp::QpResult& r = ws.active_set_solver[slot] ? ws.active_set_solver[slot]->result()
+                                                     : ws.interior_point_solver[slot]->result();
   TscSolution& out = ws.solution;
   out.qp_status = status;
+  out.qp_algorithm = r.algorithm;
+  if (ws.active_set_solver[slot] && r.algorithm != qp::QpAlgorithm::kActiveSet) ++ws.qp_fallbacks;
   out.qp_iterations = r.iterations;
+  out.qp_active_constraints = r.active_constraints;
   out.qp_objective = r.objective;
   out.qp_solve_time_s = r.solve_time_s;
   if (status != qp::QpStatus::kSolved || !r.x.allFinite()) {

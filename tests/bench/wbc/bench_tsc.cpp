@@ -59,9 +59,11 @@ TscSettings deployedSettings() {
   return loadTscSettings(std::string(STRIDE_SOURCE_DIR) + "/deploy/config/tsc.yaml");
 }
 
+// state.range(0): 0 = the deployed solver (the active set), 1 = the interior point
 void tick(benchmark::State& state, ContactState contact) {
   TscSettings settings = deployedSettings();
   settings.safety.qp_dump_dir.clear();
+  if (state.range(0) == 1) settings.qp_solver = TscSettings::QpSolver::kInteriorPoint;
   const TaskSpaceController tsc(robotModel(), settings);
   TscWorkspace ws(robotModel(), tsc.settings());
   Eigen::VectorXd q, v;
@@ -99,6 +101,7 @@ void tick(benchmark::State& state, ContactState contact) {
   }
   state.counters["qp_iterations"] = ws.solution.qp_iterations;
   state.counters["failures"] = failures;
+  state.counters["qp_fallbacks"] = static_cast<double>(ws.qp_fallbacks);
   reportPercentiles(state, samples_us);
   reportPercentiles(state, cpu_us, "cpu_");  // thread CPU time: what the tick costs without
                                              // preemption by other processes
@@ -116,8 +119,18 @@ void BM_TscModelUpdate(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(tsc.updateState(q, v, ws));
 }
 
-BENCHMARK(BM_TscTickStanding)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
-BENCHMARK(BM_TscTickSingleSupport)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+BENCHMARK(BM_TscTickStanding)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("interior_point")
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(2.0);
+BENCHMARK(BM_TscTickSingleSupport)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("interior_point")
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(2.0);
 BENCHMARK(BM_TscModelUpdate)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -80,7 +80,11 @@ struct TscSettings {
   // Standing reference: CoM height above the mean foot height; ≤ 0 latches the current height.
   double standing_com_height{0.0};
 
-  // QP solver limits.
+  // QP solver and its limits. The dense active set (Goldfarb–Idnani on the equality-reduced QP) is
+  // the default: measured 2–3× faster than the interior point on this QP (docs/qp.md), exact once
+  // its active set is right, and it hands any problem it cannot answer to the interior point.
+  enum class QpSolver : std::uint8_t { kActiveSet, kInteriorPoint };
+  QpSolver qp_solver{QpSolver::kActiveSet};
   int qp_max_iterations{200};
   double qp_tolerance{1e-8};
 

@@ -90,7 +90,9 @@ struct TscSolution {
   std::array<Vector6d, 2> foot_wrench{Vector6d::Zero(), Vector6d::Zero()};  // u_F, zero in swing
   double joint_damping{0.0};  // > 0: the plant must add −joint_damping · q̇ (the safe command)
   qp::QpStatus qp_status{qp::QpStatus::kInvalidInput};
-  int qp_iterations{0};
+  qp::QpAlgorithm qp_algorithm{qp::QpAlgorithm::kActiveSet};  // which method answered
+  int qp_iterations{0};  // interior point: iterations; active set: constraint additions and drops
+  int qp_active_constraints{0};
   double qp_objective{0.0};
   double qp_solve_time_s{0.0};
 };
@@ -122,11 +124,14 @@ struct TscWorkspace {
   std::array<Vector6d, 2> wrench_ref{Vector6d::Zero(), Vector6d::Zero()};  // u^d used this tick
   // QPs indexed by number of stance feet − 1
   std::array<qp::DenseQpProblem, 2> problem;
-  std::array<std::optional<qp::DenseQpSolver>, 2> solver;
+  // the solver chosen by TscSettings::qp_solver (only that one is built)
+  std::array<std::optional<qp::ActiveSetQpSolver>, 2> active_set_solver;
+  std::array<std::optional<qp::DenseQpSolver>, 2> interior_point_solver;
   TscSolution solution;
   // counters
   std::uint64_t ticks{0};
   std::uint64_t qp_failures{0};
+  std::uint64_t qp_fallbacks{0};  // ticks the active set handed to the interior point
   std::uint64_t invalid_states{0};
   int qp_dumps{0};
   std::string last_dump_path;
