@@ -151,6 +151,45 @@ TEST_F(TscTest, SingleSupportIsFeasibleOnEitherFoot) {
   }
 }
 
+TEST(TscSolvers, ActiveSetAnswersTheControllerQpsAsTheInteriorPointDoes) {
+  // the deployed active set and the interior point on the same ticks: standing, either single
+  // support, from a moving state; the active set answers itself (no hand-over) and the two agree
+  TscSettings active_settings = testSettings();
+  active_settings.qp_solver = TscSettings::QpSolver::kActiveSet;
+  TscSettings ipm_settings = active_settings;
+  ipm_settings.qp_solver = TscSettings::QpSolver::kInteriorPoint;
+  const TaskSpaceController active(robotModel(), active_settings);
+  const TaskSpaceController ipm(robotModel(), ipm_settings);
+  TscWorkspace wa(robotModel(), active.settings()), wi(robotModel(), ipm.settings());
+  Eigen::VectorXd v = zeroV();
+  for (int i = 0; i < v.size(); ++i) v(i) = 0.1 * std::sin(0.7 * i);
+  for (const ContactState contact :
+       {ContactState::kDoubleSupport, ContactState::kRightStance, ContactState::kLeftStance}) {
+    ASSERT_TRUE(active.updateState(standingQ(), v, wa));
+    ASSERT_TRUE(ipm.updateState(standingQ(), v, wi));
+    TscReference ref = active.standingReference(wa, comHeightAboveSoles(wa));
+    ref.contact = contact;
+    const int sw = swingFoot(contact);
+    if (sw >= 0) {
+      ref.com_position.head<2>() = wa.X_WF[1 - sw].translation.head<2>();
+      ref.foot_wrench[1 - sw] = ref.foot_wrench[0] + ref.foot_wrench[1];
+      ref.swing.position = wa.X_WF[sw].translation + Eigen::Vector3d(0.03, 0, 0.05);
+    }
+    ASSERT_EQ(active.solve(ref, wa), TscStatus::kSolved);
+    ASSERT_EQ(ipm.solve(ref, wi), TscStatus::kSolved);
+    EXPECT_EQ(wa.solution.qp_algorithm, qp::QpAlgorithm::kActiveSet);
+    EXPECT_EQ(wi.solution.qp_algorithm, qp::QpAlgorithm::kInteriorPoint);
+    EXPECT_LT((wa.solution.tau - wi.solution.tau).cwiseAbs().maxCoeff(), 1e-3)
+        << "contact " << static_cast<int>(contact);
+    EXPECT_LT((wa.solution.qdd - wi.solution.qdd).cwiseAbs().maxCoeff(), 1e-3);
+    // the exact answer is never worse than the interior point's
+    EXPECT_LE(wa.solution.qp_objective,
+              wi.solution.qp_objective + 1e-6 * (1.0 + std::abs(wi.solution.qp_objective)));
+    expectPhysicallyConsistent(active, wa, contact);
+  }
+  EXPECT_EQ(wa.qp_fallbacks, 0u);
+}
+
 TEST_F(TscTest, InfeasibleQpFallsBackCountsAndDumps) {
   TscSettings s = testSettings();
   // the feet can push with 1 N at most while the base may barely accelerate: no q̈ satisfies
