@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cstdio>
 #include <filesystem>
+#include <random>
 
 #include "stride/qp/problem_file.hpp"
 #include "tsc_fixture.hpp"
@@ -188,6 +190,64 @@ TEST(TscSolvers, ActiveSetAnswersTheControllerQpsAsTheInteriorPointDoes) {
     expectPhysicallyConsistent(active, wa, contact);
   }
   EXPECT_EQ(wa.qp_fallbacks, 0u);
+}
+
+TEST(TscSolvers, ActiveSetAnswersAThousandPerturbedTicks) {
+  // a sweep over perturbed states and references (joints ±0.15 rad around the nominal posture,
+  // velocities up to ±1, CoM and torso references off by up to 5 cm / 0.2 rad, pushes in the
+  // swing-foot target), every contact state: the active set answers every tick itself and agrees
+  // with the interior point. Cone and torque limits become active in many of them.
+  TscSettings active_settings = testSettings();
+  TscSettings ipm_settings = active_settings;
+  ipm_settings.qp_solver = TscSettings::QpSolver::kInteriorPoint;
+  const TaskSpaceController active(robotModel(), active_settings);
+  const TaskSpaceController ipm(robotModel(), ipm_settings);
+  TscWorkspace wa(robotModel(), active.settings()), wi(robotModel(), ipm.settings());
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int compared = 0, with_active_limits = 0;
+  double worst_tau = 0.0;
+  for (int trial = 0; trial < 1000; ++trial) {
+    Eigen::VectorXd q = standingQ();
+    for (int j = 7; j < q.size(); ++j) q(j) += 0.15 * unit(rng);
+    Eigen::VectorXd v = zeroV();
+    for (int j = 0; j < v.size(); ++j) v(j) = unit(rng);
+    ASSERT_TRUE(active.updateState(q, v, wa));
+    ASSERT_TRUE(ipm.updateState(q, v, wi));
+    const auto contact = static_cast<ContactState>(trial % 3);
+    TscReference ref = active.standingReference(wa, comHeightAboveSoles(wa));
+    ref.contact = contact;
+    ref.com_position += 0.05 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+    ref.torso_rotation =
+        Eigen::AngleAxisd(0.2 * unit(rng), Eigen::Vector3d(unit(rng), unit(rng), 1.0).normalized())
+            .toRotationMatrix();
+    const int sw = swingFoot(contact);
+    if (sw >= 0) {
+      ref.foot_wrench[1 - sw] = ref.foot_wrench[0] + ref.foot_wrench[1];
+      ref.swing.position =
+          wa.X_WF[sw].translation + 0.1 * Eigen::Vector3d(unit(rng), unit(rng), 1.0 + unit(rng));
+      ref.swing.velocity = Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+    }
+    const TscStatus sa = active.solve(ref, wa);
+    const TscStatus si = ipm.solve(ref, wi);
+    ASSERT_EQ(sa, TscStatus::kSolved)
+        << "trial " << trial << ": " << qp::toString(wa.solution.qp_status);
+    ASSERT_EQ(wa.solution.qp_algorithm, qp::QpAlgorithm::kActiveSet) << "trial " << trial;
+    if (si != TscStatus::kSolved) continue;  // the interior point may hit its limits; not the point
+    ++compared;
+    with_active_limits += wa.solution.qp_active_constraints > 0;
+    const double dtau = (wa.solution.tau - wi.solution.tau).cwiseAbs().maxCoeff();
+    worst_tau = std::max(worst_tau, dtau);
+    EXPECT_LT(dtau, 1e-2) << "trial " << trial;
+    EXPECT_LE(wa.solution.qp_objective,
+              wi.solution.qp_objective + 1e-6 * (1.0 + std::abs(wi.solution.qp_objective)))
+        << "trial " << trial;
+  }
+  EXPECT_EQ(wa.qp_fallbacks, 0u);
+  EXPECT_GE(compared, 990);
+  EXPECT_GT(with_active_limits, 100);  // the sweep does reach the constraints
+  std::printf("compared %d ticks, %d with active inequalities, worst |Δτ| = %.2e Nm\n", compared,
+              with_active_limits, worst_tau);
 }
 
 TEST_F(TscTest, InfeasibleQpFallsBackCountsAndDumps) {
