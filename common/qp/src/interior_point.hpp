@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -146,6 +147,8 @@ class InteriorPoint {
     QpStatus status = QpStatus::kMaxIterations;
     const char* message = "iteration limit reached";
     int iter = 0;
+    bool warm_active = warm;
+    int start_iter = 0;  // iteration of the (last) start, cold or warm
     for (;; ++iter) {
       computeResiduals(backend, pv);
       if (!std::isfinite(r_dual_norm_) || !std::isfinite(primal_norm_) || !std::isfinite(gap_)) {
@@ -164,13 +167,30 @@ class InteriorPoint {
         message = "";
         break;
       }
-      if (iter > 0 && (primalInfeasible(pv, settings.infeasibility_tolerance) ||
-                       primalInfeasibleByChange(backend, pv, settings.infeasibility_tolerance))) {
+      // a warm start that makes no progress is abandoned for the cold start (the iteration count
+      // goes on, so max_iterations still bounds the whole solve)
+      const double merit = std::max({rel_primal_, rel_dual_, rel_gap_});
+      if (warm_active && iter - start_iter >= kStallWindow &&
+          merit > kStallRatio * merit_history_[(iter - kStallWindow) % kStallWindow]) {
+        if (traceEnabled()) std::fprintf(stderr, "       warm start stalled: cold restart\n");
+        warm_active = false;
+        start_iter = iter + 1;
+        if (!initialize(backend, pv, rho, delta, false)) {
+          status = QpStatus::kNumericalError;
+          message = "factorization of the initial KKT system failed";
+          break;
+        }
+        continue;
+      }
+      merit_history_[iter % kStallWindow] = merit;
+      if (iter > start_iter &&
+          (primalInfeasible(pv, settings.infeasibility_tolerance) ||
+           primalInfeasibleByChange(backend, pv, settings.infeasibility_tolerance))) {
         status = QpStatus::kPrimalInfeasible;
         message = "a Farkas certificate of primal infeasibility holds";
         break;
       }
-      if (iter > 0 && dualInfeasible(backend, pv, settings.infeasibility_tolerance)) {
+      if (iter > start_iter && dualInfeasible(backend, pv, settings.infeasibility_tolerance)) {
         status = QpStatus::kDualInfeasible;
         message = "a direction of unbounded descent exists";
         break;
@@ -228,6 +248,10 @@ class InteriorPoint {
         message = "zero step length";
         break;
       }
+      if (traceEnabled()) {
+        std::fprintf(stderr, "       mu %.2e  sigma %.2e  step %.2e (predictor %.2e)\n", mu, sigma,
+                     alpha, alpha_aff);
+      }
       x_ += alpha * dx_;
       y_ += alpha * ry_;
       for (int i = 0; i < m; ++i) {
@@ -262,6 +286,7 @@ class InteriorPoint {
         lam_up_[i] = has_up_[i] * std::max(lam_up_[i], kWarmFloor);
         lam_lo_[i] = has_lo_[i] * std::max(lam_lo_[i], kWarmFloor);
       }
+      recentreWarmStart(backend, pv);
       return true;
     }
     // Mehrotra-style start: least-squares point with D = 1, i.e. minimize
@@ -319,6 +344,39 @@ class InteriorPoint {
       }
     }
     return true;
+  }
+
+  // The previous solution is the end of the previous problem's central path: its pairs s_i λ_i are
+  // near zero, far below what the new problem's residuals call for, and a few pairs are much
+  // smaller than the rest. From such a point the predictor step is blocked at ~1e-3 and Mehrotra's
+  // corrector (whose second-order term assumes the full step) can cycle with μ stuck: on a
+  // closed-loop MPC sequence it ran into the iteration limit
+  // (tests/common/qp/test_qp_warm_start.cpp). An infeasible path-following method keeps μ
+  // proportional to the residuals, so every pair is raised to at least μ_w = κ · (mean slack) ·
+  // min(1, relative residual of the warm point) — the cold start's centring level (mean slack with
+  // unit multipliers) scaled by how far the new problem is from the previous one. Each raised pair
+  // is multiplied by one factor on both s_i and λ_i, which keeps λ_i/s_i, the scaling D of the KKT
+  // system that carries the previous active set.
+  void recentreWarmStart(Backend& backend, const ProblemVectors& pv) {
+    const int m = dims_.n_ineq + dims_.n;
+    if (num_sides_ == 0) return;
+    computeResiduals(backend, pv);
+    double slack_sum = 0.0;
+    for (int i = 0; i < m; ++i) slack_sum += has_up_[i] * s_up_[i] + has_lo_[i] * s_lo_[i];
+    const double distance = std::min(1.0, std::max(rel_primal_, rel_dual_));
+    const double floor = kWarmCentring * (slack_sum / num_sides_) * distance;
+    const auto raise = [floor](double& s, double& lam) {
+      const double product = s * lam;
+      if (product < floor) {
+        const double factor = std::sqrt(floor / product);
+        s *= factor;
+        lam *= factor;
+      }
+    };
+    for (int i = 0; i < m; ++i) {
+      if (has_up_[i] != 0.0) raise(s_up_[i], lam_up_[i]);
+      if (has_lo_[i] != 0.0) raise(s_lo_[i], lam_lo_[i]);
+    }
   }
 
   // residuals of the current iterate and the honest KKT measures of types.hpp
@@ -528,6 +586,11 @@ class InteriorPoint {
   }
 
   static constexpr double kWarmFloor = 1e-4;
+  static constexpr double kWarmCentring = 1e-3;  // κ of recentreWarmStart()
+  // A warm start has stalled when the largest relative KKT measure has not halved over the last
+  // kStallWindow iterations.
+  static constexpr int kStallWindow = 4;
+  static constexpr double kStallRatio = 0.5;
   static constexpr double kMaxRegularizationBoost = 1e6;
   static constexpr double kCertificateMargin = 1.0;
 
@@ -544,6 +607,7 @@ class InteriorPoint {
   Eigen::VectorXd d_comp_up_, d_comp_lo_;
   Eigen::VectorXd prev_y_, prev_lam_up_, prev_lam_lo_, prev_v_, v_;
   Eigen::VectorXd px_, ax_, aty_, ctz_, tmp_n_, r_dual_, r_eq_, rx_, ry_, dx_;
+  std::array<double, kStallWindow> merit_history_{};
   double r_dual_norm_{}, primal_norm_{}, gap_{}, objective_{};
   double rel_primal_{}, rel_dual_{}, rel_gap_{};
 };
