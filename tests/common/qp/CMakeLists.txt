@@ -29,7 +29,7 @@ add_test(NAME test_qp_tool_solve
 stride_label_test(test_qp_tool_solve unit qp)
 add_test(NAME test_qp_tool_active_set
          COMMAND stride-qp solve ${STRIDE_SOURCE_DIR}/tests/data/qp_tsc_double_support.json --active-set)
-set_tests_properties(test_qp_tool_active_set PROPERTIES PASS_REGULAR_EXPRESSION "dense active set")
+set_tests_properties(test_qp_tool_active_set PROPERTIES PASS_REGULAR_EXPRESSION "dense active set \\([0-9]+ active constraints\\)\nstatus +solved")
 stride_label_test(test_qp_tool_active_set unit qp)
 add_test(NAME test_qp_tool_bad_file COMMAND stride-qp solve ${STRIDE_SOURCE_DIR}/tests/data/does_not_exist.json)
 set_tests_properties(test_qp_tool_bad_file PROPERTIES WILL_FAIL TRUE)
