@@ -158,18 +158,20 @@ class InteriorPoint {
       }
       if (traceEnabled()) {
         std::fprintf(
-            stderr, "it %2d  obj %+.6e  pres %.2e  dres %.2e  gap %.2e  (rel %.1e %.1e %.1e)\n",
-            iter, objective_, primal_norm_, r_dual_norm_, gap_, rel_primal_, rel_dual_, rel_gap_);
+            stderr,
+            "it %2d  obj %+.6e  pres %.2e  dres %.2e  gap %.2e  (rel %.1e %.1e %.1e, rows %.1e)\n",
+            iter, objective_, primal_norm_, r_dual_norm_, gap_, rel_primal_, rel_dual_, rel_gap_,
+            rel_complementarity_);
       }
       if (rel_primal_ <= settings.primal_tolerance && rel_dual_ <= settings.dual_tolerance &&
-          rel_gap_ <= settings.gap_tolerance) {
+          rel_gap_ <= settings.gap_tolerance && rel_complementarity_ <= settings.gap_tolerance) {
         status = QpStatus::kSolved;
         message = "";
         break;
       }
       // a warm start that makes no progress is abandoned for the cold start (the iteration count
       // goes on, so max_iterations still bounds the whole solve)
-      const double merit = std::max({rel_primal_, rel_dual_, rel_gap_});
+      const double merit = std::max({rel_primal_, rel_dual_, rel_gap_, rel_complementarity_});
       if (warm_active && iter - start_iter >= kStallWindow &&
           merit > kStallRatio * merit_history_[(iter - kStallWindow) % kStallWindow]) {
         if (traceEnabled()) std::fprintf(stderr, "       warm start stalled: cold restart\n");
@@ -417,6 +419,23 @@ class InteriorPoint {
     rel_primal_ = primal_norm_ / primal_scale;
     rel_dual_ = r_dual_norm_ / dual_scale;
     rel_gap_ = gap_ / (1.0 + std::abs(objective_));
+    // Complementarity row by row: each row's multiplier is zero relative to the largest
+    // multiplier, or the row is on its side relative to the primal scale. The gap alone, relative
+    // to 1 + |objective|, is not enough: the MPC's objective (≈ −1e5) is dominated by the dropped
+    // constant ½ x_refᵀ Q x_ref of its tracking terms, and at "rel. gap ≤ 1e-6" one of its rows was
+    // complementary only to 1.6e-3 and late-horizon forces were 0.9 N off (docs/qp.md).
+    // solved requires both measures ≤ gap_tolerance.
+    const double multiplier_scale = 1.0 + inf_norm(z_net_);
+    double complementarity = 0.0;
+    for (int i = 0; i < m; ++i) {
+      const double z = z_net_[i];
+      double distance = 0.0;
+      if (z > 0.0 && has_up_[i] != 0.0) distance = std::abs(up_[i] - cx_[i]);
+      if (z < 0.0 && has_lo_[i] != 0.0) distance = std::abs(cx_[i] - lo_[i]);
+      complementarity = std::max(complementarity,
+                                 std::min(std::abs(z) / multiplier_scale, distance / primal_scale));
+    }
+    rel_complementarity_ = complementarity;
   }
 
   // Newton direction for complementarity target `target` (σμ); with `corrector`, the predictor's
@@ -609,7 +628,7 @@ class InteriorPoint {
   Eigen::VectorXd px_, ax_, aty_, ctz_, tmp_n_, r_dual_, r_eq_, rx_, ry_, dx_;
   std::array<double, kStallWindow> merit_history_{};
   double r_dual_norm_{}, primal_norm_{}, gap_{}, objective_{};
-  double rel_primal_{}, rel_dual_{}, rel_gap_{};
+  double rel_primal_{}, rel_dual_{}, rel_gap_{}, rel_complementarity_{};
 };
 
 }  // namespace stride::qp::detail

@@ -71,7 +71,7 @@ TEST(QpWarmStart, ASmallChangeStillSolvesInAFewIterations) {
     solver.settings().warm_start = true;
     problem.q *= 1.001;
     ASSERT_EQ(solver.solve(problem), QpStatus::kSolved) << name;
-    EXPECT_LE(solver.result().iterations, 2) << name;
+    EXPECT_LE(solver.result().iterations, 3) << name;
     EXPECT_LT(solver.result().iterations, cold_iterations) << name;
   }
 }
