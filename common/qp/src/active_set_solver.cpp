@@ -692,7 +692,8 @@ struct ActiveSetQpSolver::Impl {
     const QpResult& r = result;
     return r.x.allFinite() && r.relative_primal_residual <= settings.primal_tolerance &&
            r.relative_dual_residual <= settings.dual_tolerance &&
-           r.relative_gap <= settings.gap_tolerance;
+           r.relative_gap <= settings.gap_tolerance &&
+           r.relative_row_complementarity <= settings.gap_tolerance;
   }
 
   void rememberActiveSet() {
@@ -802,6 +803,7 @@ QpStatus ActiveSetQpSolver::solve(const DenseQpProblem& problem) {
   r.relative_primal_residual = fr.relative_primal_residual;
   r.relative_dual_residual = fr.relative_dual_residual;
   r.relative_gap = fr.relative_gap;
+  r.relative_row_complementarity = fr.relative_row_complementarity;
   r.iterations = fr.iterations;
   r.message = fr.message;
   r.algorithm = QpAlgorithm::kInteriorPoint;

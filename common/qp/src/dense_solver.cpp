@@ -257,6 +257,7 @@ QpStatus DenseQpSolver::solve(const DenseQpProblem& problem) {
     r.relative_primal_residual = sr.relative_primal_residual;
     r.relative_dual_residual = sr.relative_dual_residual;
     r.relative_gap = sr.relative_gap;
+    r.relative_row_complementarity = sr.relative_row_complementarity;
     r.iterations = sr.iterations;
     r.message = sr.message;
     r.solve_time_s = elapsed();

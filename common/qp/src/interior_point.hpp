@@ -600,6 +600,7 @@ class InteriorPoint {
     result.relative_primal_residual = rel_primal_;
     result.relative_dual_residual = rel_dual_;
     result.relative_gap = rel_gap_;
+    result.relative_row_complementarity = rel_complementarity_;
     result.iterations = iterations;
     result.message.assign(message);
   }

@@ -366,6 +366,20 @@ void fillKktResiduals(const Eigen::VectorXd& q, const Eigen::VectorXd& b, const 
   r.relative_primal_residual = r.primal_residual / primal_scale;
   r.relative_dual_residual = r.dual_residual / dual_scale;
   r.relative_gap = r.complementarity_gap / (1.0 + std::abs(r.objective));
+  // row by row (types.hpp): the multiplier is negligible or the row is on its side
+  const double multiplier_scale = 1.0 + std::max(inf_norm(r.z_ineq), inf_norm(r.z_bound));
+  double rows = 0.0;
+  const auto row = [&](double v, double lo, double up, double z) {
+    double distance = 0.0;
+    if (z > 0.0 && up < kInf) distance = std::abs(up - v);
+    if (z < 0.0 && lo > -kInf) distance = std::abs(v - lo);
+    rows = std::max(rows, std::min(std::abs(z) / multiplier_scale, distance / primal_scale));
+  };
+  for (Eigen::Index i = 0; i < l.size(); ++i) row(Gx[i], l[i], u[i], r.z_ineq[i]);
+  for (Eigen::Index j = 0; j < x.size(); ++j) {
+    row(x[j], xl.size() ? xl[j] : -kInf, xu.size() ? xu[j] : kInf, r.z_bound[j]);
+  }
+  r.relative_row_complementarity = rows;
 }
 
 }  // namespace detail

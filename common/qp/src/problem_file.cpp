@@ -200,6 +200,7 @@ ProblemFile readProblemFile(const std::filesystem::path& path) {
     optional_number("relative_primal_residual", r.relative_primal_residual);
     optional_number("relative_dual_residual", r.relative_dual_residual);
     optional_number("relative_gap", r.relative_gap);
+    optional_number("relative_row_complementarity", r.relative_row_complementarity);
     optional_number("solve_time_s", r.solve_time_s);
     if (a.contains("iterations"))
       r.iterations = reader.integer(a["iterations"], "answer.iterations");
@@ -243,6 +244,7 @@ void writeProblemFile(const std::filesystem::path& path, const ProblemFile& file
                    {"relative_primal_residual", encode(r.relative_primal_residual)},
                    {"relative_dual_residual", encode(r.relative_dual_residual)},
                    {"relative_gap", encode(r.relative_gap)},
+                   {"relative_row_complementarity", encode(r.relative_row_complementarity)},
                    {"iterations", r.iterations},
                    {"solve_time_s", encode(r.solve_time_s)},
                    {"message", r.message}};

@@ -136,6 +136,7 @@ int main(int argc, char** argv) {
               result.relative_dual_residual);
   std::printf("gap          %.3e (relative %.3e)\n", result.complementarity_gap,
               result.relative_gap);
+  std::printf("rows compl.  %.3e (relative, worst row)\n", result.relative_row_complementarity);
   std::printf("iterations   %d\n", result.iterations);
   if (repeat > 1) {
     std::printf("time         %.1f us median of %d (min %.1f, max %.1f)\n", 1e6 * median, repeat,

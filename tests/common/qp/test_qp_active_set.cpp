@@ -55,6 +55,8 @@ void expectKkt(const DenseQpProblem& p, const QpResult& r, double tol = 1e-9) {
   EXPECT_LE(check.relative_primal_residual, tol);
   EXPECT_LE(check.relative_dual_residual, tol);
   EXPECT_LE(check.relative_gap, tol);
+  EXPECT_LE(check.relative_row_complementarity, tol);
+  EXPECT_NEAR(check.relative_row_complementarity, r.relative_row_complementarity, 1e-12);
   EXPECT_NEAR(check.objective, r.objective, 1e-9 * (1 + std::abs(check.objective)));
 }
 

@@ -10,6 +10,9 @@
 #include "random_qp.hpp"
 #include "stride/qp/qp.hpp"
 
+// GCC pairs the replaced operator delete with the builtin operator new and warns; they match here
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
 // count operator new calls while armed (Eigen's own allocations are caught by
 // EIGEN_RUNTIME_NO_MALLOC, with which this test's copy of the library is compiled)
 namespace {

@@ -92,12 +92,16 @@ struct QpSettings {
   int max_iterations{60};
   double primal_tolerance{1e-6};  // relative primal residual at which a problem is solved
   double dual_tolerance{1e-6};    // relative dual residual at which a problem is solved
-  double gap_tolerance{1e-6};     // relative complementarity gap at which a problem is solved
+  // relative complementarity at which a problem is solved: both the relative gap and the row
+  // complementarity (see QpResult) must be below it
+  double gap_tolerance{1e-6};
   // A problem is declared primal (dual) infeasible when a certificate of infeasibility holds to
   // this relative tolerance; it is never declared solved unless the three tolerances above are met.
   double infeasibility_tolerance{1e-8};
-  // Start from the previous solve's primal and dual point (same dimensions), or from the point
-  // given by setWarmStart().
+  // Interior point: start from the previous solve's primal and dual point (same dimensions), or
+  // from the point given by setWarmStart(); slacks and multipliers are re-centred, and a warm start
+  // that stops making progress falls back to the cold start. Active set: try the previous active
+  // set first.
   bool warm_start{false};
   // Check that P is positive semidefinite before solving (Cholesky, dense, or sparse LDLᵀ of
   // P + εI with ε = 1e-9·max(1, max|P|)); input size, NaN, symmetry and l ≤ u checks are always
@@ -138,8 +142,14 @@ enum class QpAlgorithm : std::uint8_t {
 ///   dual_residual       = ‖Px + q + Aᵀy + Gᵀz + z_bound‖∞
 ///   complementarity_gap = Σ over active bound sides of |multiplier · slack|
 /// The relative residuals divide by 1 + the largest ∞-norm of the terms that make up each residual
-/// (e.g. ‖Ax‖, ‖b‖, ‖Gx‖ for the primal one; ‖Px‖, ‖q‖, ‖Aᵀy‖, ‖Gᵀz‖ for the dual one; 1 +
-/// |objective| for the gap).
+/// (e.g. ‖Ax‖, ‖b‖, ‖Gx‖, ‖x‖ for the primal one; ‖Px‖, ‖q‖, ‖Aᵀy‖, ‖Gᵀz‖ for the dual one; 1 +
+/// |objective| for the gap). The gap relative to the objective can hide one badly complementary row
+/// when the objective is large (the MPC's is ≈ −1e5, mostly a constant the QP drops), so each row
+/// must be complementary on its own as well:
+///   relative_row_complementarity = max over rows i (of G and the bounds) of
+///       min(|z_i| / (1 + ‖(z_ineq, z_bound)‖∞), distance_i / primal scale),
+/// distance_i being the distance of row i to the side its multiplier belongs to. kSolved requires
+/// relative_gap ≤ gap_tolerance and relative_row_complementarity ≤ gap_tolerance.
 struct QpResult {
   QpStatus status{QpStatus::kInvalidInput};
   Eigen::VectorXd x;        // (n) the solution, or the last iterate when not solved
@@ -153,6 +163,7 @@ struct QpResult {
   double relative_primal_residual{};
   double relative_dual_residual{};
   double relative_gap{};
+  double relative_row_complementarity{};
   int iterations{};  // interior point: iterations; active set: constraint additions and drops
   QpAlgorithm algorithm{QpAlgorithm::kInteriorPoint};
   int active_constraints{};  // active set: the size of the final active set (0 otherwise)
