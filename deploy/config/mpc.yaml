@@ -39,7 +39,7 @@ disturbance_gain: 0.3
 
 qp_max_iterations: 50
 qp_tolerance: 1.0e-6
-warm_start: false    # true: start the IPM from the previous solution (stalls; see docs/mpc.md)
+warm_start: false    # true: start the IPM from the previous solution (better median, worse tail; docs/mpc.md)
 failure_dump_dir: ""   # "" = <temp>/stride-mpc
 max_failure_dumps: 5
 

@@ -78,7 +78,8 @@ struct MpcSettings {
   // solver
   int qp_max_iterations{50};
   double qp_tolerance{1e-6};
-  bool warm_start{false};          // the IPM stalls from a warm start on this problem (docs/mpc.md)
+  bool warm_start{false};  // off: saves 7–42 % of the median solve but costs 5–8 iterations at
+                           // p99 (the ticks after a touchdown); docs/mpc.md, docs/qp.md
   std::string failure_dump_dir{};  // where failed QPs are written ("" = the temp directory)
   int max_failure_dumps{5};
 
