@@ -273,7 +273,10 @@ class InteriorPoint {
   }
 
  private:
-  static constexpr double kStepFraction = 0.995;
+  // Fraction of the step to the boundary. Measured over 484 closed-loop MPC QPs (walking and
+  // turning runs): 0.995 → 7.51 mean / 12 p99 iterations, 0.999 → 7.05 / 10, with no failure
+  // either way (docs/qp.md).
+  static constexpr double kStepFraction = 0.999;
   static constexpr double kTiny = 1e-300;
 
   bool initialize(Backend& backend, const ProblemVectors& pv, double rho, double delta, bool warm) {
