@@ -684,7 +684,8 @@ def gen_test_pattern(p):
         if f.kind == "enum":
             return f"{expr} = static_cast<{f.type_name}>((seed + k++) % {enum_count[f.type_name]}u);"
         if f.kind == "string":
-            return f'{expr}.assign("s" + std::to_string(seed) + "_" + std::to_string(k++));'
+            # std::string(...) first: GCC 12 warns (-Wrestrict, a false positive) on "literal" + string&&
+            return f'{expr}.assign(std::string("s") + std::to_string(seed) + "_" + std::to_string(k++));'
         return f"fillPattern({expr}, seed, k);"
 
     for s in p.structs:
