@@ -260,17 +260,6 @@ struct ActiveSetQpSolver::Impl {
     fallback_reason.reserve(256);
   }
 
-  // P + εI is positive definite (Cholesky succeeds) iff P has no eigenvalue below −ε: the failing
-  // column, or −1 (the same test as the dense interior point's, in h as workspace)
-  Eigen::Index convexityFailure(const MatrixXd& P) {
-    const Eigen::Index n = P.rows();
-    if (n == 0) return -1;
-    const double eps = 1e-9 * std::max(1.0, P.cwiseAbs().maxCoeff());
-    h.template triangularView<Eigen::Lower>() = P;
-    h.diagonal().array() += eps;
-    return Eigen::internal::llt_inplace<double, Eigen::Lower>::blocked(h);
-  }
-
   // ---------------------------------------------------------------- structure of A
 
   // the largest |A(i, ·)| and whether column j is zero outside row i
@@ -733,11 +722,10 @@ QpStatus ActiveSetQpSolver::solve(const DenseQpProblem& problem) {
   }
   if (!(problem.dimensions() == s.dims)) s.resize(problem.dimensions());
   if (s.settings.check_convexity) {
-    const Eigen::Index column = s.convexityFailure(problem.P);
-    if (column >= 0) {
+    const ValidationReport convex = detail::checkPositiveSemidefinite(problem.P, s.h);
+    if (!convex) {
       r.status = QpStatus::kInvalidInput;
-      r.message = "P is not positive semidefinite (Cholesky of P + eps I fails at column " +
-                  std::to_string(column) + ")";
+      r.message = convex.message;
       r.iterations = 0;
       r.solve_time_s = elapsed();
       return r.status;
@@ -790,22 +778,7 @@ QpStatus ActiveSetQpSolver::solve(const DenseQpProblem& problem) {
   s.fallback.settings() = s.settings;
   s.fallback.settings().check_convexity = false;  // done above when asked for
   (void)s.fallback.solve(problem);
-  const QpResult& fr = s.fallback.result();
-  r.status = fr.status;
-  r.x = fr.x;
-  r.y_eq = fr.y_eq;
-  r.z_ineq = fr.z_ineq;
-  r.z_bound = fr.z_bound;
-  r.objective = fr.objective;
-  r.primal_residual = fr.primal_residual;
-  r.dual_residual = fr.dual_residual;
-  r.complementarity_gap = fr.complementarity_gap;
-  r.relative_primal_residual = fr.relative_primal_residual;
-  r.relative_dual_residual = fr.relative_dual_residual;
-  r.relative_gap = fr.relative_gap;
-  r.relative_row_complementarity = fr.relative_row_complementarity;
-  r.iterations = fr.iterations;
-  r.message = fr.message;
+  r = s.fallback.result();
   r.algorithm = QpAlgorithm::kInteriorPoint;
   r.solve_time_s = elapsed();
   return r.status;

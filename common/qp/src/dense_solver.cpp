@@ -32,16 +32,8 @@ class DenseBackend : public detail::ProblemProducts<DenseQpProblem> {
   }
   void bind(const DenseQpProblem& p) { p_ = &p; }
 
-  // P + εI is positive definite (Cholesky succeeds) iff P has no eigenvalue below −ε; returns the
-  // failing column or −1
-  Eigen::Index convexityFailure() {
-    const Eigen::Index n = h_.rows();
-    if (n == 0) return -1;
-    const double eps = 1e-9 * std::max(1.0, p_->P.cwiseAbs().maxCoeff());
-    h_.triangularView<Eigen::Lower>() = p_->P;
-    h_.diagonal().array() += eps;
-    return Eigen::internal::llt_inplace<double, Eigen::Lower>::blocked(h_);
-  }
+  // P ⪰ 0, with H's storage as the workspace
+  ValidationReport checkConvexity() { return detail::checkPositiveSemidefinite(p_->P, h_); }
 
   bool factor(ConstVecRef d_ineq, ConstVecRef d_bound, double rho, double delta) {
     const Eigen::Index n = h_.rows(), me = s_.rows();
@@ -244,32 +236,16 @@ QpStatus DenseQpSolver::solve(const DenseQpProblem& problem) {
     if (s.shadow.takeSetupFlag()) s.sparse.setup(s.shadow.problem());
     s.sparse.settings() = s.settings;
     (void)s.sparse.solve(s.shadow.problem());
-    const QpResult& sr = s.sparse.result();
-    r.status = sr.status;
-    r.x = sr.x;
-    r.y_eq = sr.y_eq;
-    r.z_ineq = sr.z_ineq;
-    r.z_bound = sr.z_bound;
-    r.objective = sr.objective;
-    r.primal_residual = sr.primal_residual;
-    r.dual_residual = sr.dual_residual;
-    r.complementarity_gap = sr.complementarity_gap;
-    r.relative_primal_residual = sr.relative_primal_residual;
-    r.relative_dual_residual = sr.relative_dual_residual;
-    r.relative_gap = sr.relative_gap;
-    r.relative_row_complementarity = sr.relative_row_complementarity;
-    r.iterations = sr.iterations;
-    r.message = sr.message;
+    r = s.sparse.result();  // same sizes: no allocation (message has capacity reserved)
     r.solve_time_s = elapsed();
     return r.status;
   }
   s.backend.bind(problem);
   if (s.settings.check_convexity) {
-    const Eigen::Index column = s.backend.convexityFailure();
-    if (column >= 0) {
+    const ValidationReport convex = s.backend.checkConvexity();
+    if (!convex) {
       r.status = QpStatus::kInvalidInput;
-      r.message = "P is not positive semidefinite (Cholesky of P + eps I fails at column " +
-                  std::to_string(column) + ")";
+      r.message = convex.message;
       r.iterations = 0;
       r.solve_time_s = elapsed();
       return r.status;

@@ -247,6 +247,19 @@ ValidationReport checkPivots(const Ldlt& ldlt, double scale) {
 
 namespace detail {
 
+ValidationReport checkPositiveSemidefinite(const Eigen::MatrixXd& P, Eigen::MatrixXd& workspace) {
+  const Eigen::Index n = P.rows();
+  if (n == 0) return {};
+  const double eps = 1e-9 * std::max(1.0, P.cwiseAbs().maxCoeff());
+  auto h = workspace.topLeftCorner(n, n);
+  h.triangularView<Eigen::Lower>() = P;
+  h.diagonal().array() += eps;
+  const Eigen::Index column = Eigen::internal::llt_inplace<double, Eigen::Lower>::blocked(h);
+  if (column < 0) return {};
+  return fail("P is not positive semidefinite (Cholesky of P + eps I fails at column " +
+              std::to_string(column) + ")");
+}
+
 ValidationReport checkShapesAndValues(const DenseQpProblem& p) {
   ValidationReport r = checkShapes(p);
   if (!r) return r;

@@ -373,18 +373,14 @@ TscStatus TaskSpaceController::solve(const TscReference& ref, TscWorkspace& ws) 
   qp::DenseQpProblem& p = ws.problem[static_cast<std::size_t>(k)];
   buildProblem(ref, ws, p);
   const auto slot = static_cast<std::size_t>(k);
-  qp::QpStatus status{};
-  if (ws.active_set_solver[slot]) {
-    status = ws.active_set_solver[slot]->solve(p);
-  } else {
-    status = ws.interior_point_solver[slot]->solve(p);
-  }
-  const qp::QpResult& r = ws.active_set_solver[slot] ? ws.active_set_solver[slot]->result()
-                                                     : ws.interior_point_solver[slot]->result();
+  auto& active_set = ws.active_set_solver[slot];
+  auto& interior_point = ws.interior_point_solver[slot];
+  const qp::QpStatus status = active_set ? active_set->solve(p) : interior_point->solve(p);
+  const qp::QpResult& r = active_set ? active_set->result() : interior_point->result();
   TscSolution& out = ws.solution;
   out.qp_status = status;
   out.qp_algorithm = r.algorithm;
-  if (ws.active_set_solver[slot] && r.algorithm != qp::QpAlgorithm::kActiveSet) ++ws.qp_fallbacks;
+  if (active_set && r.algorithm != qp::QpAlgorithm::kActiveSet) ++ws.qp_fallbacks;
   out.qp_iterations = r.iterations;
   out.qp_active_constraints = r.active_constraints;
   out.qp_objective = r.objective;

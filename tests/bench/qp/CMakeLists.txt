@@ -11,4 +11,4 @@ if(TARGET stride::model)
   target_link_libraries(stride-qp-make-benchmarks PRIVATE stride_qp_benchmark_problems)
 endif()
 
-stride_add_benchmark(NAME bench_qp SOURCES bench_qp.cpp bench_qp_active_set.cpp LIBS stride::qp)
+stride_add_benchmark(NAME bench_qp SOURCES bench_qp.cpp LIBS stride::qp)

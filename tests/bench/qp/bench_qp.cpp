@@ -4,6 +4,7 @@
 // of the thread CPU time per solve as cpu_median_us and cpu_p99_us.
 //
 //   build/bin/bench_qp --benchmark_min_time=2
+//   build/bin/bench_qp --benchmark_filter=ActiveSet   (the task-space QP on the dense active set)
 #include <benchmark/benchmark.h>
 #include <stdlib.h>
 #include <time.h>
@@ -75,6 +76,31 @@ void run(benchmark::State& state, Solver& solver, const Problem& problem) {
   report(state, times, solver.result(), &cpu);
 }
 
+// The problem re-solved tick after tick with the linear term alternating by ±0.1 %, as the task
+// references move from one 1 kHz tick to the next; with `warm`, each solve starts from the
+// previous one (after one untimed solve).
+template <class Solver, class Problem>
+void runTicks(benchmark::State& state, Solver& solver, const Problem& original, bool warm) {
+  Problem p = original;
+  const Eigen::VectorXd q0 = p.q;
+  solver.settings().check_convexity = false;
+  (void)solver.solve(p);
+  solver.settings().warm_start = warm;
+  std::vector<double> times, cpu;
+  times.reserve(1 << 16);
+  cpu.reserve(1 << 16);
+  int tick = 0;
+  for (auto _ : state) {
+    p.q = q0 * (1.0 + 1e-3 * ((tick++ % 2) ? 1.0 : -1.0));
+    const double c0 = threadCpuSeconds();
+    const QpStatus status = solver.solve(p);
+    cpu.push_back(threadCpuSeconds() - c0);
+    benchmark::DoNotOptimize(status);
+    times.push_back(solver.result().solve_time_s);
+  }
+  report(state, times, solver.result(), &cpu);
+}
+
 // the MPC QP on the structure-exploiting path (cold start every solve, as the MPC runs it)
 void BM_MpcSparse(benchmark::State& state) {
   SparseQpSolver solver(mpcFile().problem);
@@ -126,28 +152,11 @@ void BM_TscDenseSchur(benchmark::State& state) {
 }
 BENCHMARK(BM_TscDenseSchur)->Unit(benchmark::kMicrosecond);
 
-// the task-space QP warm-started from the previous tick's answer, with the linear term changing
-// slightly from tick to tick as the task references do at 1 kHz
+// the task-space QP warm-started from the previous tick's answer
 void BM_TscDenseWarm(benchmark::State& state) {
-  DenseQpProblem p = toDense(tscFile().problem);
-  const Eigen::VectorXd q0 = p.q;
+  const DenseQpProblem p = toDense(tscFile().problem);
   DenseQpSolver solver(p.dimensions());
-  solver.settings().check_convexity = false;
-  (void)solver.solve(p);
-  solver.settings().warm_start = true;
-  std::vector<double> times, cpu;
-  times.reserve(1 << 16);
-  cpu.reserve(1 << 16);
-  int tick = 0;
-  for (auto _ : state) {
-    p.q = q0 * (1.0 + 1e-3 * ((tick++ % 2) ? 1.0 : -1.0));
-    const double c0 = threadCpuSeconds();
-    const QpStatus status = solver.solve(p);
-    cpu.push_back(threadCpuSeconds() - c0);
-    benchmark::DoNotOptimize(status);
-    times.push_back(solver.result().solve_time_s);
-  }
-  report(state, times, solver.result(), &cpu);
+  runTicks(state, solver, p, true);
 }
 BENCHMARK(BM_TscDenseWarm)->Unit(benchmark::kMicrosecond);
 
@@ -159,32 +168,45 @@ void BM_TscSparse(benchmark::State& state) {
 }
 BENCHMARK(BM_TscSparse)->Arg(1)->Arg(0)->ArgName("check_convexity")->Unit(benchmark::kMicrosecond);
 
-// warm-started ticks on the sparse path: the linear term changes by ±0.1 % from tick to tick
+// warm-started ticks on the sparse path
 template <class Problem>
-void runWarmSparse(benchmark::State& state, const Problem& original) {
-  Problem p = original;
-  const Eigen::VectorXd q0 = p.q;
-  SparseQpSolver solver(p);
-  solver.settings().check_convexity = false;
-  (void)solver.solve(p);
-  solver.settings().warm_start = true;
-  std::vector<double> times, cpu;
-  times.reserve(1 << 16);
-  cpu.reserve(1 << 16);
-  int tick = 0;
-  for (auto _ : state) {
-    p.q = q0 * (1.0 + 1e-3 * ((tick++ % 2) ? 1.0 : -1.0));
-    const double c0 = threadCpuSeconds();
-    const QpStatus status = solver.solve(p);
-    cpu.push_back(threadCpuSeconds() - c0);
-    benchmark::DoNotOptimize(status);
-    times.push_back(solver.result().solve_time_s);
-  }
-  report(state, times, solver.result(), &cpu);
+void runWarmSparse(benchmark::State& state, const Problem& problem) {
+  SparseQpSolver solver(problem);
+  runTicks(state, solver, problem, true);
 }
 void BM_TscSparseWarm(benchmark::State& state) { runWarmSparse(state, tscFile().problem); }
 BENCHMARK(BM_TscSparseWarm)->Unit(benchmark::kMicrosecond);
 void BM_MpcSparseWarm(benchmark::State& state) { runWarmSparse(state, mpcFile().problem); }
 BENCHMARK(BM_MpcSparseWarm)->Unit(benchmark::kMicrosecond);
+
+// The task-space QP on the dense active set (the WBC's solver). The iterations counter is the
+// number of active-set changes; a solve handed to the interior point fails the benchmark.
+void reportActiveSet(benchmark::State& state, const ActiveSetQpSolver& solver) {
+  state.counters["active"] = solver.result().active_constraints;
+  state.counters["fallbacks"] = static_cast<double>(solver.fallbacks());
+  if (solver.result().algorithm != QpAlgorithm::kActiveSet)
+    state.SkipWithError(("handed to the interior point: " + solver.lastFallbackReason()).c_str());
+}
+// cold, with and without the P ⪰ 0 check
+void BM_TscActiveSet(benchmark::State& state) {
+  const DenseQpProblem p = toDense(tscFile().problem);
+  ActiveSetQpSolver solver(p.dimensions());
+  solver.settings().check_convexity = state.range(0) != 0;
+  run(state, solver, p);
+  reportActiveSet(state, solver);
+}
+BENCHMARK(BM_TscActiveSet)
+    ->Arg(1)
+    ->Arg(0)
+    ->ArgName("check_convexity")
+    ->Unit(benchmark::kMicrosecond);
+// tick to tick, cold and warm (the previous active set tried first)
+void BM_TscActiveSetTicks(benchmark::State& state) {
+  const DenseQpProblem p = toDense(tscFile().problem);
+  ActiveSetQpSolver solver(p.dimensions());
+  runTicks(state, solver, p, state.range(0) != 0);
+  reportActiveSet(state, solver);
+}
+BENCHMARK(BM_TscActiveSetTicks)->Arg(0)->Arg(1)->ArgName("warm")->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -11,10 +11,10 @@
 #include <algorithm>
 #include <chrono>
 #include <ctime>
-#include <random>
 #include <string>
 #include <vector>
 
+#include "perturbed_ticks.hpp"
 #include "stride/model/model.hpp"
 #include "stride/wbc/tsc.hpp"
 
@@ -111,63 +111,24 @@ void tick(benchmark::State& state, ContactState contact) {
 void BM_TscTickStanding(benchmark::State& state) { tick(state, ContactState::kDoubleSupport); }
 void BM_TscTickSingleSupport(benchmark::State& state) { tick(state, ContactState::kLeftStance); }
 
-// The QP alone over 1000 perturbed ticks (joints ±0.15 rad around the nominal posture, velocities
-// up to ±1, CoM/torso/swing references off by up to 5 cm / 0.2 rad / 10 cm, the three contact
-// states in turn: the sweep of TscSolvers.ActiveSetAnswersAThousandPerturbedTicks), so that the
-// figure covers many active sets, not one. state.range(0): 0 = active set, 1 = interior point.
-struct SweepTick {
-  Eigen::VectorXd q, v;
-  TscReference ref;
-};
-const std::vector<SweepTick>& sweepTicks(const TaskSpaceController& tsc, TscWorkspace& ws) {
-  static std::vector<SweepTick> ticks = [&] {
-    std::vector<SweepTick> out;
-    std::mt19937 rng(7);
-    std::uniform_real_distribution<double> unit(-1.0, 1.0);
-    for (int trial = 0; trial < 1000; ++trial) {
-      SweepTick t;
-      t.q = robotModel().nominalConfiguration();
-      for (int j = 7; j < t.q.size(); ++j) t.q(j) += 0.15 * unit(rng);
-      t.v = Eigen::VectorXd::Zero(robotModel().nv());
-      for (int j = 0; j < t.v.size(); ++j) t.v(j) = unit(rng);
-      (void)tsc.updateState(t.q, t.v, ws);
-      const double h =
-          ws.data.com.z() - 0.5 * (ws.X_WF[0].translation.z() + ws.X_WF[1].translation.z());
-      t.ref = tsc.standingReference(ws, h);
-      t.ref.contact = static_cast<ContactState>(trial % 3);
-      t.ref.com_position += 0.05 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
-      t.ref.torso_rotation =
-          Eigen::AngleAxisd(0.2 * unit(rng),
-                            Eigen::Vector3d(unit(rng), unit(rng), 1.0).normalized())
-              .toRotationMatrix();
-      const int sw = swingFoot(t.ref.contact);
-      if (sw >= 0) {
-        t.ref.foot_wrench[1 - sw] = t.ref.foot_wrench[0] + t.ref.foot_wrench[1];
-        t.ref.swing.position =
-            ws.X_WF[sw].translation + 0.1 * Eigen::Vector3d(unit(rng), unit(rng), 1.0 + unit(rng));
-        t.ref.swing.velocity = Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
-      }
-      out.push_back(t);
-    }
-    return out;
-  }();
-  return ticks;
-}
-
+// The QP alone over the 1000 perturbed ticks of perturbed_ticks.hpp (the sweep of
+// TscSolvers.ActiveSetAnswersAThousandPerturbedTicks), so that the figure covers many active sets,
+// not one. state.range(0): 0 = active set, 1 = interior point.
 void BM_TscQpSweep(benchmark::State& state) {
   TscSettings settings = deployedSettings();
   settings.safety.qp_dump_dir.clear();
   if (state.range(0) == 1) settings.qp_solver = TscSettings::QpSolver::kInteriorPoint;
   const TaskSpaceController tsc(robotModel(), settings);
   TscWorkspace ws(robotModel(), tsc.settings());
-  const std::vector<SweepTick>& ticks = sweepTicks(tsc, ws);
+  const std::vector<stride::wbc::testing::PerturbedTick> ticks =
+      stride::wbc::testing::perturbedTicks(tsc, ws, robotModel(), 1000);
   std::vector<double> qp_us;
   qp_us.reserve(1 << 20);
   std::size_t k = 0;
   int failures = 0;
   long active = 0, solves = 0;
   for (auto _ : state) {
-    const SweepTick& t = ticks[k++ % ticks.size()];
+    const stride::wbc::testing::PerturbedTick& t = ticks[k++ % ticks.size()];
     (void)tsc.updateState(t.q, t.v, ws);
     failures += tsc.solve(t.ref, ws) != TscStatus::kSolved;
     active += ws.solution.qp_active_constraints;

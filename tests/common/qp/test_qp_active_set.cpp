@@ -2,51 +2,21 @@
 // against the KKT conditions and the interior point, its degenerate cases, its hand-over to the
 // interior point where it cannot answer, warm starts, and its allocation-free solve.
 #include <gtest/gtest.h>
-#include <stdlib.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 #include <random>
 
+#include "no_allocation.hpp"
 #include "random_qp.hpp"
 #include "stride/qp/qp.hpp"
-
-// GCC pairs the replaced operator delete with the builtin operator new and warns; they match here
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-// count operator new calls while armed (Eigen's own allocations are caught by
-// EIGEN_RUNTIME_NO_MALLOC, with which this test's copy of the library is compiled)
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace stride::qp {
 namespace {
 
+using testing::g_allocations;
+using testing::NoAllocationScope;
 using testing::randomQp;
 using testing::RandomQpOptions;
-
-struct NoAllocationScope {
-  NoAllocationScope() {
-    g_allocations = 0;
-    g_counting = true;
-    Eigen::internal::set_is_malloc_allowed(false);
-  }
-  ~NoAllocationScope() {
-    Eigen::internal::set_is_malloc_allowed(true);
-    g_counting = false;
-  }
-};
 
 // the KKT conditions, checked independently by evaluateKkt (not by the solver's bookkeeping)
 void expectKkt(const DenseQpProblem& p, const QpResult& r, double tol = 1e-9) {

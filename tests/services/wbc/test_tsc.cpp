@@ -7,8 +7,8 @@
 #include <Eigen/Dense>
 #include <cstdio>
 #include <filesystem>
-#include <random>
 
+#include "perturbed_ticks.hpp"
 #include "stride/qp/problem_file.hpp"
 #include "tsc_fixture.hpp"
 
@@ -193,41 +193,23 @@ TEST(TscSolvers, ActiveSetAnswersTheControllerQpsAsTheInteriorPointDoes) {
 }
 
 TEST(TscSolvers, ActiveSetAnswersAThousandPerturbedTicks) {
-  // a sweep over perturbed states and references (joints ±0.15 rad around the nominal posture,
-  // velocities up to ±1, CoM and torso references off by up to 5 cm / 0.2 rad, pushes in the
-  // swing-foot target), every contact state: the active set answers every tick itself and agrees
-  // with the interior point. Cone and torque limits become active in many of them.
+  // the perturbed sweep of perturbed_ticks.hpp, every contact state: the active set answers every
+  // tick itself and agrees with the interior point. Cone and torque limits become active in many.
   TscSettings active_settings = testSettings();
   TscSettings ipm_settings = active_settings;
   ipm_settings.qp_solver = TscSettings::QpSolver::kInteriorPoint;
   const TaskSpaceController active(robotModel(), active_settings);
   const TaskSpaceController ipm(robotModel(), ipm_settings);
   TscWorkspace wa(robotModel(), active.settings()), wi(robotModel(), ipm.settings());
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const std::vector<stride::wbc::testing::PerturbedTick> ticks =
+      stride::wbc::testing::perturbedTicks(active, wa, robotModel(), 1000);
   int compared = 0, with_active_limits = 0;
   double worst_tau = 0.0;
-  for (int trial = 0; trial < 1000; ++trial) {
-    Eigen::VectorXd q = standingQ();
-    for (int j = 7; j < q.size(); ++j) q(j) += 0.15 * unit(rng);
-    Eigen::VectorXd v = zeroV();
-    for (int j = 0; j < v.size(); ++j) v(j) = unit(rng);
-    ASSERT_TRUE(active.updateState(q, v, wa));
-    ASSERT_TRUE(ipm.updateState(q, v, wi));
-    const auto contact = static_cast<ContactState>(trial % 3);
-    TscReference ref = active.standingReference(wa, comHeightAboveSoles(wa));
-    ref.contact = contact;
-    ref.com_position += 0.05 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
-    ref.torso_rotation =
-        Eigen::AngleAxisd(0.2 * unit(rng), Eigen::Vector3d(unit(rng), unit(rng), 1.0).normalized())
-            .toRotationMatrix();
-    const int sw = swingFoot(contact);
-    if (sw >= 0) {
-      ref.foot_wrench[1 - sw] = ref.foot_wrench[0] + ref.foot_wrench[1];
-      ref.swing.position =
-          wa.X_WF[sw].translation + 0.1 * Eigen::Vector3d(unit(rng), unit(rng), 1.0 + unit(rng));
-      ref.swing.velocity = Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
-    }
+  for (int trial = 0; trial < static_cast<int>(ticks.size()); ++trial) {
+    const stride::wbc::testing::PerturbedTick& t = ticks[static_cast<std::size_t>(trial)];
+    ASSERT_TRUE(active.updateState(t.q, t.v, wa));
+    ASSERT_TRUE(ipm.updateState(t.q, t.v, wi));
+    const TscReference& ref = t.ref;
     const TscStatus sa = active.solve(ref, wa);
     const TscStatus si = ipm.solve(ref, wi);
     ASSERT_EQ(sa, TscStatus::kSolved)
