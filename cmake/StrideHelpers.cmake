@@ -17,18 +17,13 @@ function(stride_add_subdirectories)
   endforeach()
 endfunction()
 
-# stride_add_test(NAME name SOURCES a.cpp ... LIBS lib ... KIND unit|conformance|integration
-#                 AREA bus|model|qp|plant|wbc|mpc|perception|planners [TIMEOUT s])
+# stride_add_test(NAME name SOURCES a.cpp ... LIBS lib ... KIND unit|conformance|integration|fuzz
+#                 AREA bus|model|qp|plant|wbc|mpc|perception|planners|viewer|security [TIMEOUT s])
 # Builds a gtest binary, registers it with ctest as a single test, and labels it with its kind and
 # area so that `ctest -L conformance` or `ctest -L mpc` selects it.
 function(stride_add_test)
   cmake_parse_arguments(T "" "NAME;KIND;AREA;TIMEOUT" "SOURCES;LIBS" ${ARGN})
-  if(NOT T_KIND MATCHES "^(unit|conformance|integration)$")
-    message(FATAL_ERROR "stride_add_test(${T_NAME}): KIND must be unit, conformance or integration, got '${T_KIND}'")
-  endif()
-  if(NOT T_AREA MATCHES "^(bus|model|qp|plant|wbc|mpc|perception|planners)$")
-    message(FATAL_ERROR "stride_add_test(${T_NAME}): unknown AREA '${T_AREA}'")
-  endif()
+  stride_check_labels(${T_NAME} "${T_KIND}" "${T_AREA}")
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${T_NAME} PRIVATE STRIDE_SOURCE_DIR="${STRIDE_SOURCE_DIR}"
@@ -49,8 +44,21 @@ function(stride_sanitizer_environment name)
   endif()
 endfunction()
 
+# The kind and area labels every ctest test carries (DEVELOPERS.md: "Labels").
+set(STRIDE_TEST_KINDS "unit|conformance|integration|fuzz")
+set(STRIDE_TEST_AREAS "bus|model|qp|plant|wbc|mpc|perception|planners|viewer|security")
+function(stride_check_labels name kind area)
+  if(NOT kind MATCHES "^(${STRIDE_TEST_KINDS})$")
+    message(FATAL_ERROR "test ${name}: KIND must be one of ${STRIDE_TEST_KINDS}, got '${kind}'")
+  endif()
+  if(NOT area MATCHES "^(${STRIDE_TEST_AREAS})$")
+    message(FATAL_ERROR "test ${name}: AREA must be one of ${STRIDE_TEST_AREAS}, got '${area}'")
+  endif()
+endfunction()
+
 # stride_label_test(name KIND AREA) labels a test added by hand with add_test().
 function(stride_label_test name kind area)
+  stride_check_labels(${name} "${kind}" "${area}")
   set_tests_properties(${name} PROPERTIES LABELS "${kind};${area}")
   stride_sanitizer_environment(${name})
 endfunction()

@@ -8,7 +8,7 @@
 #   stride_contract          the interface-contract harness library (stride::contract)
 #
 # Domain ids: this folder owns 10..99 of the allocation in common/bus/include/stride/bus/
-# test_domains.hpp (table in docs/bus.md): 10..89 for the pair cases below, two per test, 90/91
+# test_domains.hpp (table in docs/bus.md): 10..69 for the pair cases below, two per test, 90/91
 # test_contract_demo, 98 test_netns_interop; so that ctest -j never runs two tests on one domain.
 
 if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
@@ -54,9 +54,9 @@ foreach(case_name IN LISTS conformance_cases)
   endforeach()
 endforeach()
 
-if(conformance_domain GREATER 88)
+if(conformance_domain GREATER 68)
   message(FATAL_ERROR "tests/conformance: the pair cases need domains up to ${conformance_domain}, "
-                      "beyond 10..89 (see stride/bus/test_domains.hpp)")
+                      "beyond 10..69 (see stride/bus/test_domains.hpp)")
 endif()
 
 # Self-test: a publisher that corrupts one field must make the pair fail, naming the field.

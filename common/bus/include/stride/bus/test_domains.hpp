@@ -18,14 +18,22 @@ struct DomainRange {
 };
 
 inline constexpr DomainRange kInteractive{0, 9};        // launch.sh/run.sh default 0, manual runs
-inline constexpr DomainRange kConformance{10, 99};      // tests/conformance (CMake gives 10..89 to
-                                                        // the pair cases; 90.. below)
-inline constexpr DomainRange kBusUnit{100, 149};        // tests/common/bus
+inline constexpr DomainRange kConformance{10, 69};      // tests/conformance pair cases (CMake: 10..67)
+inline constexpr DomainRange kReliability{70, 79};      // mixes of 3+ participants, hostile input,
+                                                        // kill/restart (tests/reliability, #16)
+inline constexpr DomainRange kSecurity{80, 89};         // DDS Security (tests/security, #17)
+inline constexpr DomainRange kConformanceTools{90, 99}; // contract demo 90/91, netns interop 98
+inline constexpr DomainRange kBusUnit{100, 129};        // tests/common/bus
+inline constexpr DomainRange kBusFaults{130, 134};      // the link-fault layer (#14)
+inline constexpr DomainRange kBusShm{135, 139};         // shared-memory transport (#18)
+inline constexpr DomainRange kRemote{140, 149};         // remote MPC, fault sweeps (tests/remote, #14)
 inline constexpr DomainRange kPlant{150, 169};          // tests/plant
 inline constexpr DomainRange kWbc{170, 189};            // tests/services/wbc
 inline constexpr DomainRange kMpc{190, 199};            // tests/services/mpc
-inline constexpr DomainRange kOtherServices{200, 214};  // perception, planners
-inline constexpr DomainRange kIntegration{215, 222};    // tests/integration
+inline constexpr DomainRange kPerception{200, 204};     // tests/services/perception
+inline constexpr DomainRange kPlanners{205, 209};       // tests/services/planners
+inline constexpr DomainRange kCampaign{210, 214};       // stride-campaign tests
+inline constexpr DomainRange kIntegration{215, 222};    // tests/integration (full-body walking)
 inline constexpr DomainRange kBench{223, 232};          // tests/bench (bus latency: 223)
 
 // Fixed domains inside kBusUnit and kConformance (one test, or one process pair, each).
@@ -40,9 +48,9 @@ inline constexpr int kBenchBusLatency = 223;         // stride-bench-bus-latency
 
 static_assert(kBusUnit.contains(kTestBus + 1) && kBusUnit.contains(kTestBadInput + 2) &&
               kBusUnit.contains(kTestNoAlloc) && kBusUnit.contains(kTestStrideTopic));
-static_assert(kConformance.contains(kTestContractDemoFast) &&
-              kConformance.contains(kTestContractDemoCyclone) &&
-              kConformance.contains(kTestNetnsInterop));
+static_assert(kConformanceTools.contains(kTestContractDemoFast) &&
+              kConformanceTools.contains(kTestContractDemoCyclone) &&
+              kConformanceTools.contains(kTestNetnsInterop));
 static_assert(kBench.contains(kBenchBusLatency));
 
 }  // namespace stride::bus::test_domains
