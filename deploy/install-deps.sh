@@ -13,9 +13,15 @@ packages=(
   libyaml-cpp-dev
   nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-matplotlib python3-numpy
+  python3 python3-matplotlib python3-numpy python3-yaml
   iproute2 procps
+  # the viewer's browser test (tests/viewer): Debian's chromium, driven headless
+  chromium
 )
+# node and npm bundle the viewer's page (viewer/web); Debian's nodejs when none is on the PATH
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  packages+=(nodejs npm)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -26,14 +32,26 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages present"
-  exit 0
+else
+  echo "install-deps: installing ${missing[*]}"
+  if [ "$(id -u)" -ne 0 ]; then
+    SUDO=sudo
+  else
+    SUDO=
+  fi
+  $SUDO apt-get update
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
 fi
 
-echo "install-deps: installing ${missing[*]}"
-if [ "$(id -u)" -ne 0 ]; then
-  SUDO=sudo
-else
-  SUDO=
+# the viewer's npm packages (three, uplot, esbuild, playwright-core), at the versions of
+# viewer/web/package-lock.json, into viewer/web/node_modules; bundled into the build by cmake
+web="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/viewer/web"
+if [ -f "$web/package-lock.json" ]; then
+  if [ ! -f "$web/node_modules/.package-lock.json" ] ||
+     [ "$web/package-lock.json" -nt "$web/node_modules/.package-lock.json" ]; then
+    echo "install-deps: npm ci in viewer/web"
+    (cd "$web" && npm ci --no-audit --no-fund --loglevel=error)
+  else
+    echo "install-deps: viewer/web npm packages present"
+  fi
 fi
-$SUDO apt-get update
-DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
