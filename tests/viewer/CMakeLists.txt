@@ -14,10 +14,10 @@ add_test(NAME test_viewer_browser
          COMMAND ${STRIDE_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.mjs
                  ${STRIDE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 stride_label_test(test_viewer_browser integration viewer)
-set_tests_properties(test_viewer_browser PROPERTIES TIMEOUT 120)
+set_tests_properties(test_viewer_browser PROPERTIES TIMEOUT 90)
 
 add_test(NAME test_stride_plot
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_stride_plot.py
                  ${STRIDE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 stride_label_test(test_stride_plot integration viewer)
-set_tests_properties(test_stride_plot PROPERTIES TIMEOUT 120)
+set_tests_properties(test_stride_plot PROPERTIES TIMEOUT 60)

@@ -6,7 +6,7 @@
 //
 //   node tests/viewer/browser_test.mjs SOURCE_DIR BUILD_DIR
 import { execFileSync } from 'node:child_process';
-import { existsSync, mkdirSync, readFileSync, rmSync } from 'node:fs';
+import { copyFileSync, existsSync, mkdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
 
@@ -90,8 +90,8 @@ try {
   console.log(`drawn pose vs stride-model FK at t = ${at.frameTime} s (row ${at.row}), ${names.length} bodies: ` +
               `worst position error ${worstP.toExponential(2)} m, rotation ${worstR.toExponential(2)}`);
   // the file rounds to 1e-6; three.js keeps 32-bit floats in its matrices (~1e-7 relative)
-  if (!(worstP < 1e-5)) fail(`drawn position differs from FK by ${worstP} m`);
-  if (!(worstR < 1e-5)) fail(`drawn rotation differs from FK by ${worstR}`);
+  if (!(worstP < 1e-6)) fail(`drawn position differs from FK by ${worstP} m (bound 1e-6: 2x the measured 4.8e-7)`);
+  if (!(worstR < 2.5e-6)) fail(`drawn rotation differs from FK by ${worstR} (bound 2.5e-6: 2x the measured 1.25e-6)`);
   if (!at.arrows.push) fail('the push arrow is not drawn during the push');
   if (!at.arrows.right || !at.arrows.left) fail(`ground reaction arrows not drawn while standing: ${JSON.stringify(at.arrows)}`);
   // the robot is in view
@@ -109,6 +109,7 @@ try {
 
   // play advances time; pause stops it
   await scrub(0.0);
+  await page.screenshot({ path: join(outDir, 'viewer_start.png') });
   await page.click('#play');
   await page.waitForTimeout(600);
   const playing = await page.evaluate(() => ({ t: strideViewer.time, on: strideViewer.playing }));
@@ -124,9 +125,35 @@ try {
   await plot.click({ position: { x: pb.width * 0.5, y: pb.height * 0.5 } });
   const seeked = await page.evaluate(() => strideViewer.time);
   if (!(seeked > 1.5 && seeked < 4.5)) fail(`a click mid-plot seeks to ${seeked} s`);
+
+  // the same run with what a walking stack adds (planned footholds, solver times, miss events) on
+  // the wave field's heightfield (its ridges start at x = 0.6 m, ahead of the standing robot)
+  const full = join(outDir, 'full_run');
+  mkdirSync(full, { recursive: true });
+  for (const f of ['push_xy.csv', 'push_xy_summary.json']) copyFileSync(join(runDir, f), join(full, f));
+  copyFileSync(join(source, 'deploy', 'scenarios', 'wave_field.yaml'), join(full, 'wave_field.yaml'));
+  writeFileSync(join(full, 'footsteps_planned.csv'),
+                'time,foot,x,y,touchdown_time\n0.5,0,0.25,-0.09,0.9\n0.5,1,0.5,0.09,1.3\n2.0,0,0.3,-0.1,2.4\n');
+  let solver = 'time,service,solve_us,deadline_us\n';
+  for (let k = 0; k < 150; ++k) solver += `${(k * 0.04).toFixed(2)},mpc,${800 + 200 * Math.sin(k)},20000\n`;
+  writeFileSync(join(full, 'solver_times.csv'), solver);
+  writeFileSync(join(full, 'deadline_misses.csv'), 'time,source\n2.5,stride/joint_command\n');
+  execFileSync(join(build, 'bin', 'stride-view'), [full, '--out', join(outDir, 'page_full')], { stdio: 'inherit' });
+  await page.goto(pathToFileURL(join(outDir, 'page_full', 'index.html')).href);
+  await page.waitForFunction(() => window.strideViewer && window.strideViewer.ready, null, { timeout: 20000 });
+  const info = await page.evaluate(() => ({ terrain: strideViewer.terrain, plots: strideViewer.plotCount }));
+  if (info.terrain !== 'wave_field') fail(`terrain drawn: ${info.terrain}`);
+  if (info.plots !== 4) fail(`${info.plots} plots drawn with solver times, expected 4`);
+  await scrub(1.0);
+  const marks = await page.evaluate(() => strideViewer.footholds());
+  if (marks.planned !== 2) fail(`at 1.0 s the plan of 0.5 s shows ${marks.planned} planned footholds, expected 2`);
+  if (marks.actual !== 2) fail(`at 1.0 s ${marks.actual} actual footholds shown, expected 2 (both feet stand)`);
+  await scrub(2.2);
+  if ((await page.evaluate(() => strideViewer.footholds())).planned !== 1) fail('at 2.2 s the plan of 2.0 s (one foothold) is not the one shown');
+  await page.screenshot({ path: join(outDir, 'viewer_optional.png') });
 } finally {
   await browser.close();
 }
 for (const e of errors) fail(e);
-console.log(`screenshots: ${join(outDir, 'viewer_push_y.png')}, ${join(outDir, 'viewer_push_x.png')}`);
+console.log(`screenshots: ${['viewer_start', 'viewer_push_x', 'viewer_push_y', 'viewer_optional'].map((n) => join(outDir, n + '.png')).join(', ')}`);
 console.log(process.exitCode ? 'browser test: FAILED' : 'browser test: passed');

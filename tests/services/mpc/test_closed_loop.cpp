@@ -1,6 +1,6 @@
 // Closed-loop tests of the MPC on the nonlinear SRBM simulator (eq. nonlin_dyn, RK4 at 1 kHz,
 // MPC at a fixed rate with zero-order hold). Each run writes <build>/mpc_runs/<name>.csv for
-// services/mpc/tools/plot_srb.py.
+// stride-plot (docs/viewer.md).
 #include <gtest/gtest.h>
 
 #include <cmath>

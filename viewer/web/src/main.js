@@ -150,6 +150,10 @@ function start() {
     drawnPose: (name) => scene.drawnPose(name),
     project: (p) => scene.project(p),
     arrows: () => ({ right: scene.grf[0].visible, left: scene.grf[1].visible, push: scene.push.visible }),
+    footholds: () => ({ actual: scene.actual.filter((x) => x.mesh.visible).length,
+                        planned: scene.planned.filter((x) => x.mesh.visible).length }),
+    terrain: run.terrain.type,
+    plotCount: document.querySelectorAll('.plot .u-over').length,
     seek: (time) => show(time),
   };
 }

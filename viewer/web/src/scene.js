@@ -8,8 +8,6 @@ export const FOOT_COLORS = [0xd62728, 0x1f77b4];  // right, left
 export const GRF_SCALE = 1 / 400;                  // m of arrow per N
 export const PUSH_SCALE = 1 / 50;                  // m of arrow per N
 
-const UP = new THREE.Vector3(0, 0, 1);
-
 function material(color, opts = {}) {
   return new THREE.MeshStandardMaterial({ color, roughness: 0.7, metalness: 0.05, ...opts });
 }
@@ -47,6 +45,30 @@ function shapeMesh(shape, mat) {
   const q = shape.quaternion_wxyz;
   holder.quaternion.set(q[1], q[2], q[3], q[0]);
   return holder;
+}
+
+// a solid arrow (shaft and head) from `origin` along `dir` with total length `len`; ArrowHelper's
+// one-pixel line is too thin to read in a screenshot
+class Arrow extends THREE.Group {
+  constructor(color, shaftRadius, headRadius) {
+    super();
+    const mat = new THREE.MeshStandardMaterial({ color, roughness: 0.5 });
+    this.shaft = new THREE.Mesh(new THREE.CylinderGeometry(shaftRadius, shaftRadius, 1, 12), mat);
+    this.head = new THREE.Mesh(new THREE.ConeGeometry(headRadius, 1, 16), mat);
+    this.headRadius = headRadius;
+    this.add(this.shaft, this.head);
+  }
+
+  set(origin, dir, len) {
+    const head = Math.min(0.4 * len, 3 * this.headRadius);
+    const shaft = Math.max(len - head, 1e-4);
+    this.position.copy(origin);
+    this.quaternion.setFromUnitVectors(new THREE.Vector3(0, 1, 0), dir);
+    this.shaft.scale.set(1, shaft, 1);
+    this.shaft.position.set(0, shaft / 2, 0);
+    this.head.scale.set(1, head, 1);
+    this.head.position.set(0, shaft + head / 2, 0);
+  }
 }
 
 function buildRobot(model) {
@@ -199,12 +221,12 @@ export class Scene {
 
     // arrows: ground reaction force per foot, the push
     this.grf = FOOT_COLORS.map((c) => {
-      const a = new THREE.ArrowHelper(UP, new THREE.Vector3(), 0.1, c, 0.05, 0.03);
+      const a = new Arrow(c, 0.006, 0.016);
       a.visible = false;
       this.scene.add(a);
       return a;
     });
-    this.push = new THREE.ArrowHelper(UP, new THREE.Vector3(), 0.1, 0xff7f0e, 0.08, 0.05);
+    this.push = new Arrow(0xff7f0e, 0.01, 0.025);
     this.push.visible = false;
     this.scene.add(this.push);
 
@@ -212,7 +234,7 @@ export class Scene {
     this.lastBase = null;
     const p0 = this.basePosition(0);
     this.controls.target.set(p0[0], p0[1], p0[2] - 0.2);
-    this.camera.position.set(p0[0] + 1.2, p0[1] - 2.2, p0[2] + 0.6);
+    this.camera.position.set(p0[0] + 1.0, p0[1] - 1.6, p0[2] + 0.25);
     this.controls.update();
     this.resize();
     window.addEventListener('resize', () => this.resize());
@@ -250,10 +272,8 @@ export class Scene {
       const inContact = s[side + '_contact'] ? s[side + '_contact'][k] > 0.5 : (fz && fz[k] > 1);
       if (!fz || !inContact || !(fz[k] > 1)) { a.visible = false; return; }
       const F = new THREE.Vector3(s[side + '_fx'][k], s[side + '_fy'][k], fz[k]);
-      const len = F.length() * GRF_SCALE;
-      a.position.set(s[side + '_cop_x'][k], s[side + '_cop_y'][k], s[side + '_cop_z'][k]);
-      a.setDirection(F.clone().normalize());
-      a.setLength(len, Math.min(0.05, 0.3 * len), 0.03);
+      const at = new THREE.Vector3(s[side + '_cop_x'][k], s[side + '_cop_y'][k], s[side + '_cop_z'][k]);
+      a.set(at, F.clone().normalize(), F.length() * GRF_SCALE);
       a.visible = true;
     });
 
@@ -264,9 +284,7 @@ export class Scene {
       const len = F.length() * PUSH_SCALE;
       const dir = F.clone().normalize();
       const at = new THREE.Vector3(f.push_point[3 * k], f.push_point[3 * k + 1], f.push_point[3 * k + 2]);
-      this.push.position.copy(at).addScaledVector(dir, -len);
-      this.push.setDirection(dir);
-      this.push.setLength(len, Math.min(0.08, 0.3 * len), 0.05);
+      this.push.set(at.clone().addScaledVector(dir, -len), dir, len);
       this.push.visible = true;
     } else {
       this.push.visible = false;
