@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <random>
+#include <functional>
 #include <sstream>
 
 #include "stride/model/model.hpp"
@@ -36,7 +36,8 @@ class ViewerExport : public ::testing::Test {
     const fs::path dir = fs::path(STRIDE_BINARY_DIR) / "viewer_test" / name;
     fs::remove_all(dir);
     fs::create_directories(dir);
-    for (const auto& e : fs::directory_iterator(kRunDir)) fs::copy_file(e.path(), dir / e.path().filename());
+    for (const auto& e : fs::directory_iterator(kRunDir))
+      fs::copy_file(e.path(), dir / e.path().filename());
     return dir;
   }
 
@@ -85,10 +86,12 @@ TEST_F(ViewerExport, PosesAreForwardKinematicsOfTheLoggedRows) {
   double worst_p = 0.0, worst_R = 0.0;
   for (std::size_t k = 0; k < frames; k += 7) {
     const std::size_t r = doc["frames"]["csv_row"][k];
-    EXPECT_DOUBLE_EQ(doc["frames"]["t"][k].get<double>(), std::round(log.col("time")[r] * 1e6) / 1e6);
+    EXPECT_DOUBLE_EQ(doc["frames"]["t"][k].get<double>(),
+                     std::round(log.col("time")[r] * 1e6) / 1e6);
     const char* base[7] = {"base_x", "base_y", "base_z", "quat_w", "quat_x", "quat_y", "quat_z"};
     for (int i = 0; i < 7; ++i) q(i) = log.col(base[i])[r];
-    for (int j = 0; j < model_->numJoints(); ++j) q(7 + j) = log.col("q_" + model_->jointNames()[j])[r];
+    for (int j = 0; j < model_->numJoints(); ++j)
+      q(7 + j) = log.col("q_" + model_->jointNames()[j])[r];
     q.segment<4>(3).normalize();
     sm::forwardKinematics(*model_, data, q);
     for (int b = 0; b < nb; ++b) {
@@ -140,7 +143,8 @@ TEST_F(ViewerExport, TodaysRunHasNoPlanNoSolverTimesAndSaysSo) {
   for (const json& v : doc["signals"]["cmd_vx"]) EXPECT_EQ(v.get<double>(), 0.0);
   // the CoM stays over the feet, at about its standing height
   const json& com = doc["frames"]["com"];
-  for (std::size_t i = 0; i + 2 < com.size(); i += 3) ASSERT_NEAR(com[i + 2].get<double>(), 0.6, 0.1);
+  for (std::size_t i = 0; i + 2 < com.size(); i += 3)
+    ASSERT_NEAR(com[i + 2].get<double>(), 0.6, 0.1);
 }
 
 TEST_F(ViewerExport, OptionalSignalFilesAreRead) {
@@ -148,9 +152,10 @@ TEST_F(ViewerExport, OptionalSignalFilesAreRead) {
   writeFile(dir / "footsteps_planned.csv",
             "time,foot,x,y,touchdown_time\n0.5,0,0.20,-0.09,0.9\n0.5,1,0.40,0.09,1.3\n"
             "0.6,0,0.22,-0.10,0.9\n");
-  writeFile(dir / "solver_times.csv",
-            "time,service,solve_us,total_us,deadline_us\n0.0,mpc,800,900,20000\n0.001,wbc,40,60,1000\n"
-            "0.05,mpc,750,,20000\n");
+  writeFile(
+      dir / "solver_times.csv",
+      "time,service,solve_us,total_us,deadline_us\n0.0,mpc,800,900,20000\n0.001,wbc,40,60,1000\n"
+      "0.05,mpc,750,,20000\n");
   writeFile(dir / "deadline_misses.csv", "time,source\n1.25,stride/joint_command\n");
   const json doc = sv::exportRun(sv::discoverRun(dir.string()), *model_, {});
   ASSERT_EQ(doc["footsteps"]["planned"].size(), 3u);
@@ -201,7 +206,8 @@ TEST_F(ViewerExport, BadInputIsOneLineNamingFileAndField) {
   std::string broken = s.substr(0, f2) + "abc" + s.substr(f3);
   writeFile(csv, broken);
   std::string msg = errorOf([&] { sv::exportRun(sv::discoverRun(dir.string()), *model_, {}); });
-  EXPECT_NE(msg.find("push_xy.csv:2: column 'base_x' = 'abc': not a number"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("push_xy.csv:2: column 'base_x' = 'abc': not a number"), std::string::npos)
+      << msg;
   EXPECT_EQ(msg.find('\n'), std::string::npos);
 
   // a missing joint column

@@ -52,11 +52,16 @@ int main(int argc, char** argv) {
         if (i + 1 >= argc) throw viewer::InputError(std::string(key) + " needs a value");
         return argv[++i];
       };
-      if (a == "--out") out = value("--out");
-      else if (a == "--rate") settings.frame_rate_hz = parsePositive("--rate", value("--rate"));
-      else if (a == "--scenario") scenario = value("--scenario");
-      else if (a == "--model") model_path = value("--model");
-      else if (a == "--geometry") geometry_only = true;
+      if (a == "--out")
+        out = value("--out");
+      else if (a == "--rate")
+        settings.frame_rate_hz = parsePositive("--rate", value("--rate"));
+      else if (a == "--scenario")
+        scenario = value("--scenario");
+      else if (a == "--model")
+        model_path = value("--model");
+      else if (a == "--geometry")
+        geometry_only = true;
       else if (a == "-h" || a == "--help") {
         usage();
         return 0;
@@ -87,8 +92,10 @@ int main(int argc, char** argv) {
     }
     std::ofstream f(out);
     const bool js = out.size() > 3 && out.compare(out.size() - 3, 3, ".js") == 0;
-    if (js) f << "window.STRIDE_RUN = " << text << ";\n";
-    else f << text << "\n";
+    if (js)
+      f << "window.STRIDE_RUN = " << text << ";\n";
+    else
+      f << text << "\n";
     f.close();
     if (!f) {
       std::fprintf(stderr, "stride-view-export: %s: cannot write the file\n", out.c_str());

@@ -76,9 +76,8 @@ CsvTable CsvTable::read(const std::string& path, const std::vector<std::string>&
     if (line.empty() || line == "\r") continue;
     const std::vector<std::string> cells = splitLine(line);
     if (cells.size() != t.names_.size())
-      throw InputError(path + ":" + std::to_string(line_no) + ": " +
-                       std::to_string(cells.size()) + " fields, the header has " +
-                       std::to_string(t.names_.size()));
+      throw InputError(path + ":" + std::to_string(line_no) + ": " + std::to_string(cells.size()) +
+                       " fields, the header has " + std::to_string(t.names_.size()));
     for (std::size_t i = 0; i < cells.size(); ++i) {
       const std::string cell = trim(cells[i]);
       if (texts[i]) {
@@ -145,7 +144,8 @@ RunFiles discoverRun(const std::string& dir, const std::string& scenario_overrid
     const std::string ext = entry.path().extension().string();
     if (ext == ".csv" && firstLine(p).rfind("time,tick,base_x", 0) == 0) plant_csvs.push_back(p);
     if (ext == ".yaml" || ext == ".yml") yamls.push_back(p);
-    if (name.size() > 13 && name.substr(name.size() - 13) == "_summary.json") summaries.push_back(p);
+    if (name.size() > 13 && name.substr(name.size() - 13) == "_summary.json")
+      summaries.push_back(p);
     if (name == "footsteps_planned.csv") run.footsteps_planned = p;
     if (name == "solver_times.csv") run.solver_times = p;
     if (name == "deadline_misses.csv") run.deadline_misses = p;
@@ -157,8 +157,8 @@ RunFiles discoverRun(const std::string& dir, const std::string& scenario_overrid
     throw InputError(dir + ": no plant log (a *.csv whose header starts with 'time,tick,base_x')");
   // the summary names its CSV; otherwise the log <name>.csv pairs with <name>_summary.json
   for (const std::string& s : summaries) {
-    const fs::path stem = fs::path(s).filename().string().substr(
-        0, fs::path(s).filename().string().size() - 13);
+    const fs::path stem =
+        fs::path(s).filename().string().substr(0, fs::path(s).filename().string().size() - 13);
     for (const std::string& c : plant_csvs)
       if (fs::path(c).stem() == stem) {
         run.plant_csv = c;

@@ -1,12 +1,11 @@
 #include "stride/viewer/scene_export.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <optional>
-
-#include <Eigen/Geometry>
 
 #include "stride/math/rotation.hpp"
 #include "stride/model/model.hpp"
@@ -40,9 +39,12 @@ json num(double x, bool fine = false) {
 
 const char* shapeType(model::CollisionShape::Type t) {
   switch (t) {
-    case model::CollisionShape::Type::kBox: return "box";
-    case model::CollisionShape::Type::kCylinder: return "cylinder";
-    case model::CollisionShape::Type::kSphere: return "sphere";
+    case model::CollisionShape::Type::kBox:
+      return "box";
+    case model::CollisionShape::Type::kCylinder:
+      return "cylinder";
+    case model::CollisionShape::Type::kSphere:
+      return "sphere";
   }
   return "box";
 }
@@ -96,11 +98,15 @@ json exportGeometry(const model::RobotModel& model, double foot_radius) {
     for (const model::CollisionShape& s : body.collisions) {
       json size;
       switch (s.type) {
-        case model::CollisionShape::Type::kBox: size = vec(s.size); break;
+        case model::CollisionShape::Type::kBox:
+          size = vec(s.size);
+          break;
         case model::CollisionShape::Type::kCylinder:
           size = json::array({r6(s.size.x()), r6(s.size.y())});
           break;
-        case model::CollisionShape::Type::kSphere: size = json::array({r6(s.size.x())}); break;
+        case model::CollisionShape::Type::kSphere:
+          size = json::array({r6(s.size.x())});
+          break;
       }
       shapes.push_back({{"type", shapeType(s.type)},
                         {"link", s.link},
@@ -157,12 +163,14 @@ json exportRun(const RunFiles& run, const model::RobotModel& model,
       throw InputError(e.what());
     }
   } else {
-    warnings.push_back("no scenario file (none given, none in the folder, the summary's source "
-                       "not found): the terrain is drawn flat and the command is unknown");
+    warnings.push_back(
+        "no scenario file (none given, none in the folder, the summary's source "
+        "not found): the terrain is drawn flat and the command is unknown");
   }
   std::optional<plant::Terrain> terrain;
   if (scenario) terrain.emplace(scenario->terrain);
-  const double foot_radius = scenario ? scenario->physics.contact.foot_radius : settings.foot_radius;
+  const double foot_radius =
+      scenario ? scenario->physics.contact.foot_radius : settings.foot_radius;
 
   // required columns: the configuration q
   const std::vector<double>& time = log.col("time");
@@ -193,10 +201,11 @@ json exportRun(const RunFiles& run, const model::RobotModel& model,
   const auto* cmd_vy = log.find("cmd_vy");
   const auto* cmd_wz = log.find("cmd_yaw_rate");
   const std::vector<std::string> passthrough = {
-      "torso_height", "right_contact", "left_contact", "right_fx", "right_fy", "right_fz",
-      "left_fx", "left_fy", "left_fz", "right_cop_x", "right_cop_y", "right_cop_z", "left_cop_x",
-      "left_cop_y", "left_cop_z", "dist_fx", "dist_fy", "dist_fz", "dist_tx", "dist_ty",
-      "dist_tz", "max_depth", "saturation_total"};
+      "torso_height", "right_contact", "left_contact",    "right_fx",   "right_fy",
+      "right_fz",     "left_fx",       "left_fy",         "left_fz",    "right_cop_x",
+      "right_cop_y",  "right_cop_z",   "left_cop_x",      "left_cop_y", "left_cop_z",
+      "dist_fx",      "dist_fy",       "dist_fz",         "dist_tx",    "dist_ty",
+      "dist_tz",      "max_depth",     "saturation_total"};
 
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const std::size_t r = rows[k];
@@ -210,8 +219,8 @@ json exportRun(const RunFiles& run, const model::RobotModel& model,
     }
     const double qn = q.segment<4>(3).norm();
     if (std::abs(qn - 1.0) > 1e-3)
-      throw InputError(run.plant_csv + ":" + std::to_string(r + 2) +
-                       ": base quaternion has norm " + std::to_string(qn) + ", expected 1");
+      throw InputError(run.plant_csv + ":" + std::to_string(r + 2) + ": base quaternion has norm " +
+                       std::to_string(qn) + ", expected 1");
     q.segment<4>(3) /= qn;
     model::forwardKinematics(model, data, q);
     t_frames.push_back(r6(time[r]));
@@ -258,7 +267,8 @@ json exportRun(const RunFiles& run, const model::RobotModel& model,
       put("cmd_yaw_rate", cmd.yaw_rate, true);
     }
     for (const std::string& name : passthrough)
-      if (const auto* c = log.find(name)) put(name, (*c)[r], name == "max_depth" || name.find("cop") != std::string::npos);
+      if (const auto* c = log.find(name))
+        put(name, (*c)[r], name == "max_depth" || name.find("cop") != std::string::npos);
     if (!log.has("torso_height") && terrain)
       put("torso_height", q(2) - terrain->height(q(0), q(1)), true);
   }
@@ -388,8 +398,8 @@ json exportRun(const RunFiles& run, const model::RobotModel& model,
   json terrain_json = {{"type", scenario ? plant::toString(scenario->terrain.type) : "unknown"}};
   if (terrain && !terrain->isFlat()) {
     const plant::TerrainSpec& s = terrain->spec();
-    const double step = std::max({settings.terrain_step, (s.x_max - s.x_min) / 400.0,
-                                  (s.y_max - s.y_min) / 400.0});
+    const double step =
+        std::max({settings.terrain_step, (s.x_max - s.x_min) / 400.0, (s.y_max - s.y_min) / 400.0});
     const int nx = static_cast<int>(std::floor((s.x_max - s.x_min) / step)) + 1;
     const int ny = static_cast<int>(std::floor((s.y_max - s.y_min) / step)) + 1;
     json z = json::array();
@@ -403,27 +413,24 @@ json exportRun(const RunFiles& run, const model::RobotModel& model,
 
   json out;
   out["format"] = "stride-view/1";
-  out["run"] = {{"dir", run.dir},
-                {"name", fs::path(run.plant_csv).stem().string()},
-                {"csv", run.plant_csv},
-                {"csv_rows", log.rows()},
-                {"scenario", run.scenario ? json(*run.scenario) : json(nullptr)},
-                {"summary_file", run.summary ? json(*run.summary) : json(nullptr)},
-                {"footsteps_planned_file",
-                 run.footsteps_planned ? json(*run.footsteps_planned) : json(nullptr)},
-                {"solver_times_file", run.solver_times ? json(*run.solver_times) : json(nullptr)},
-                {"deadline_misses_file",
-                 run.deadline_misses ? json(*run.deadline_misses) : json(nullptr)},
-                {"warnings", warnings}};
+  out["run"] = {
+      {"dir", run.dir},
+      {"name", fs::path(run.plant_csv).stem().string()},
+      {"csv", run.plant_csv},
+      {"csv_rows", log.rows()},
+      {"scenario", run.scenario ? json(*run.scenario) : json(nullptr)},
+      {"summary_file", run.summary ? json(*run.summary) : json(nullptr)},
+      {"footsteps_planned_file",
+       run.footsteps_planned ? json(*run.footsteps_planned) : json(nullptr)},
+      {"solver_times_file", run.solver_times ? json(*run.solver_times) : json(nullptr)},
+      {"deadline_misses_file", run.deadline_misses ? json(*run.deadline_misses) : json(nullptr)},
+      {"warnings", warnings}};
   out["summary"] = summary;
   out["model"] = exportGeometry(model, foot_radius);
   out["terrain"] = terrain_json;
-  out["frames"] = {{"count", rows.size()},
-                   {"rate_hz", settings.frame_rate_hz},
-                   {"t", t_frames},
-                   {"csv_row", row_index},
-                   {"body_pose", poses},
-                   {"com", com},
+  out["frames"] = {{"count", rows.size()},    {"rate_hz", settings.frame_rate_hz},
+                   {"t", t_frames},           {"csv_row", row_index},
+                   {"body_pose", poses},      {"com", com},
                    {"push_point", push_point}};
   out["signals"] = signals;
   out["footsteps"] = {{"actual", actual}, {"planned", planned}};

@@ -141,7 +141,7 @@ export class Plots {
           data.push(times.map(() => run.solver[n].deadline_us));
         }
       });
-      make(div, series, data, { scales: { y: { distr: 3 } }, axes: [{}, { size: 60 }] });
+      make(div, series, data, { scales: { y: { distr: 3 } }, axes: [{}, { size: 70 }] });
     } else {
       note(div, 'no solver times in this run (no solver_times.csv in the run folder)');
     }

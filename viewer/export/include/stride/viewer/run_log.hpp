@@ -4,13 +4,12 @@
 #pragma once
 
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace stride::viewer {
 
@@ -51,10 +50,10 @@ class CsvTable {
 /// What a run folder holds. Only `plant_csv` is required.
 struct RunFiles {
   std::string dir;
-  std::string plant_csv;                   // <name>.csv with the plant's header (time, tick, ...)
-  std::optional<std::string> summary;      // <name>_summary.json
-  std::optional<std::string> scenario;     // --scenario, else a *.yaml in the folder, else the
-                                           // summary's "source" when that file exists
+  std::string plant_csv;                // <name>.csv with the plant's header (time, tick, ...)
+  std::optional<std::string> summary;   // <name>_summary.json
+  std::optional<std::string> scenario;  // --scenario, else a *.yaml in the folder, else the
+                                        // summary's "source" when that file exists
   std::optional<std::string> footsteps_planned;  // footsteps_planned.csv
   std::optional<std::string> solver_times;       // solver_times.csv
   std::optional<std::string> deadline_misses;    // deadline_misses.csv

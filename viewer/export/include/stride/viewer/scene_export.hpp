@@ -4,9 +4,8 @@
 // signals of the linked plots, and the footholds.
 #pragma once
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "stride/model/robot_model.hpp"
 #include "stride/viewer/run_log.hpp"
@@ -14,9 +13,9 @@
 namespace stride::viewer {
 
 struct ExportSettings {
-  double frame_rate_hz{100.0};   // frames (poses and plot samples) per second of sim time
-  double terrain_step{0.05};     // m between drawn terrain samples (capped at 400 per axis)
-  double foot_radius{0.005};     // m, the line foot's capsule (the scenario's physics.foot_radius)
+  double frame_rate_hz{100.0};  // frames (poses and plot samples) per second of sim time
+  double terrain_step{0.05};    // m between drawn terrain samples (capped at 400 per axis)
+  double foot_radius{0.005};    // m, the line foot's capsule (the scenario's physics.foot_radius)
 };
 
 /// Frame k shows CSV row `frameRows()[k]`: the first row at or after k / frame_rate_hz (no
