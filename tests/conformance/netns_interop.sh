@@ -89,6 +89,8 @@ if ip netns list | grep -q "^stride-"; then
   # only ours count: launchers of this test are gone, so any stride-<pid>- with a dead pid is ours
   for ns in $leftover; do
     pid="${ns#stride-}" pid="${pid%%-*}"
+    # launcher namespaces are stride-<pid>-<host>; others (a developer's stride-<name>) are not ours
+    [[ "$pid" =~ ^[0-9]+$ ]] || continue
     if ! kill -0 "$pid" 2>/dev/null; then
       echo "FAIL: namespace $ns left behind"
       failures=$((failures + 1))
