@@ -25,6 +25,8 @@ source "$here/lib/common.sh"
 source "$here/lib/profiles.sh"
 # shellcheck source=deploy/lib/netns.sh
 source "$here/lib/netns.sh"
+# shellcheck source=deploy/lib/supervise.sh
+source "$here/lib/supervise.sh"
 
 usage() {
   cat <<'EOF'
@@ -44,6 +46,12 @@ Usage: deploy/launch.sh --services NAME[,NAME...] [options] [-- ARG...]
   --arg NAME=ARG      one extra argument for service NAME (repeat for more)
   --bin DIR           folder of the service binaries (default: $STRIDE_BIN_DIR or build/bin)
   --duration SECONDS  stop everything after this long (default: run until Ctrl-C)
+  --restart SPEC      restart policy per service: "mpc=on-failure,wbc=always:3" (no, on-failure,
+                      always; ":N" restarts in a row at most, default 5; a bare POLICY is the
+                      default). Default: no service is restarted
+  --restart-backoff S[:MAX]  delay before a restart, doubled in a row, at most MAX (0.5:8)
+  --faults TEXT       link faults, one topic per option, e.g.
+                      'stride/locomotion_plan: {delay_ms: 20, loss: 0.1}' (docs/bus.md)
   --grace SECONDS     time between SIGTERM and SIGKILL when stopping (default: 5)
   --dry-run           check everything and print the commands, start nothing
   --cleanup-stale     delete namespaces left behind by killed launchers, then exit
@@ -67,6 +75,10 @@ duration=""
 grace=5
 dry_run=0
 declare -a common_args=()
+restart_spec=""
+restart_backoff=""
+faults_text=""
+declare -a faults_list=()
 declare -A extra_args=() # service -> NUL-separated list
 
 need_value() { [[ $# -ge 2 && -n "$2" ]] || stride_die "option $1 needs a value (see --help)"; }
@@ -97,6 +109,10 @@ while [[ $# -gt 0 ]]; do
     --bin) need_value "$@"; bin_dir="$2"; shift 2 ;;
     --duration) need_value "$@"; duration="$2"; shift 2 ;;
     --grace) need_value "$@"; grace="$2"; shift 2 ;;
+    --restart) need_value "$@"; restart_spec="$2"; shift 2 ;;
+    --restart=*) restart_spec="${1#*=}"; shift ;;
+    --restart-backoff) need_value "$@"; restart_backoff="$2"; shift 2 ;;
+    --faults) need_value "$@"; faults_list+=("$2"); faults_text+="$2"$'\n'; shift 2 ;;
     --dry-run) dry_run=1; shift ;;
     --cleanup-stale)
       command -v ip >/dev/null 2>&1 || stride_die "the 'ip' command (iproute2) is missing"
@@ -155,6 +171,7 @@ done
 for svc in "${!extra_args[@]}"; do
   [[ -n "${is_service[$svc]:-}" ]] || stride_die "--arg $svc=...: '$svc' is not one of the services"
 done
+stride_restart_configure "$restart_spec" "$restart_backoff" "${services[@]}"
 
 [[ -d "$bin_dir" ]] || stride_die "binary folder '$bin_dir' does not exist (build first: deploy/build.sh, or pass --bin)"
 bin_dir="$(cd "$bin_dir" && pwd)"
@@ -171,6 +188,20 @@ fi
 if [[ -n "$scenario" ]]; then
   [[ -f "$scenario" && -r "$scenario" ]] || stride_die "--scenario: cannot read file '$scenario'"
   scenario="$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")"
+fi
+# link faults: the services parse them (stride::bus::loadLinkFaults); check them here first with
+# the same parser, so that a bad one stops the launch before anything starts
+if [[ -n "$faults_text" || -n "$scenario" || -n "${STRIDE_LINK_FAULTS:-}" ]]; then
+  if [[ -x "$bin_dir/stride-link-faults" ]]; then
+    declare -a check_cmd=("$bin_dir/stride-link-faults")
+    [[ -n "$scenario" ]] && check_cmd+=(--scenario "$scenario")
+    for f in "${faults_list[@]}"; do check_cmd+=(--faults "$f"); done
+    if ! faults_out="$("${check_cmd[@]}" 2>&1)"; then
+      stride_die "${faults_out##*$'\n'}"
+    fi
+  elif [[ -n "$faults_text" ]]; then
+    stride_die "--faults: cannot check them: no stride-link-faults in $bin_dir (build it)"
+  fi
 fi
 
 # hosts: one per service unless --place groups them
@@ -219,6 +250,7 @@ fi
 
 # ---- supervision ------------------------------------------------------------------------------
 declare -A service_of=() # pid -> service
+declare -A restart_timer_of=() # pid of a restart back-off sleep -> the service it restarts
 timer_pid=""
 stop_reason=""
 first_failure=0
@@ -231,6 +263,8 @@ note() {
 # shellcheck disable=SC2317 # trap handlers
 cleanup() {
   if [[ -n "$timer_pid" ]] && stride_is_running "$timer_pid"; then kill "$timer_pid" 2>/dev/null; fi
+  local t
+  for t in "${!restart_timer_of[@]}"; do kill "$t" 2>/dev/null; done
   if ((${#STRIDE_NETNS_CREATED[@]} > 0)); then
     stride_hosts_destroy
     note "removed emulated hosts"
@@ -300,6 +334,7 @@ compose() {
   cmd+=("${common_args[@]}")
   env_list=("STRIDE_DDS=$vendor" "STRIDE_DOMAIN=$domain" "STRIDE_SERVICE=$svc" "STRIDE_LOG_DIR=$log_dir")
   [[ -n "$scenario" ]] && env_list+=("STRIDE_SCENARIO=$scenario")
+  [[ -n "$faults_text" ]] && env_list+=("STRIDE_LINK_FAULTS=${faults_text%$'\n'}")
   if ((use_hosts)); then
     env_list+=("STRIDE_HOST=${host_of[$svc]}")
     mapfile -t -O "${#env_list[@]}" env_list < <(stride_host_env "$log_dir/hosts/${host_of[$svc]}")
@@ -336,22 +371,29 @@ elif [[ -n "$peers_csv" ]]; then
   note "unicast profiles for $own_address with peers ${peer_list[*]} in $log_dir/profiles"
 fi
 
-: >"$log_dir/launch.pids"
-for svc in "${services[@]}"; do
+# Starts one service (again, after a restart: its log is appended to).
+start_service() {
+  local svc="$1" pid where="" again="${2:-}"
   compose "$svc"
   if ((use_hosts)); then
     # `ip netns exec` and `env` exec in place: the pid we record is the service's own
     ip netns exec "${STRIDE_HOST_NS[${host_of[$svc]}]}" env "${env_list[@]}" "${cmd[@]}" \
-      </dev/null >"$log_dir/$svc.log" 2>&1 &
+      </dev/null >>"$log_dir/$svc.log" 2>&1 &
   else
-    env "${env_list[@]}" "${cmd[@]}" </dev/null >"$log_dir/$svc.log" 2>&1 &
+    env "${env_list[@]}" "${cmd[@]}" </dev/null >>"$log_dir/$svc.log" 2>&1 &
   fi
   pid=$!
   service_of["$pid"]="$svc"
+  stride_restart_started "$svc"
   printf '%s %s\n' "$svc" "$pid" >>"$log_dir/launch.pids"
-  where=""
   ((use_hosts)) && where=", host ${host_of[$svc]}"
-  note "started $svc (pid $pid, dds ${vendor_of[$svc]}, domain $domain$where): ${cmd[*]}"
+  note "${again:+re}started $svc (pid $pid, dds ${vendor_of[$svc]}, domain $domain$where): ${cmd[*]}"
+}
+
+: >"$log_dir/launch.pids"
+for svc in "${services[@]}"; do
+  : >"$log_dir/$svc.log"
+  start_service "$svc"
 done
 
 if [[ -n "$duration" ]]; then
@@ -363,11 +405,7 @@ fi
 status=0
 while [[ -z "$stop_reason" ]]; do
   done_pid=""
-  if [[ -n "$timer_pid" ]]; then
-    wait -n -p done_pid "${!service_of[@]}" "$timer_pid"
-  else
-    wait -n -p done_pid "${!service_of[@]}"
-  fi
+  wait -n -p done_pid "${!service_of[@]}" ${timer_pid:+"$timer_pid"} "${!restart_timer_of[@]}"
   status=$?
   [[ -n "$stop_reason" ]] && break
   if [[ -z "$done_pid" ]]; then
@@ -378,9 +416,27 @@ while [[ -z "$stop_reason" ]]; do
     stop_reason="--duration ${duration} s elapsed"
     break
   fi
+  if [[ -n "${restart_timer_of[$done_pid]:-}" ]]; then # a back-off ended: start it again
+    svc="${restart_timer_of[$done_pid]}"
+    unset 'restart_timer_of[$done_pid]'
+    start_service "$svc" again
+    continue
+  fi
   svc="${service_of[$done_pid]:-?}"
   unset 'service_of[$done_pid]'
-  note "$svc (pid $done_pid) exited on its own with $(stride_describe_status "$status"); stopping the others"
+  stride_restart_decide "$svc" "$status"
+  if [[ "$STRIDE_RESTART_ACTION" == "restart" ]]; then
+    note "$svc (pid $done_pid) exited on its own: $STRIDE_RESTART_WHY"
+    tail -n 3 "$log_dir/$svc.log" 2>/dev/null | sed "s/^/launch:   $svc| /" >&2
+    sleep "$STRIDE_RESTART_DELAY" &
+    restart_timer_of[$!]="$svc"
+    continue
+  fi
+  if stride_restart_any; then
+    note "$svc (pid $done_pid) exited on its own: $STRIDE_RESTART_WHY; stopping the others"
+  else
+    note "$svc (pid $done_pid) exited on its own with $(stride_describe_status "$status"); stopping the others"
+  fi
   tail -n 5 "$log_dir/$svc.log" 2>/dev/null | sed "s/^/launch:   $svc| /" >&2
   first_failure=$status
   stop_reason="$svc exited"
@@ -388,6 +444,7 @@ done
 
 note "stopping all services: $stop_reason"
 stop_all
+while read -r line; do [[ -n "$line" ]] && note "$line"; done < <(stride_restart_summary)
 if ((first_failure != 0)); then
   note "done, with a failure ($(stride_describe_status "$first_failure"))"
   exit "$((first_failure > 255 ? 1 : first_failure))"

@@ -14,4 +14,10 @@ target_link_libraries(stride_bus PUBLIC stride::msg Threads::Threads
 target_compile_definitions(stride_bus PRIVATE
   STRIDE_DEFAULT_PROFILE_DIR="${STRIDE_SOURCE_DIR}/deploy/profiles")
 
+# The link-fault layer (faults.hpp) and its configuration (fault_config.hpp, YAML): a library of
+# its own, so that the bus itself does not depend on a YAML reader.
+add_library(stride_bus_faults STATIC src/faults.cpp src/fault_config.cpp)
+add_library(stride::bus_faults ALIAS stride_bus_faults)
+target_link_libraries(stride_bus_faults PUBLIC stride::bus PRIVATE yaml-cpp)
+
 add_subdirectory(tools)

@@ -257,7 +257,8 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source_n
   rd.checkKeys(
       root, "",
       {"name", "duration", "mode", "rates", "physics", "terrain", "initial_pose", "disturbances",
-       "velocity_commands", "failure", "height_scan", "lockstep", "realtime", "log"});
+       "velocity_commands", "failure", "height_scan", "lockstep", "realtime", "log",
+       "link_faults"});  // link_faults: read by the services (stride/bus/fault_config.hpp)
   Scenario sc;
   sc.source = source_name;
   rd.readString(root, "", "name", sc.name);

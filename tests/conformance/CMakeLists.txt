@@ -87,6 +87,12 @@ add_test(NAME test_launch_script COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_l
 stride_label_test(test_launch_script integration bus)
 set_tests_properties(test_launch_script PROPERTIES TIMEOUT 60)
 
+# deploy/launch.sh restart policies (deploy/lib/supervise.sh) and --faults, with stand-in services.
+add_test(NAME test_launch_restart
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_launch_restart.sh $<TARGET_FILE_DIR:stride-link-faults>)
+stride_label_test(test_launch_restart integration bus)
+set_tests_properties(test_launch_restart PROPERTIES TIMEOUT 60)
+
 # A RobotState stream across two network namespaces, each with another vendor, both directions;
 # skipped (exit 77) where namespaces cannot be created.
 add_test(NAME test_netns_interop

@@ -27,3 +27,9 @@ add_test(NAME test_gen_messages
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_gen_messages.py
                  ${STRIDE_SOURCE_DIR}/idl/gen_messages.py ${STRIDE_SOURCE_DIR}/idl/stride.idl)
 stride_label_test(test_gen_messages unit bus)
+# the link-fault layer: models, determinism, queue, wrappers (inproc), parser; then on real DDS
+# across vendors (domains kBusFaults 130, 131).
+stride_add_test(NAME test_bus_faults SOURCES test_faults.cpp LIBS stride::bus_faults
+                KIND unit AREA bus TIMEOUT 60)
+stride_add_test(NAME test_bus_faults_dds SOURCES test_faults_dds.cpp LIBS stride::bus_faults
+                KIND unit AREA bus TIMEOUT 120)
