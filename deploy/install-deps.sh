@@ -17,6 +17,7 @@ packages=(
   iproute2 procps
   # the viewer's browser test (tests/viewer): Debian's chromium, driven headless
   chromium
+  nftables   # test_peers_firewall: the firewall rules of docs/deploy.md, checked in namespaces
 )
 # node and npm bundle the viewer's page (viewer/web); Debian's nodejs when none is on the PATH
 if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then

@@ -93,6 +93,25 @@ add_test(NAME test_launch_restart
 stride_label_test(test_launch_restart integration bus)
 set_tests_properties(test_launch_restart PROPERTIES TIMEOUT 60)
 
+# With the real services (domains kRemote 140, 141): the whole-body controller killed with SIGKILL
+# under a standing plant is restarted and the run finishes upright; and the standing stack with the
+# MPC on another emulated host (network namespaces; skipped, exit 77, where they cannot be made).
+if(TARGET stride-plant AND TARGET stride-wbc AND TARGET stride-mpc)
+  add_test(NAME test_restart_stack
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_restart_stack.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} 140)
+  stride_label_test(test_restart_stack integration bus)
+  set_tests_properties(test_restart_stack PROPERTIES TIMEOUT 120)
+  add_test(NAME test_hosts_stack
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_hosts_stack.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} 141)
+  stride_label_test(test_hosts_stack integration bus)
+  set_tests_properties(test_hosts_stack PROPERTIES TIMEOUT 240 SKIP_RETURN_CODE 77)
+  # docs/deploy.md's two-machine recipe (--peers) behind its nftables rules (domain 142)
+  add_test(NAME test_peers_firewall
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_peers_firewall.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} 142)
+  stride_label_test(test_peers_firewall integration bus)
+  set_tests_properties(test_peers_firewall PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77)
+endif()
+
 # A RobotState stream across two network namespaces, each with another vendor, both directions;
 # skipped (exit 77) where namespaces cannot be created.
 add_test(NAME test_netns_interop
