@@ -4,7 +4,7 @@ of link faults on the plan topic (one-way delay, Bernoulli and bursty loss, with
 compensation) and reports the largest delay and loss survived, as a table and a plot.
 
 usage: deploy/tolerance_curve.py [--scenario FILE] [--services plant,mpc,wbc] [--place SPEC]
-           [--dds SPEC] [--domain ID] [--duration S] [--delays MS,...] [--losses P,...]
+           [--dds SPEC] [--domain ID] [--duration S] [--sim-duration S] [--delays MS,...] [--losses P,...]
            [--kinds bernoulli,bursty] [--burst-length N] [--grid] [--vx M/S]
            [--compensation-arg NAME=ARG] [--at reader|writer] [--seed N] [--out DIR] [--bin DIR]
 
@@ -36,11 +36,16 @@ ROOT = os.path.dirname(HERE)
 TOPIC = "stride/locomotion_plan"
 
 
+def die(message):
+    print(f"tolerance_curve: error: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
 def csv_floats(text, name):
     try:
         return [float(x) for x in text.split(",") if x.strip()]
     except ValueError:
-        sys.exit(f"tolerance_curve: error: {name} '{text}': expected comma-separated numbers")
+        die(f"{name} '{text}': expected comma-separated numbers")
 
 
 def parse_args():
@@ -52,6 +57,8 @@ def parse_args():
     p.add_argument("--domain", type=int, default=140, help="kRemote 140-149 by default")
     p.add_argument("--duration", type=float, default=0.0,
                    help="wall-clock cap per run in s (default: the scenario's own end + 30 s)")
+    p.add_argument("--sim-duration", type=float, default=0.0,
+                   help="sim seconds per run (the plant's --duration; default: the scenario's)")
     p.add_argument("--delays", default="0,10,20,30,40,50,60,70,80,90,100")
     p.add_argument("--losses", default="0,0.1,0.2,0.3,0.4,0.5")
     p.add_argument("--kinds", default="bernoulli,bursty")
@@ -70,17 +77,17 @@ def parse_args():
     a.kinds = [k for k in a.kinds.split(",") if k]
     for k in a.kinds:
         if k not in ("bernoulli", "bursty"):
-            sys.exit(f"tolerance_curve: error: --kinds '{k}': expected bernoulli or bursty")
+            die(f"--kinds '{k}': expected bernoulli or bursty")
     for d in a.delays:
         if not 0 <= d <= 10000:
-            sys.exit(f"tolerance_curve: error: --delays '{d}': expected milliseconds in [0, 10000]")
+            die(f"--delays '{d}': expected milliseconds in [0, 10000]")
     for l in a.losses:
         if not 0 <= l < 1:
-            sys.exit(f"tolerance_curve: error: --losses '{l}': expected a probability in [0, 1)")
+            die(f"--losses '{l}': expected a probability in [0, 1)")
     if a.compensation_arg and "=" not in a.compensation_arg:
-        sys.exit(f"tolerance_curve: error: --compensation-arg '{a.compensation_arg}': expected NAME=ARG")
+        die(f"--compensation-arg '{a.compensation_arg}': expected NAME=ARG")
     if not os.path.isfile(a.scenario):
-        sys.exit(f"tolerance_curve: error: --scenario: cannot read file '{a.scenario}'")
+        die(f"--scenario: cannot read file '{a.scenario}'")
     if not a.out:
         a.out = os.path.join(ROOT, "logs", "tolerance-" + datetime.datetime.now().strftime("%Y%m%d-%H%M%S"))
     return a
@@ -147,6 +154,8 @@ def run_point(a, index, delay_ms, kind, loss, compensation):
         cmd += ["--duration", f"{a.duration:g}"]
     if a.place:
         cmd += ["--place", a.place]
+    if a.sim_duration > 0:
+        cmd += ["--arg", f"plant=--duration={a.sim_duration:g}"]
     cmd += ["--faults", fault_text(a, delay_ms, kind, loss)]
     if compensation:
         cmd += ["--arg", a.compensation_arg]
@@ -193,7 +202,7 @@ def largest(rows, key, where):
     """The largest value up to which every run survived (the first failure ends the curve)."""
     pts = sorted((r[key], r["survived"]) for r in rows if where(r) and r["judged"] == "yes")
     if not pts:
-        return "not run"
+        return "no point with its faults applied"
     best = None
     for v, survived in pts:
         if survived != "yes":
@@ -218,7 +227,7 @@ def write_outputs(a, rows):
     for comp in sorted({r["compensation"] for r in rows}):
         sub = [r for r in rows if r["compensation"] == comp and r["faults_applied"] == "yes"]
         lines.append(f"compensation {comp}: largest delay survived at zero loss: "
-                     f"{largest(sub, 'delay_ms', lambda r: r['loss'] == 0)} ms")
+                     f"{largest(sub, 'delay_ms', lambda r: r['loss'] == 0)} (ms)")
         for k in a.kinds:
             lines.append(f"compensation {comp}: largest {k} loss survived at zero delay: "
                          f"{largest(sub, 'loss', lambda r, k=k: r['loss_kind'] == k and r['delay_ms'] == 0)}")

@@ -93,6 +93,11 @@ add_test(NAME test_launch_restart
 stride_label_test(test_launch_restart integration bus)
 set_tests_properties(test_launch_restart PROPERTIES TIMEOUT 60)
 
+# deploy/tolerance_curve.py against a stand-in launcher with a known tolerance (no DDS).
+add_test(NAME test_tolerance_curve COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_tolerance_curve.sh)
+stride_label_test(test_tolerance_curve unit bus)
+set_tests_properties(test_tolerance_curve PROPERTIES TIMEOUT 60)
+
 # With the real services (domains kRemote 140, 141): the whole-body controller killed with SIGKILL
 # under a standing plant is restarted and the run finishes upright; and the standing stack with the
 # MPC on another emulated host (network namespaces; skipped, exit 77, where they cannot be made).

@@ -62,7 +62,7 @@ for c in "${cases[@]}"; do
   fi
   wait "$launcher"
   status=$?
-  summary="$(ls "$logs"/*_summary.json 2>/dev/null | head -1)"
+  summary="$(find "$logs" -maxdepth 1 -name '*_summary.json' | head -1)"
   end="$(grep -o '"end_reason": "[^"]*"' "$summary" 2>/dev/null | cut -d'"' -f4)"
   sim="$(grep -o '"sim_time_s": [0-9.]*' "$summary" 2>/dev/null | awk '{ print $2 }')"
   fell="$(grep -o '"fell": [a-z]*' "$summary" 2>/dev/null | awk '{ print $2 }')"

@@ -55,7 +55,10 @@ check() {
 
 run() { # run with|without -> prints the MPC's plans out
   local logs="$work/$1"
-  firewall a "$B" "$1" && firewall b "$A" "$1" || { echo "nft failed" >&2; return 1; }
+  if ! firewall a "$B" "$1" || ! firewall b "$A" "$1"; then
+    echo "nft failed" >&2
+    return 1
+  fi
   ip netns exec "${STRIDE_HOST_NS[b]}" "$root/deploy/launch.sh" --bin "$bin" --services mpc --dds cyclone \
     --domain "$domain" --peers "$A,$B" --address "$B" --logs "$logs/b" --duration 12 --grace 3 \
     >"$logs.b.out" 2>&1 &

@@ -29,7 +29,8 @@ for _ in $(seq 600); do
   fi
   sleep 0.05
 done
-check "the stack ran 1 s of sim time within 30 s" $([[ -n "$first" ]] && echo 0 || echo 1)
+[[ -n "$first" ]]
+check "the stack ran 1 s of sim time within 30 s" $?
 ticks_at_kill="$(wc -l <"$logs/default.csv" 2>/dev/null || echo 0)"
 [[ -n "$first" ]] && kill -KILL "$first"
 wait "$launcher"
