@@ -23,6 +23,8 @@
 //    wire by the tick at which it is due; the lockstep handshake makes it so.) The layer does not
 //    subscribe to stride/sim_clock for `now`: the service already holds the sim time of its tick,
 //    and a second topic would add a race between clock and data that determinism cannot afford.
+//    (A service whose only sim time is the faulty topic itself, e.g. the MPC reading delayed
+//    RobotStates, passes the sim time of stride/sim_clock, which the layer does not touch.)
 //  - kWall (realtime runs): a sample is sent when it enters the layer (CLOCK_MONOTONIC: on the
 //    Writer at write(), on the Reader when it arrived), and a release thread of the layer delivers
 //    it when the delay has passed (to the Reader's latest slot and onData, or to the Writer). Wall
@@ -419,7 +421,6 @@ class FaultyReader {
   }
 
   static constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::min();
-  Reader<T> inner_;
   LinkFaultSpec spec_{};
   std::optional<FaultQueue<T>> queue_;
   mutable std::mutex mutex_;  // queue_, latest_, fresh_, now_ns_
@@ -430,7 +431,8 @@ class FaultyReader {
   std::mutex release_mutex_;  // one releaser at a time: scratch_, callback_
   T scratch_{};
   std::function<void(const T&)> callback_;
-  detail::FaultReleaseThread release_thread_;  // last: stopped first
+  detail::FaultReleaseThread release_thread_;  // stopped in the destructor's body
+  Reader<T> inner_;  // last: destroyed first, so no delivery reaches the members after them
 };
 
 // A Writer<T> with a fault layer before the bus. Without a spec it is the plain Writer. With one,
