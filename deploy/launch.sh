@@ -444,7 +444,9 @@ done
 
 note "stopping all services: $stop_reason"
 stop_all
-while read -r line; do [[ -n "$line" ]] && note "$line"; done < <(stride_restart_summary)
+if stride_restart_any; then
+  while read -r line; do [[ -n "$line" ]] && note "$line"; done < <(stride_restart_summary)
+fi
 if ((first_failure != 0)); then
   note "done, with a failure ($(stride_describe_status "$first_failure"))"
   exit "$((first_failure > 255 ? 1 : first_failure))"

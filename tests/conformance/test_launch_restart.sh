@@ -71,8 +71,14 @@ expect_error "unknown topic in link faults" "stride/nope: unknown topic" --servi
 
 # on-failure: flaky fails twice and is restarted after 0.1 s, then 0.2 s; the sleeper runs on
 "$launch" --bin "$bin" --logs "$work/flaky" --services sleeper,flaky --restart flaky=on-failure \
-  --restart-backoff 0.1 --duration 2.5 \
-  --faults 'stride/locomotion_plan: {delay_ms: 20, loss: 0.1}' --faults 'seed: 3' >"$work/flaky.out" 2>&1
+  --restart-backoff 0.1 \
+  --faults 'stride/locomotion_plan: {delay_ms: 20, loss: 0.1}' --faults 'seed: 3' >"$work/flaky.out" 2>&1 &
+launcher=$!
+# stop it once the third start is running (not after a fixed time: a loaded machine starts slowly)
+for _ in $(seq 400); do grep -q "flaky start 3" "$work/flaky/flaky.log" 2>/dev/null && break; sleep 0.05; done
+sleep 0.3
+kill -TERM "$launcher"
+wait "$launcher"
 status=$?
 log="$work/flaky/launch.log"
 check "a run whose failures were restarted ends cleanly (exit $status)" "$status"
