@@ -8,14 +8,18 @@
      loopback the extra announcements cost nothing that matters.
      GenerateKeyhash true: Cyclone then puts the key hash in its discovery DATA, which Fast DDS 2.9
      needs to see that a deleted Cyclone writer is gone (without it the Fast DDS reader never
-     unmatches). Every Cyclone profile that meets Fast DDS needs it. -->
+     unmatches). Every Cyclone profile that meets Fast DDS needs it.
+     AllowMulticast spdp: multicast carries participant discovery only; readers and SEDP announce
+     unicast locators alone. When two Cyclone readers announced the same multicast locator, a Fast
+     DDS 2.9.1 writer aborted in its statistics module (OutputTrafficManager.hpp:87, docs/bus.md
+     "Fast DDS 2.9.1 aborts when two Cyclone readers share a multicast locator"). -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain Id="any">
     <General>
       <Interfaces>
         <NetworkInterface address="127.0.0.1" multicast="true"/>
       </Interfaces>
-      <AllowMulticast>true</AllowMulticast>
+      <AllowMulticast>spdp</AllowMulticast>
     </General>
     <Discovery>
       <ParticipantIndex>auto</ParticipantIndex>

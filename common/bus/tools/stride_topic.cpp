@@ -191,10 +191,12 @@ int echo(stride::bus::Participant& participant, const stride::bus::Topic<T>& top
 template <class T>
 int hz(stride::bus::Participant& participant, const stride::bus::Topic<T>& topic,
        const Options& o) {
-  stride::bus::Reader<T> reader(participant, topic);
+  // what the callback touches is declared before the reader, so that it outlives the reader:
+  // the callback runs on a middleware thread until the reader is gone
   std::mutex mutex;
   std::vector<double> stamps;  // arrival times in the current window, s
   stamps.reserve(100000);
+  stride::bus::Reader<T> reader(participant, topic);
   reader.onData([&](const T&) {
     std::lock_guard lock(mutex);
     stamps.push_back(std::chrono::duration<double>(Clock::now().time_since_epoch()).count());

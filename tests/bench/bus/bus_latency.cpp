@@ -81,8 +81,8 @@ template <class T>
 int runPong(bus::Vendor vendor, int domain, const Channel<T>& channel) {
   auto p = bus::makeParticipant({.vendor = vendor, .domain_id = domain, .name = "bench-pong"});
   bus::Writer<T> out(*p, channel.pong);
+  std::mutex write_mutex;  // before the reader: its callback may run until it is gone
   bus::Reader<T> in(*p, channel.ping);
-  std::mutex write_mutex;
   in.onData([&](const T& sample) {
     const std::int64_t received = bus::detail::monotonicNowNs();
     T answer = sample;

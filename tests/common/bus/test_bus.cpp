@@ -180,12 +180,48 @@ TEST_P(BusVendorTest, OnDataReplaysWhatArrivedBeforeItWasSet) {
     ack.tick = static_cast<std::uint64_t>(i);
     ASSERT_TRUE(writer.write(ack));
   }
+  std::vector<std::uint64_t> ticks;  // before the reader: its callback may run until it is gone
   bus::Reader<msg::LockstepAck> reader(*late, topic);
   ASSERT_TRUE(eventually([&] { return reader.status().samples >= 4; }));
-  std::vector<std::uint64_t> ticks;
   reader.onData([&](const msg::LockstepAck& a) { ticks.push_back(a.tick); });
   // the writer keeps the last 4; all 4 reach the callback, oldest first
   EXPECT_EQ(ticks, (std::vector<std::uint64_t>{3, 4, 5, 6}));
+}
+
+TEST_P(BusVendorTest, OnDataNullWaitsForACallbackInProgress) {
+  // the way to let go of what a callback uses before the Reader goes (stride-topic hz used its
+  // window after freeing it, issue #16): after onData(nullptr) no callback runs any more
+  auto p = participant("p");
+  auto q = participant("q");
+  const auto topic = bus::makeTopic<msg::LockstepAck>(freshName("detach"), bus::qos::kEvents);
+  bus::Writer<msg::LockstepAck> writer(*p, topic);
+  bus::Reader<msg::LockstepAck> reader(*q, topic);
+  ASSERT_TRUE(eventually([&] { return writer.status().matched >= 1; }));
+  std::atomic<bool> inside{false}, finished{false};
+  std::atomic<int> calls_after_detach{0};
+  std::atomic<bool> detached{false};
+  reader.onData([&](const msg::LockstepAck&) {
+    if (detached.load()) ++calls_after_detach;
+    inside.store(true);
+    std::this_thread::sleep_for(100ms);
+    finished.store(true);
+  });
+  // inproc delivers in the writer's thread, so write from another one
+  std::thread writing([&] {
+    msg::LockstepAck ack;
+    for (int i = 0; i < 20 && !detached.load(); ++i) {
+      (void)writer.write(ack);
+      std::this_thread::sleep_for(5ms);
+    }
+  });
+  ASSERT_TRUE(eventually([&] { return inside.load(); }));
+  reader.onData(nullptr);
+  detached.store(true);
+  EXPECT_TRUE(finished.load()) << "onData(nullptr) returned while a callback was still running";
+  writing.join();
+  (void)writer.write(msg::LockstepAck{});
+  std::this_thread::sleep_for(50ms);
+  EXPECT_EQ(calls_after_detach.load(), 0);
 }
 
 TEST_P(BusVendorTest, IncompatibleDeadlineGivesEventsOnBothSides) {

@@ -46,9 +46,9 @@ long allocationsPerLoop(bus::Vendor vendor, int n) {
   auto p = bus::makeParticipant(
       {.vendor = vendor, .domain_id = bus::test_domains::kTestNoAlloc, .name = "a"});
   const auto topic = bus::makeTopic<msg::LocomotionPlan>("test/no_alloc", bus::qos::kPlanStream);
+  std::atomic<int> callbacks{0};  // before the reader: its callback may run until it is gone
   bus::Reader<msg::LocomotionPlan> reader(*p, topic);
   bus::Writer<msg::LocomotionPlan> writer(*p, topic);
-  std::atomic<int> callbacks{0};
   reader.onData([&](const msg::LocomotionPlan&) { ++callbacks; });
   msg::LocomotionPlan plan;
   msg::LocomotionPlan got;

@@ -338,6 +338,9 @@ class Reader final : private detail::ReaderSink {
   // Samples accepted before the first onData call (e.g. a transient-local history that arrives
   // while the Reader is being constructed) are kept, the newest history_depth of them, and
   // replayed to the callback in this call, in the caller's thread, so none is missed.
+  // The callback may run until the Reader is destroyed: whatever it uses must outlive the Reader
+  // (declare it before the Reader), or detach first with onData(nullptr), which returns only
+  // after a callback in progress has finished.
   void onData(std::function<void(const T&)> cb) {
     std::lock_guard lock(callback_mutex_);
     callback_ = std::move(cb);

@@ -45,6 +45,10 @@ inline constexpr int kTestContractDemoFast = 90;     // test_contract_demo, Fast
 inline constexpr int kTestContractDemoCyclone = 91;  // test_contract_demo, Cyclone DDS
 inline constexpr int kTestNetnsInterop = 98;         // test_netns_interop (CMake argument)
 inline constexpr int kBenchBusLatency = 223;         // stride-bench-bus-latency default
+// tests/reliability (shell scripts and CMake arguments: keep in step)
+inline constexpr int kTestSharedMulticast = 70;  // Fast DDS writer + two Cyclone readers, canary
+inline constexpr int kTestMixFirst = 71;         // the eight plant/mpc/wbc vendor mixes: 71..78
+inline constexpr int kTestRogue = 79;            // the rogue participant (hostile input)
 
 static_assert(kBusUnit.contains(kTestBus + 1) && kBusUnit.contains(kTestBadInput + 2) &&
               kBusUnit.contains(kTestNoAlloc) && kBusUnit.contains(kTestStrideTopic));
@@ -52,5 +56,7 @@ static_assert(kConformanceTools.contains(kTestContractDemoFast) &&
               kConformanceTools.contains(kTestContractDemoCyclone) &&
               kConformanceTools.contains(kTestNetnsInterop));
 static_assert(kBench.contains(kBenchBusLatency));
+static_assert(kReliability.contains(kTestSharedMulticast) && kReliability.contains(kTestMixFirst + 7) &&
+              kReliability.contains(kTestRogue) && kTestMixFirst + 7 < kTestRogue);
 
 }  // namespace stride::bus::test_domains
