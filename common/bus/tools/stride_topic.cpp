@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "stride/bus/bus.hpp"
+#include "topic_options.hpp"
 
 namespace {
 
@@ -28,15 +29,7 @@ std::atomic<bool> g_stop{false};
 
 void onSignal(int) { g_stop = true; }
 
-struct Options {
-  std::string command;
-  std::string topic;
-  double wait_s{1.0};
-  double window_s{1.0};
-  double duration_s{0.0};  // 0: unlimited
-  double rate_hz{10.0};
-  long count{0};  // 0: unlimited
-};
+using Options = stride::bus::tools::TopicOptions;
 
 [[noreturn]] void usage(const std::string& error) {
   std::fprintf(stderr,
@@ -47,56 +40,12 @@ struct Options {
   std::exit(2);
 }
 
-double number(const char* option, const char* text) {
-  char* end = nullptr;
-  const double value = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !(value >= 0)) {
-    usage(std::string("option ") + option + ": '" + text + "' is not a non-negative number");
-  }
-  return value;
-}
-
 Options parse(int argc, char** argv) {
-  Options o;
-  std::vector<std::string> positional;
-  for (int i = 1; i < argc; ++i) {
-    std::string arg = argv[i];
-    auto value = [&]() -> const char* {
-      if (i + 1 >= argc) usage("option " + arg + " needs a value");
-      return argv[++i];
-    };
-    if (arg == "--dds" || arg == "--domain") {
-      value();  // parsed by stride::bus
-    } else if (arg.rfind("--dds=", 0) == 0 || arg.rfind("--domain=", 0) == 0) {
-    } else if (arg == "--count") {
-      o.count = static_cast<long>(number("--count", value()));
-    } else if (arg == "--duration") {
-      o.duration_s = number("--duration", value());
-    } else if (arg == "--window") {
-      o.window_s = std::max(0.05, number("--window", value()));
-    } else if (arg == "--rate") {
-      o.rate_hz = number("--rate", value());
-    } else if (arg == "--wait") {
-      o.wait_s = number("--wait", value());
-    } else if (arg == "-h" || arg == "--help") {
-      usage("help");
-    } else if (arg.rfind("--", 0) == 0) {
-      usage("unknown option '" + arg + "'");
-    } else {
-      positional.push_back(arg);
-    }
+  try {
+    return stride::bus::tools::parseTopicOptions(std::vector<std::string>(argv + 1, argv + argc));
+  } catch (const stride::bus::tools::TopicUsageError& e) {
+    usage(e.what());
   }
-  if (positional.empty()) usage("missing command");
-  o.command = positional[0];
-  if (o.command == "list") {
-    if (positional.size() != 1) usage("list takes no topic");
-  } else if (o.command == "echo" || o.command == "hz" || o.command == "pub") {
-    if (positional.size() != 2) usage(o.command + " needs exactly one TOPIC");
-    o.topic = positional[1];
-  } else {
-    usage("unknown command '" + o.command + "'");
-  }
-  return o;
 }
 
 bool timeUp(const Options& o, Clock::time_point start) {
