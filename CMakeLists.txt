@@ -16,10 +16,18 @@ option(STRIDE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(STRIDE_BUILD_TESTS "Build the unit, conformance and integration tests" ON)
 option(STRIDE_BUILD_BENCHMARKS "Build the Google Benchmark binaries under tests/bench" ON)
 
+option(STRIDE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; instruments all code)" OFF)
+
 add_compile_options(-Wall -Wextra)
 if(STRIDE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(STRIDE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "STRIDE_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)

@@ -7,3 +7,7 @@ build="${STRIDE_BUILD_DIR:-$root/build}"
 "$root/deploy/build.sh"
 cd "$build"
 ctest --output-on-failure -j "${STRIDE_TEST_JOBS:-2}" "$@"
+# the whole run (no ctest arguments, as CI does) adds the sanitizer and fuzzing job
+if [[ $# -eq 0 && "${STRIDE_SKIP_SANITIZERS:-0}" != 1 ]]; then
+  "$root/deploy/ci/sanitizers.sh"
+fi

@@ -2,4 +2,4 @@
 stride_add_subdirectories(
   common/math common/model common/qp common/bus conformance
   plant services/perception services/mpc services/wbc services/planners viewer integration
-  reliability bench)
+  reliability fuzz bench)

@@ -134,6 +134,14 @@ void EndpointState::rejectInvalid(std::string_view why_first_time) {
   emit(EventKind::kRejectedInvalid);
 }
 
+void EndpointState::rejectUndecodable(std::string_view type_name) {
+  if (rejected_invalid_.fetch_add(1) == 0) {
+    logOnce(topic_, "rejected a sample that does not decode as " + std::string(type_name) +
+                        " (malformed CDR; further rejections are only counted)");
+  }
+  emit(EventKind::kRejectedInvalid);
+}
+
 void EndpointState::matchChanged(int delta) {
   matched_.fetch_add(delta);
   if (delta > 0) {

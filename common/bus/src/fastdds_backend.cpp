@@ -13,12 +13,14 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
 #include <vector>
 
 #include "backends.hpp"
+#include "fastdds_safe_type.hpp"
 #include "stride/msg/fastdds_convert.hpp"
 
 namespace stride::bus::detail {
@@ -202,10 +204,13 @@ class FastContext {
     }
     const std::string type_name(spec.type_name);
     if (participant_->find_type(type_name).empty()) {
-      dds::TypeSupport type(new typename msg::fastdds::VendorType<Plain>::PubSubType());
+      // never throws from deserialize: a malformed sample is dropped and counted (issue #16)
+      auto* safe = new SafePubSubType<typename msg::fastdds::VendorType<Plain>::PubSubType>();
+      dds::TypeSupport type(safe);
       if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
         throw BusError("stride::bus: Fast DDS could not register type " + type_name);
       }
+      undecodable_[type_name] = [safe] { return safe->rejected(); };
     }
     dds::Topic* topic = participant_->create_topic(name, type_name, dds::TOPIC_QOS_DEFAULT);
     if (topic == nullptr) {
@@ -214,6 +219,13 @@ class FastContext {
     }
     topics_[name] = TopicEntry{topic, spec.type_id, 1};
     return topic;
+  }
+
+  // Samples of this type that no reader of this participant could decode, so far.
+  std::uint64_t undecodable(std::string_view type_name) {
+    std::lock_guard lock(mutex_);
+    auto it = undecodable_.find(std::string(type_name));
+    return it == undecodable_.end() ? 0 : it->second();
   }
 
   void releaseTopic(const std::string& name) {
@@ -240,6 +252,7 @@ class FastContext {
   dds::Publisher* publisher_{};
   dds::Subscriber* subscriber_{};
   std::map<std::string, TopicEntry> topics_;
+  std::map<std::string, std::function<std::uint64_t()>> undecodable_;  // by type name
 };
 
 template <class Plain>
@@ -307,6 +320,7 @@ class FastReader final : public ReaderBackend, private dds::DataReaderListener {
   FastReader(std::shared_ptr<FastContext> context, const EndpointConfig& config, ReaderSink& sink)
       : context_(std::move(context)), config_(config), sink_(&sink) {
     topic_ = context_->acquireTopic<Plain>(config_.topic);
+    undecodable_seen_ = context_->undecodable(config_.topic.type_name);
     dds::DataReaderQos qos = context_->subscriber()->get_default_datareader_qos();
     applyQos(config_.topic.qos, qos);
     reader_ = context_->subscriber()->create_datareader(topic_, qos, this, dds::StatusMask::all());
@@ -336,6 +350,11 @@ class FastReader final : public ReaderBackend, private dds::DataReaderListener {
       msg::fastdds::fromVendor(sample_, plain_);
       sink_->deliver(&plain_);
     }
+    // samples Fast DDS dropped because they did not decode (SafePubSubType)
+    const std::uint64_t undecodable = context_->undecodable(config_.topic.type_name);
+    for (; undecodable_seen_ < undecodable; ++undecodable_seen_) {
+      config_.state->rejectUndecodable(config_.topic.type_name);
+    }
   }
   void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& s) override {
     config_.state->matchChanged(s.current_count_change);
@@ -358,6 +377,7 @@ class FastReader final : public ReaderBackend, private dds::DataReaderListener {
   ReaderSink* sink_;
   VendorType sample_{};
   Plain plain_{};
+  std::uint64_t undecodable_seen_{0};
 };
 
 class FastParticipant final : public Participant {

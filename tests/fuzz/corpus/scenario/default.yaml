@@ -1,0 +1,44 @@
+# The default scenario (deploy/run.sh, stride-plant without --scenario): standing on flat ground.
+name: default
+duration: 10.0           # s of sim time
+mode: lockstep           # lockstep | realtime
+rates:
+  physics_hz: 1000       # fixed ODE step
+  state_decimation: 1    # RobotState every tick (1 kHz)
+  contact_decimation: 1  # ContactWrenches every tick
+  clock_decimation: 1
+  health_hz: 2
+  velocity_command_hz: 10
+physics:
+  step_method: quick_step   # quick_step (PGS, default) | world_step (exact LCP, 2.3x slower), docs/plant.md
+  quickstep_iterations: 40
+  mu: 1.0
+  contact_stiffness: 1.0e5  # N/m per contact point
+  contact_damping: 2.0e3    # N s/m per contact point
+  surface_layer: 0.0005     # m
+terrain:
+  type: flat
+initial_pose:
+  base_xy: [0.0, 0.0]
+  base_rpy_deg: [0.0, 0.0, 0.0]
+  height_above_ground: 0.0
+velocity_commands:
+  - {time: 0.0, vx: 0.0, vy: 0.0, yaw_rate: 0.0}
+failure:
+  torso_height_below: 0.3   # m, the paper's failure criterion
+  stop_on_fall: true
+height_scan:
+  rate_hz: 25
+  noise_std: 0.005
+  dropout: 0.02
+  seed: 7
+lockstep:
+  timeout_s: 5.0
+  command_source: wbc
+realtime:
+  command_deadline_ms: 5
+  grace_period_s: 0.05
+  fallback_damping: 5.0
+log:
+  folder: logs/default
+  decimation: 1

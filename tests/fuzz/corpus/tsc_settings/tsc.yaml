@@ -1,0 +1,51 @@
+# Task-space controller (services/wbc): the paper's Table II, Section III-H.
+# Names follow the paper's symbols. Torso rows are [CoM x, y, z; torso roll, pitch, yaw];
+# swing rows are [foot x, y, z; foot pitch, foot yaw] (a line foot's roll is not a task).
+
+# PD task gains, eq. (PD_task_command)
+K_P_t: [100, 100, 100, 10, 10, 20]
+K_D_t: [30, 30, 50, 50, 50, 50]
+K_P_sw: [350, 350, 560, 70, 70]
+K_D_sw: [10, 10, 17, 7, 7]
+K_P_q: 1        # joint posture
+K_D_q: 0.2
+K_D_CM: 3       # centroidal angular momentum damping, k̇_G = −K_D k_G
+
+# objective weights of eq. (TSC)
+Q_t: 1
+Q_sw: 0.7
+Q_q: 0.02
+Q_qdd: 0.005
+Q_CM: 0.3
+R_tau: 1.0e-8
+R_u: 0.01
+qdd_max: 200    # rad/s²
+
+# line-foot contact wrench cone, eq. (CWC1) (not in Table II); l_h and l_t come from the model's
+# heel and toe frames
+contact:
+  mu: 0.6
+  F_z_max: 500
+  roll_free: true   # the foot may roll about its heel-toe line (no roll row in J_c q̈ + J̇_c q̇ = 0)
+
+swing:
+  height: 0.08  # swing-foot clearance at mid-swing (m)
+
+# posture reference: the model's <stride_nominal_posture> unless q_nominal (18 values, URDF joint
+# order) is given here. Arm-swing heuristic (Section III-H):
+# shoulder pitch = nominal + arm_swing_gain · (opposite hip pitch − its nominal)
+arm_swing_gain: 1.0
+standing_com_height: 0   # ≤ 0: hold the CoM height found when the standing reference starts
+
+safety:
+  state_stale_s: 0.05    # RobotState older than this → joint damping
+  damping_kd: 2.0        # Nm s/rad
+  qp_dump_dir: /tmp      # failed QPs are written here as stride-qp problem files
+  max_qp_dumps: 5
+
+qp:
+  # active_set: Goldfarb–Idnani on the equality-reduced QP (hands a problem it cannot answer to the
+  # interior point); interior_point: the Mehrotra interior point on every tick (docs/qp.md)
+  solver: active_set
+  max_iterations: 60
+  tolerance: 1.0e-6
