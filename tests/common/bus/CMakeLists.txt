@@ -33,3 +33,5 @@ stride_add_test(NAME test_bus_faults SOURCES test_faults.cpp LIBS stride::bus_fa
                 KIND unit AREA bus TIMEOUT 60)
 stride_add_test(NAME test_bus_faults_dds SOURCES test_faults_dds.cpp LIBS stride::bus_faults
                 KIND unit AREA bus TIMEOUT 120)
+# sequence and sim-time checks for the services' nodes (freshness.hpp, issue #16)
+stride_add_test(NAME test_bus_freshness SOURCES test_freshness.cpp LIBS stride::bus KIND unit AREA bus TIMEOUT 30)
