@@ -5,6 +5,8 @@
 #                                          2.9.1 aborted here before the profile fix)
 #   reliability.shared_multicast_canary    the same with Cyclone multicast data locators: the Fast
 #                                          DDS writer must still abort, else the workaround can go
+#   reliability.hostile_joint_command.<v>  stride-rogue floods a lone realtime plant with hostile
+#                                          JointCommands: every applied torque finite, in limits
 #   conformance.mix.<plant>_<mpc>_<wbc>    stride-plant, stride-mpc and stride-wbc on each vendor
 #                                          mix, with a Fast DDS and a Cyclone observer joining and
 #                                          leaving mid-run: no process dies
@@ -45,4 +47,17 @@ foreach(plant_vendor fast cyclone)
       math(EXPR mix_domain "${mix_domain} + 1")
     endforeach()
   endforeach()
+endforeach()
+
+# The rogue participant: hostile JointCommands into a lone realtime plant on each vendor; every
+# applied torque must stay finite and within its effort limit (hostile_input.sh).
+add_executable(stride-rogue rogue.cpp)
+target_link_libraries(stride-rogue PRIVATE stride::bus stride_idl_cyclone)
+foreach(vendor fast cyclone)
+  set(test_name reliability.hostile_joint_command.${vendor})
+  add_test(NAME ${test_name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile_input.sh ${reliability_bin} 79 ${vendor})
+  stride_label_test(${test_name} integration plant)
+  # measured: 6 s each
+  set_tests_properties(${test_name} PROPERTIES TIMEOUT 40 RESOURCE_LOCK stride_domain_79)
 endforeach()
