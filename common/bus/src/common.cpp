@@ -128,16 +128,13 @@ void EndpointState::emit(EventKind kind) {
 
 void EndpointState::rejectInvalid(std::string_view why_first_time) {
   if (rejected_invalid_.fetch_add(1) == 0) {
-    logOnce(topic_, "rejected a message with a non-finite value in field '" +
-                        std::string(why_first_time) + "' (further rejections are only counted)");
-  }
-  emit(EventKind::kRejectedInvalid);
-}
-
-void EndpointState::rejectUndecodable(std::string_view type_name) {
-  if (rejected_invalid_.fetch_add(1) == 0) {
-    logOnce(topic_, "rejected a sample that does not decode as " + std::string(type_name) +
-                        " (malformed CDR; further rejections are only counted)");
+    // why_first_time: the path of the non-finite field, or "undecodable ..." for a sample that the
+    // vendor could not decode (fastdds_safe_type.hpp)
+    const std::string why(why_first_time);
+    logOnce(topic_, (why.rfind("undecodable", 0) == 0
+                         ? "rejected an " + why
+                         : "rejected a message with a non-finite value in field '" + why + "'") +
+                        " (further rejections are only counted)");
   }
   emit(EventKind::kRejectedInvalid);
 }

@@ -353,7 +353,8 @@ class FastReader final : public ReaderBackend, private dds::DataReaderListener {
     // samples Fast DDS dropped because they did not decode (SafePubSubType)
     const std::uint64_t undecodable = context_->undecodable(config_.topic.type_name);
     for (; undecodable_seen_ < undecodable; ++undecodable_seen_) {
-      config_.state->rejectUndecodable(config_.topic.type_name);
+      config_.state->rejectInvalid("undecodable sample (malformed CDR for " +
+                                   std::string(config_.topic.type_name) + ")");
     }
   }
   void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& s) override {

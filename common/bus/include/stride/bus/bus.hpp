@@ -151,8 +151,6 @@ class EndpointState {
   void countWriteFailure() { write_failures_.fetch_add(1, std::memory_order_relaxed); }
   // hot path: no allocation unless an event callback is set
   void rejectInvalid(std::string_view why_first_time);
-  // a sample the vendor could not decode (malformed CDR): counted in rejected_invalid too
-  void rejectUndecodable(std::string_view type_name);
   void matchChanged(int delta);
   void deadlineMissed(std::uint64_t count);
   void incompatibleQos(std::uint64_t count, std::string_view policy);
