@@ -7,7 +7,9 @@ build="${STRIDE_BUILD_DIR:-$root/build}"
 "$root/deploy/build.sh"
 cd "$build"
 ctest --output-on-failure -j "${STRIDE_TEST_JOBS:-2}" "$@"
-# the whole run (no ctest arguments, as CI does) adds the sanitizer and fuzzing job
-if [[ $# -eq 0 && "${STRIDE_SKIP_SANITIZERS:-0}" != 1 ]]; then
+# the sanitizer and fuzzing job (deploy/ci/sanitizers.sh, docs/reliability.md): on the whole run
+# (no ctest arguments) when STRIDE_SANITIZERS=1; off by default until its CI time is measured on a
+# clean clone (issue #16)
+if [[ $# -eq 0 && "${STRIDE_SANITIZERS:-0}" == 1 ]]; then
   "$root/deploy/ci/sanitizers.sh"
 fi

@@ -4,7 +4,7 @@
 #   - a named subset of the unit tests and one closed-loop integration test, under the sanitizers;
 #   - every libFuzzer target of tests/fuzz, STRIDE_FUZZ_SECONDS (default 20) each, and the replay
 #     of their seed corpora and committed regression inputs.
-# Called by deploy/test.sh (skip with STRIDE_SKIP_SANITIZERS=1). Build folder: $STRIDE_SAN_BUILD_DIR
+# Called by deploy/test.sh when STRIDE_SANITIZERS=1 (off by default until measured on a clean clone). Build folder: $STRIDE_SAN_BUILD_DIR
 # (default build-sanitize). Prints the time of each phase.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
