@@ -14,6 +14,29 @@
 namespace stride::plant {
 namespace {
 
+// A scenario error is one line (house rule): control characters of the file or of yaml-cpp's
+// message (e.g. the newline in "unknown escape character: \n", found by tests/fuzz) are escaped.
+ScenarioError oneLineError(const std::string& message) {
+  std::string out;
+  out.reserve(message.size());
+  for (const char c : message) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) {
+      static const char* hex = "0123456789abcdef";
+      out += "\\x";
+      out += hex[u >> 4];
+      out += hex[u & 0xf];
+    } else {
+      out += c;
+    }
+  }
+  return ScenarioError(out);
+}
+
+}  // namespace
+
+namespace {
+
 constexpr double kDeg = M_PI / 180.0;
 
 // Walks the YAML tree with the file name and the dotted key path at hand, so that every error
@@ -30,7 +53,7 @@ class Reader {
     os << ": " << key;
     if (node.IsDefined() && node.IsScalar()) os << " = '" << node.Scalar() << "'";
     os << ": " << why;
-    throw ScenarioError(os.str());
+    throw oneLineError(os.str());
   }
 
   void requireMap(const YAML::Node& node, const std::string& key) const {
@@ -249,11 +272,11 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source_n
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
-    throw ScenarioError(source_name + ":" + std::to_string(e.mark.line + 1) +
+    throw oneLineError(source_name + ":" + std::to_string(e.mark.line + 1) +
                         ": not valid YAML: " + e.msg);
   }
   if (!root.IsDefined() || root.IsNull())
-    throw ScenarioError(source_name + ": empty scenario file");
+    throw oneLineError(source_name + ": empty scenario file");
   rd.checkKeys(
       root, "",
       {"name", "duration", "mode", "rates", "physics", "terrain", "initial_pose", "disturbances",
@@ -398,14 +421,14 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source_n
   try {
     validate(sc.physics);
   } catch (const std::invalid_argument& e) {
-    throw ScenarioError(source_name + ": " + e.what());
+    throw oneLineError(source_name + ": " + e.what());
   }
   return sc;
 }
 
 Scenario loadScenario(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw ScenarioError(path + ": cannot open scenario file");
+  if (!in) throw oneLineError(path + ": cannot open scenario file");
   std::stringstream ss;
   ss << in.rdbuf();
   return parseScenario(ss.str(), path);
@@ -417,11 +440,11 @@ Eigen::VectorXd initialConfiguration(const Scenario& sc, const Plant& plant) {
   for (const auto& [name, value] : sc.initial_pose.joints) {
     const auto j = robot.findJoint(name);
     if (!j)
-      throw ScenarioError(sc.source + ": initial_pose.joints." + name +
+      throw oneLineError(sc.source + ": initial_pose.joints." + name +
                           ": unknown joint (names are the URDF's, e.g. right_knee)");
     const double lo = robot.jointLowerLimits()(*j), hi = robot.jointUpperLimits()(*j);
     if (value < lo || value > hi)
-      throw ScenarioError(sc.source + ": initial_pose.joints." + name + " = " +
+      throw oneLineError(sc.source + ": initial_pose.joints." + name + " = " +
                           std::to_string(value) + ": outside the joint limits [" +
                           std::to_string(lo) + ", " + std::to_string(hi) + "]");
     q(7 + *j) = value;

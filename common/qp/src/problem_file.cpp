@@ -146,7 +146,8 @@ ProblemFile readProblemFile(const std::filesystem::path& path) {
   json j;
   try {
     j = json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range for a number that overflows a double (found by tests/fuzz)
     throw ProblemFileError(path.string() + ": not valid JSON: " + e.what());
   }
   if (!j.is_object()) reader.fail("(top level)", "expected a JSON object");
