@@ -1,0 +1,10 @@
+# stride::hlip — H-LIP stepping (Xiong & Ames 2022), plain library, and the stride-hlip service.
+add_library(stride_hlip src/hlip.cpp src/settings.cpp)
+add_library(stride::hlip ALIAS stride_hlip)
+target_include_directories(stride_hlip PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(stride_hlip PUBLIC stride::planners PRIVATE yaml-cpp)
+
+if(TARGET stride::planners_app)
+  add_executable(stride-hlip app/main.cpp)
+  target_link_libraries(stride-hlip PRIVATE stride::hlip stride::planners_app)
+endif()
