@@ -59,7 +59,8 @@ set(STRIDE_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 # as soon as it has a CMakeLists.txt.
 stride_add_subdirectories(
   common/math common/model common/qp idl common/bus
-  plant services/perception services/mpc services/wbc services/planners viewer)
+  plant services/perception services/mpc services/wbc services/planners viewer
+  experiments/campaign)
 
 if(STRIDE_BUILD_TESTS)
   add_subdirectory(tests)
