@@ -23,3 +23,8 @@ if(TARGET stride::contract AND TARGET stride-wmg AND TARGET stride-hlip)
     KIND integration AREA planners TIMEOUT 180)
   add_dependencies(test_planners_apps stride-wmg stride-hlip)
 endif()
+
+stride_add_test(NAME test_planners_no_alloc
+  SOURCES test_no_alloc.cpp
+  LIBS stride::wmg stride::hlip
+  KIND unit AREA planners TIMEOUT 60)

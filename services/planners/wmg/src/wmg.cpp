@@ -62,6 +62,16 @@ WmgPlanner::WmgPlanner(const WmgSettings& settings, const planners::LipModel& mo
   qs.max_iterations = settings_.qp_max_iterations;
   qs.primal_tolerance = qs.dual_tolerance = qs.gap_tolerance = settings_.qp_tolerance;
   qs.check_convexity = false;  // strictly convex by construction (γ > 0, every foothold weighted)
+  // The active set keeps the nonzero pattern of P and G it has seen and grows it (allocating)
+  // when a new entry appears; which foothold a sample stands on moves with time, so one solve on
+  // a problem with every entry nonzero fixes the pattern here, and no cycle allocates.
+  qp_.P.setConstant(1e-3);
+  qp_.P.diagonal().array() += 1.0;
+  qp_.q.setZero();
+  qp_.G.setConstant(1e-3);
+  qp_.l.setConstant(-1.0);
+  qp_.u.setConstant(1.0);
+  (void)solver_.solve(qp_);
 }
 
 Vec2 WmgPlanner::foothold(int j) const {

@@ -90,6 +90,8 @@ class WmgPlanner final : public planners::LipPlanner {
   /// The last QP and its answer (for tests).
   [[nodiscard]] const qp::DenseQpProblem& problem() const { return qp_; }
   [[nodiscard]] const qp::QpResult& result() const { return solver_.result(); }
+  /// Solves the active set handed to the interior point so far.
+  [[nodiscard]] long solverFallbacks() const { return solver_.fallbacks(); }
   /// CoP at the sample boundaries of the last solve (x, y), and its foot index / yaw.
   [[nodiscard]] Vec2 sampleCop(int i) const;
   [[nodiscard]] int sampleCount() const { return settings_.N; }
