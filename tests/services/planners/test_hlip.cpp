@@ -30,8 +30,8 @@ TEST(HlipOrbit, MatchesTheAnalyticOrbitAt0p4) {
   const double u = 0.4 * 0.38;
   const Vec2 X = period1Orbit(s, u);
   EXPECT_NEAR(u, 0.152, 1e-12);
-  EXPECT_NEAR(X(0), 0.076, 1e-9);   // p* = u*/2: the orbit is symmetric about the foot
-  EXPECT_NEAR(X(1), 0.470, 5e-4);   // v* = λ (u*/2) coth(λT/2)
+  EXPECT_NEAR(X(0), 0.076, 1e-9);  // p* = u*/2: the orbit is symmetric about the foot
+  EXPECT_NEAR(X(1), 0.470, 5e-4);  // v* = λ (u*/2) coth(λT/2)
   EXPECT_NEAR(X(1), lambda * 0.5 * u / std::tanh(0.5 * lambda * 0.38), 1e-12);
   // it is a fixed point of the step-to-step map
   EXPECT_LT((s.A * X + s.B * u - X).norm(), 1e-12);
@@ -55,8 +55,8 @@ TEST(HlipGain, DeadbeatGainMakesTheErrorMapNilpotent) {
   EXPECT_NEAR(K(0), 1.0, 1e-15);
   EXPECT_NEAR(K(1), 0.285, 5e-4);
   const Mat2 closed = s.A + s.B * K;
-  EXPECT_GT(closed.norm(), 0.1);                 // not zero after one step in general ...
-  EXPECT_LT((closed * closed).norm(), 1e-12);    // ... but after two
+  EXPECT_GT(closed.norm(), 0.1);               // not zero after one step in general ...
+  EXPECT_LT((closed * closed).norm(), 1e-12);  // ... but after two
 }
 
 LipRunResult run(HlipPlanner& p, const LipScenario& sc) {
@@ -114,8 +114,8 @@ TEST(HlipClosedLoop, DeadbeatConvergesInTwoSteps) {
   for (std::size_t k = 0; k < r.touchdowns.size(); ++k) {
     const auto& td = r.touchdowns[k];
     const int stance = td.ended_stance_foot;
-    const Vec2 X_lat = stance == planners::kRightFoot ? period2Orbit(s, 0.2, -0.2)
-                                                      : period2Orbit(s, -0.2, 0.2);
+    const Vec2 X_lat =
+        stance == planners::kRightFoot ? period2Orbit(s, 0.2, -0.2) : period2Orbit(s, -0.2, 0.2);
     const double e = (Vec2(td.pre_impact_position.x(), td.pre_impact_velocity.x()) - X_sag).norm() +
                      (Vec2(td.pre_impact_position.y(), td.pre_impact_velocity.y()) - X_lat).norm();
     if (k == 0) first_error = e;

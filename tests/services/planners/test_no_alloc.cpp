@@ -77,14 +77,16 @@ long allocationsOverCycles(LipPlanner& planner) {
 }
 
 TEST(PlannersNoAllocation, WmgCyclesDoNotAllocate) {
-  if (!STRIDE_COUNT_MALLOC) GTEST_SKIP() << "malloc counting is not possible under AddressSanitizer";
+  if (!STRIDE_COUNT_MALLOC)
+    GTEST_SKIP() << "malloc counting is not possible under AddressSanitizer";
   wmg::WmgPlanner planner(wmg::WmgSettings{}, LipModel{});
   EXPECT_EQ(allocationsOverCycles(planner), 0);
   EXPECT_EQ(planner.solverFallbacks(), 0) << "the interior point (which may allocate) answered";
 }
 
 TEST(PlannersNoAllocation, HlipCyclesDoNotAllocate) {
-  if (!STRIDE_COUNT_MALLOC) GTEST_SKIP() << "malloc counting is not possible under AddressSanitizer";
+  if (!STRIDE_COUNT_MALLOC)
+    GTEST_SKIP() << "malloc counting is not possible under AddressSanitizer";
   hlip::HlipPlanner planner(hlip::HlipSettings{}, LipModel{});
   EXPECT_EQ(allocationsOverCycles(planner), 0);
 }

@@ -52,7 +52,9 @@ sc::ServiceContract plannerContract(const std::string& name) {
 
 class PlannerApp : public ::testing::TestWithParam<Case> {
  protected:
-  std::string binary() const { return std::string(STRIDE_BINARY_DIR) + "/bin/stride-" + GetParam().planner; }
+  std::string binary() const {
+    return std::string(STRIDE_BINARY_DIR) + "/bin/stride-" + GetParam().planner;
+  }
   std::string logFile() const {
     return std::string(STRIDE_BINARY_DIR) + "/stride-" + GetParam().planner + "-app-" +
            std::string(bus::toString(GetParam().vendor)) + ".log";
@@ -101,9 +103,9 @@ TEST_P(PlannerApp, KeepsItsContractAndPlansForEachRobotState) {
     }
   });
   std::this_thread::sleep_for(500ms);
-  const auto report = sc::checkContract(plannerContract(c.planner),
-                                        {.vendor = c.vendor, .domain = c.domain,
-                                         .discovery_timeout = 5000ms, .rate_window = 500ms});
+  const auto report = sc::checkContract(
+      plannerContract(c.planner),
+      {.vendor = c.vendor, .domain = c.domain, .discovery_timeout = 5000ms, .rate_window = 500ms});
   feeding = false;
   feeder.join();
   const double seconds =
@@ -168,14 +170,14 @@ TEST_P(PlannerApp, BadInputExitsTwoNamingFileKeyAndValue) {
 }
 
 constexpr int kFirst = bus::test_domains::kPlanners.first;
-INSTANTIATE_TEST_SUITE_P(
-    Planners, PlannerApp,
-    ::testing::Values(Case{"wmg", bus::Vendor::kCyclone, kFirst},
-                      Case{"wmg", bus::Vendor::kFast, kFirst + 1},
-                      Case{"hlip", bus::Vendor::kCyclone, kFirst + 2},
-                      Case{"hlip", bus::Vendor::kFast, kFirst + 3}),
-    [](const auto& info) {
-      return info.param.planner + "_" + std::string(bus::toString(info.param.vendor));
-    });
+INSTANTIATE_TEST_SUITE_P(Planners, PlannerApp,
+                         ::testing::Values(Case{"wmg", bus::Vendor::kCyclone, kFirst},
+                                           Case{"wmg", bus::Vendor::kFast, kFirst + 1},
+                                           Case{"hlip", bus::Vendor::kCyclone, kFirst + 2},
+                                           Case{"hlip", bus::Vendor::kFast, kFirst + 3}),
+                         [](const auto& info) {
+                           return info.param.planner + "_" +
+                                  std::string(bus::toString(info.param.vendor));
+                         });
 
 }  // namespace

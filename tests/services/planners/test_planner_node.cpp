@@ -122,7 +122,8 @@ TEST_P(PlannerNodeTest, TheWholeBodyControllerTracksThePlanUnchanged) {
   ASSERT_TRUE(node.onRobotState(nominalState(0, 1), plan));
   // plan 0.1 s later: the stance is still right
   ASSERT_TRUE(node.onRobotState(nominalState(100'000'000, 2), plan));
-  const wbc::TscSettings settings = wbc::loadTscSettings(STRIDE_SOURCE_DIR "/deploy/config/tsc.yaml");
+  const wbc::TscSettings settings =
+      wbc::loadTscSettings(STRIDE_SOURCE_DIR "/deploy/config/tsc.yaml");
   wbc::TaskSpaceController tsc(robot(), settings);
   wbc::TscWorkspace ws(robot(), settings);
   const Eigen::VectorXd q = robot().nominalConfiguration();
@@ -130,7 +131,8 @@ TEST_P(PlannerNodeTest, TheWholeBodyControllerTracksThePlanUnchanged) {
   ASSERT_TRUE(tsc.updateState(q, v, ws));
   wbc::PlanTracker tracker;
   wbc::TscReference ref;
-  ASSERT_EQ(tracker.evaluate(plan, 110'000'000, ws, settings.swing.height, ref), wbc::PlanStatus::kOk);
+  ASSERT_EQ(tracker.evaluate(plan, 110'000'000, ws, settings.swing.height, ref),
+            wbc::PlanStatus::kOk);
   EXPECT_EQ(ref.contact, wbc::ContactState::kRightStance);
   EXPECT_NEAR(ref.com_position.z(), node.lipModel().z0 + plan.current_stance.position[2], 1e-6);
   EXPECT_EQ(tsc.solve(ref, ws), wbc::TscStatus::kSolved);

@@ -77,7 +77,8 @@ TEST(WmgPlannerPlan, QpKeepsTheCopOnTheFootAtEverySample) {
   for (int k = 1; k < plan.knot_count; ++k) {
     const auto& knot = plan.knots[static_cast<std::size_t>(k)];
     const auto& prev = plan.knots[static_cast<std::size_t>(k - 1)];
-    if (prev.stance_foot != knot.stance_foot) continue;  // a touchdown knot: CoP clamped on the new foot
+    if (prev.stance_foot != knot.stance_foot)
+      continue;  // a touchdown knot: CoP clamped on the new foot
     const Vec2 z = knot.com.head<2>() - h / g * knot.com_acceleration.head<2>();
     EXPECT_LT((z - knot.cop.head<2>()).norm(), 2e-3) << "knot " << k;
   }
@@ -98,10 +99,10 @@ TEST(WmgClosedLoop, WalksAt0p4WithTheCopInTheFoot) {
   // the planned CoP leaves the foot only in the transition sample after a touchdown
   const double steps = sc.duration / 0.38;
   EXPECT_LT(r.clamped_time, steps * 0.02 + 0.02) << "s with the CoP clamped onto the foot";
-  std::printf("wmg walk: v = (%.4f, %.4f) m/s, CoP clamped %.3f s of %.1f s, max outside %.4f m, "
-              "max plan time %.2f ms\n",
-              v.x(), v.y(), r.clamped_time, sc.duration, r.max_cop_outside,
-              r.max_total_time_s * 1e3);
+  std::printf(
+      "wmg walk: v = (%.4f, %.4f) m/s, CoP clamped %.3f s of %.1f s, max outside %.4f m, "
+      "max plan time %.2f ms\n",
+      v.x(), v.y(), r.clamped_time, sc.duration, r.max_cop_outside, r.max_total_time_s * 1e3);
 }
 
 TEST(WmgClosedLoop, RecoversFromAPushByStepping) {

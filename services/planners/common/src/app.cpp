@@ -2,11 +2,11 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <cmath>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -44,8 +44,8 @@ struct Args {
       } else if (known.count(a) && i + 1 < argc) {
         value = argv[++i];
       } else {
-        throw UsageError("argument '" + a + "': " +
-                         (known.count(a) ? "needs a value" : "unknown option"));
+        throw UsageError("argument '" + a +
+                         "': " + (known.count(a) ? "needs a value" : "unknown option"));
       }
       if (!known.count(a)) throw UsageError("argument '" + a + "': unknown option");
       values[a] = value;
@@ -83,8 +83,8 @@ int runLipPlannerApp(int argc, char** argv, const PlannerAppSpec& spec) {
     robot = std::make_unique<model::RobotModel>(model::loadRobotModel(model_path));
     planner = spec.make(config, *robot, rate_hz);
     if (const std::string* r = args.get("--rate")) rate_hz = positiveNumber(*r, "--rate");
-    if (rate_hz > 1000.0) throw UsageError("argument --rate = '" + *args.get("--rate") +
-                                           "': expected at most 1000 Hz");
+    if (rate_hz > 1000.0)
+      throw UsageError("argument --rate = '" + *args.get("--rate") + "': expected at most 1000 Hz");
     if (const std::string* d = args.get("--duration")) duration = positiveNumber(*d, "--duration");
     participant = bus::makeParticipant({.vendor = bus::vendorFromArgs(argc, argv),
                                         .domain_id = bus::domainFromArgs(argc, argv),
@@ -131,7 +131,8 @@ int runLipPlannerApp(int argc, char** argv, const PlannerAppSpec& spec) {
             std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0)
                 .count();
         const bool failed = node.counters().failed_plans != failed_before;
-        const msg::HealthMode m = failed ? msg::HealthMode::HEALTH_DEGRADED : msg::HealthMode::HEALTH_OK;
+        const msg::HealthMode m =
+            failed ? msg::HealthMode::HEALTH_DEGRADED : msg::HealthMode::HEALTH_OK;
         const std::string why = failed ? "plan failed: previous plan kept" : "";
         mode_changed = mode_changed || m != mode;
         mode = m;

@@ -23,11 +23,14 @@ LipRunResult runLipClosedLoop(LipPlanner& planner, const LipModel& m, const LipS
   const double lambda = m.lambda();
   const double T_st = planner.stanceDuration();
   const int steps = static_cast<int>(std::llround(sc.duration / sc.sim_dt));
-  const int plan_every = std::max(1, static_cast<int>(std::llround(1.0 / (sc.plan_rate_hz * sc.sim_dt))));
+  const int plan_every =
+      std::max(1, static_cast<int>(std::llround(1.0 / (sc.plan_rate_hz * sc.sim_dt))));
   out.samples.reserve(static_cast<std::size_t>(steps) + 1);
 
-  // standing: feet step_width apart about the origin, the CoM over the stance foot (plus the offset)
-  std::array<Vec3, 2> feet{Vec3(0.0, -0.5 * sc.step_width, 0.0), Vec3(0.0, 0.5 * sc.step_width, 0.0)};
+  // standing: feet step_width apart about the origin, the CoM over the stance foot (plus the
+  // offset)
+  std::array<Vec3, 2> feet{Vec3(0.0, -0.5 * sc.step_width, 0.0),
+                           Vec3(0.0, 0.5 * sc.step_width, 0.0)};
   std::array<double, 2> feet_yaw{0.0, 0.0};
   Vec2 p = feet[static_cast<std::size_t>(sc.initial_stance)].head<2>() + sc.initial_com_offset;
   Vec2 v = sc.initial_com_velocity;
@@ -51,7 +54,8 @@ LipRunResult runLipClosedLoop(LipPlanner& planner, const LipModel& m, const LipS
       td.foot = swing;
       td.ended_stance_foot = stance;
       const Mat2 Rh = planarRotation(heading);
-      td.pre_impact_position = Rh.transpose() * (p - feet[static_cast<std::size_t>(stance)].head<2>());
+      td.pre_impact_position =
+          Rh.transpose() * (p - feet[static_cast<std::size_t>(stance)].head<2>());
       td.pre_impact_velocity = Rh.transpose() * v;
       if (const LipFootstep* f = plan.valid ? plan.footstepFor(swing) : nullptr) {
         feet[static_cast<std::size_t>(swing)] = f->position;

@@ -13,9 +13,8 @@ bool robotStateIsValid(const msg::RobotState& s) {
     }
     return true;
   };
-  if (!finite(s.base_position) || !finite(s.base_orientation) ||
-      !finite(s.base_linear_velocity) || !finite(s.base_angular_velocity) ||
-      !finite(s.joint_position) || !finite(s.joint_velocity)) {
+  if (!finite(s.base_position) || !finite(s.base_orientation) || !finite(s.base_linear_velocity) ||
+      !finite(s.base_angular_velocity) || !finite(s.joint_position) || !finite(s.joint_velocity)) {
     return false;
   }
   double n2 = 0.0;

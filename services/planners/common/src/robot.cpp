@@ -51,8 +51,7 @@ LipState observeLipState(LipObserver& o, const msg::RobotState& s, const GaitClo
   x.stance_foot = gait.stance_foot;
   x.stance_start = gait.stance_start;
   x.stance_position = sole.translation;
-  x.stance_yaw =
-      math::unwrapNear(std::atan2(sole.rotation(1, 0), sole.rotation(0, 0)), x.heading);
+  x.stance_yaw = math::unwrapNear(std::atan2(sole.rotation(1, 0), sole.rotation(0, 0)), x.heading);
   return x;
 }
 

@@ -14,7 +14,8 @@ int main(int argc, char** argv) {
                  double& rate_hz) -> std::unique_ptr<stride::planners::LipPlanner> {
     const stride::hlip::HlipSettings s = stride::hlip::loadHlipSettings(config);
     rate_hz = s.rate_hz;
-    return std::make_unique<stride::hlip::HlipPlanner>(s, stride::planners::lipModelFromRobot(robot));
+    return std::make_unique<stride::hlip::HlipPlanner>(s,
+                                                       stride::planners::lipModelFromRobot(robot));
   };
   return stride::planners::runLipPlannerApp(argc, argv, spec);
 }

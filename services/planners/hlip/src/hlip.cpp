@@ -69,9 +69,9 @@ bool HlipPlanner::plan(const LipState& x, const VelocityCommand& cmd, LipPlan& o
 
   // the stances of the plan: 0 = now, 1 and 2 after the next two touchdowns
   std::array<Vec3, 3> foot{};
-  std::array<double, 3> start{};  // stance start times
-  std::array<double, 3> yaw{};    // stance heading
-  std::array<Vec2, 3> p0{}, v0{}; // CoM state at the later of t and the stance start
+  std::array<double, 3> start{};   // stance start times
+  std::array<double, 3> yaw{};     // stance heading
+  std::array<Vec2, 3> p0{}, v0{};  // CoM state at the later of t and the stance start
   std::array<double, 3> t0{};
   std::array<int, 3> stance{};
   foot[0] = x.stance_position;

@@ -34,8 +34,9 @@ HlipSettings loadHlipSettings(const std::filesystem::path& path) {
         [&file](const YAML::Node& n, const std::string& k) {
           double v = 0.0;
           planners::numberKey(file, v)(n, k);
-          planners::requireSetting(v == 0.0, file, k, v,
-                                   "only T_DSP = 0 (single support, the paper's gait) is supported");
+          planners::requireSetting(
+              v == 0.0, file, k, v,
+              "only T_DSP = 0 (single support, the paper's gait) is supported");
         }},
        {"z0", planners::numberKey(file, s.z0)},
        {"step_width", planners::numberKey(file, s.step_width)},
@@ -62,7 +63,8 @@ HlipSettings loadHlipSettings(const std::filesystem::path& path) {
 
 void validateHlipSettings(const HlipSettings& s, const std::string& source) {
   using planners::requireSetting;
-  requireSetting(s.T_SSP > 0.05 && s.T_SSP < 5.0, source, "T_SSP", s.T_SSP, "must be in (0.05, 5) s");
+  requireSetting(s.T_SSP > 0.05 && s.T_SSP < 5.0, source, "T_SSP", s.T_SSP,
+                 "must be in (0.05, 5) s");
   requireSetting(s.z0 >= 0.0, source, "z0", s.z0, "must be >= 0 (0: the model's nominal height)");
   requireSetting(s.step_width >= 0.0, source, "step_width", s.step_width, "must be >= 0");
   requireSetting(s.dc_max.minCoeff() > 0.0, source, "dc_max", s.dc_max.minCoeff(), "must be > 0");

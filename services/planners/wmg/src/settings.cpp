@@ -55,7 +55,8 @@ void validateWmgSettings(const WmgSettings& s, const std::string& source) {
   requireSetting(s.h >= 0.0, source, "h", s.h, "must be >= 0 (0: the model's nominal height)");
   requireSetting(s.alpha > 0.0, source, "alpha", s.alpha, "must be > 0");
   requireSetting(s.beta > 0.0, source, "beta", s.beta, "must be > 0 (it fixes the footholds)");
-  requireSetting(s.gamma > 0.0, source, "gamma", s.gamma, "must be > 0 (the QP must be strictly convex)");
+  requireSetting(s.gamma > 0.0, source, "gamma", s.gamma,
+                 "must be > 0 (the QP must be strictly convex)");
   requireSetting(s.cop_half_width >= 0.0 && s.cop_half_width < 0.05, source, "cop_half_width",
                  s.cop_half_width, "must be in [0, 0.05) m");
   requireSetting(s.dc_max.minCoeff() > 0.0, source, "dc_max", s.dc_max.minCoeff(), "must be > 0");
@@ -63,8 +64,8 @@ void validateWmgSettings(const WmgSettings& s, const std::string& source) {
                  "must be in [0, dc_max[1])");
   requireSetting(s.step_width >= s.w_min && s.step_width <= s.dc_max.y(), source, "step_width",
                  s.step_width, "must be in [w_min, dc_max[1]]");
-  requireSetting(s.min_first_sample >= 0.0 && s.min_first_sample < s.T_tr + 1e-3 + 0.5 * s.T_st, source,
-                 "min_first_sample", s.min_first_sample, "must be >= 0 and short");
+  requireSetting(s.min_first_sample >= 0.0 && s.min_first_sample < s.T_tr + 1e-3 + 0.5 * s.T_st,
+                 source, "min_first_sample", s.min_first_sample, "must be >= 0 and short");
   requireSetting(s.qp_max_iterations > 0, source, "qp_max_iterations", s.qp_max_iterations,
                  "must be > 0");
   requireSetting(s.qp_tolerance > 0.0, source, "qp_tolerance", s.qp_tolerance, "must be > 0");

@@ -129,7 +129,9 @@ bool WmgPlanner::plan(const LipState& x, const VelocityCommand& cmd, LipPlan& ou
     yaw_[static_cast<std::size_t>(j)] =
         x.heading + cmd.yaw_rate * (touchdown_[static_cast<std::size_t>(j)] - t);
   }
-  const auto footOf = [&](int j) { return j % 2 == 0 ? x.stance_foot : planners::otherFoot(x.stance_foot); };
+  const auto footOf = [&](int j) {
+    return j % 2 == 0 ? x.stance_foot : planners::otherFoot(x.stance_foot);
+  };
   f0_ = x.stance_position.head<2>();
   const Vec2 d(0.5 * (model_.l_t - model_.l_h), 0.0);  // centre of the line foot in {F}
 
@@ -170,8 +172,9 @@ bool WmgPlanner::plan(const LipState& x, const VelocityCommand& cmd, LipPlan& ou
   for (int i = 0; i < N; ++i) {
     const double wi = w_(i);
     const int sigma = stance_[static_cast<std::size_t>(i)];
-    const Vec2 v_ref = planarRotation(x.heading + cmd.yaw_rate * (t_[static_cast<std::size_t>(i + 1)] - t)) *
-                       Vec2(cmd.vx, cmd.vy);
+    const Vec2 v_ref =
+        planarRotation(x.heading + cmd.yaw_rate * (t_[static_cast<std::size_t>(i + 1)] - t)) *
+        Vec2(cmd.vx, cmd.vy);
     const Vec2 centre = planarRotation(yaw_[static_cast<std::size_t>(sigma)]) * d;
     for (int a = 0; a < 2; ++a) {
       const auto vi = Vu_.row(i), zi = Zu_.row(i);

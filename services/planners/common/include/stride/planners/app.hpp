@@ -2,7 +2,8 @@
 // LipPlannerNode, with stride-mpc's command-line shape:
 //
 //   stride-<name> [--config deploy/config/<name>.yaml] [--rate HZ] [--duration S]
-//                 [--dds fast|cyclone|inproc] [--domain N] [--model URDF] [--scenario FILE (unused)]
+//                 [--dds fast|cyclone|inproc] [--domain N] [--model URDF] [--scenario FILE
+//                 (unused)]
 //
 // It subscribes stride/robot_state and stride/velocity_command and, at the rate, plans from the
 // newest RobotState it has not planned from yet and publishes stride/locomotion_plan; a

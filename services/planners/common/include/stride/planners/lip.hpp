@@ -71,14 +71,14 @@ struct GaitClock {
 
 /// What a planner plans from: the measured CoM and the current stance.
 struct LipState {
-  double time{0.0};                       // s, sim time of the measurement
-  Vec3 com{Vec3::Zero()};                 // p, W
-  Vec3 com_velocity{Vec3::Zero()};        // ṗ, W
-  int stance_foot{kRightFoot};            // foot on the ground
-  double stance_start{0.0};               // s
-  Vec3 stance_position{Vec3::Zero()};     // sole frame origin of the stance foot, W
-  double stance_yaw{0.0};                 // its heading, rad
-  double heading{0.0};                    // torso yaw, rad (the command's heading frame)
+  double time{0.0};                    // s, sim time of the measurement
+  Vec3 com{Vec3::Zero()};              // p, W
+  Vec3 com_velocity{Vec3::Zero()};     // ṗ, W
+  int stance_foot{kRightFoot};         // foot on the ground
+  double stance_start{0.0};            // s
+  Vec3 stance_position{Vec3::Zero()};  // sole frame origin of the stance foot, W
+  double stance_yaw{0.0};              // its heading, rad
+  double heading{0.0};                 // torso yaw, rad (the command's heading frame)
 };
 
 /// One knot: the pendulum at time start_time + k · knot_dt.

@@ -17,27 +17,27 @@
 namespace stride::planners {
 
 struct LipPush {
-  double start{0.0};     // s
-  double duration{0.0};  // s
+  double start{0.0};         // s
+  double duration{0.0};      // s
   Vec2 force{Vec2::Zero()};  // N, W, at the CoM
   [[nodiscard]] bool activeAt(double t) const { return t >= start && t < start + duration; }
 };
 
 struct LipScenario {
   std::string name{"run"};
-  double duration{10.0};       // s
+  double duration{10.0};  // s
   double plan_rate_hz{50.0};
   double sim_dt{1e-3};
   VelocityCommand command{};
-  double command_ramp{1.0};    // s to ramp the command from zero
+  double command_ramp{1.0};  // s to ramp the command from zero
   std::vector<LipPush> pushes{};
-  bool passive_ankle{false};   // true: the CoP is the foot point (H-LIP); false: the plan's CoP
+  bool passive_ankle{false};     // true: the CoP is the foot point (H-LIP); false: the plan's CoP
   double cop_half_width{0.005};  // m, the support across the line foot
-  double step_width{0.2};      // m, initial distance between the feet (standing)
+  double step_width{0.2};        // m, initial distance between the feet (standing)
   Vec2 initial_com_offset{Vec2::Zero()};  // m, from the stance foot (the CoM starts over it)
   Vec2 initial_com_velocity{Vec2::Zero()};
   int initial_stance{kRightFoot};
-  double fall_distance{0.5};   // m, horizontal CoM–foot distance at which the pendulum has fallen
+  double fall_distance{0.5};  // m, horizontal CoM–foot distance at which the pendulum has fallen
 };
 
 struct LipSample {
@@ -51,7 +51,7 @@ struct LipSample {
 
 struct LipTouchdown {
   double t{0.0};
-  int foot{0};            // the foot that lands
+  int foot{0};  // the foot that lands
   Vec3 position{Vec3::Zero()};
   // the pre-impact state of the stance that ended, in the heading frame, relative to its foot
   Vec2 pre_impact_position{Vec2::Zero()};  // (sagittal, lateral)
@@ -65,9 +65,9 @@ struct LipRunResult {
   int plans{0};
   int failed_plans{0};
   double max_total_time_s{0.0};
-  double clamped_time{0.0};   // s during which the planned CoP lay outside the foot (> 1 mm)
-  double max_cop_outside{0.0};  // m, the largest distance of the planned CoP outside the foot
-  std::vector<LipSample> samples{};   // one per sim step
+  double clamped_time{0.0};          // s during which the planned CoP lay outside the foot (> 1 mm)
+  double max_cop_outside{0.0};       // m, the largest distance of the planned CoP outside the foot
+  std::vector<LipSample> samples{};  // one per sim step
   std::vector<LipTouchdown> touchdowns{};
 };
 

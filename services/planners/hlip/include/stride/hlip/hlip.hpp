@@ -55,7 +55,8 @@ struct StepToStep {
 /// Pre-impact state of the period-1 orbit with step u: X* = (I − A)⁻¹ B u.
 [[nodiscard]] Vec2 period1Orbit(const StepToStep& s, double u);
 /// Pre-impact state at the end of a stance that began with step u_prev and ends with step u_this
-/// on the period-2 orbit: X* = A (A X* + B u_this) + B u_prev, i.e. (I − A²) X* = A B u_this + B u_prev.
+/// on the period-2 orbit: X* = A (A X* + B u_this) + B u_prev, i.e. (I − A²) X* = A B u_this + B
+/// u_prev.
 [[nodiscard]] Vec2 period2Orbit(const StepToStep& s, double u_this, double u_prev);
 
 class HlipPlanner final : public planners::LipPlanner {
@@ -64,8 +65,7 @@ class HlipPlanner final : public planners::LipPlanner {
 
   [[nodiscard]] std::string_view name() const override { return "hlip"; }
   [[nodiscard]] double stanceDuration() const override { return settings_.T_SSP; }
-  [[nodiscard]] bool plan(const planners::LipState& state,
-                          const planners::VelocityCommand& command,
+  [[nodiscard]] bool plan(const planners::LipState& state, const planners::VelocityCommand& command,
                           planners::LipPlan& out) override;
 
   [[nodiscard]] const HlipSettings& settings() const { return settings_; }

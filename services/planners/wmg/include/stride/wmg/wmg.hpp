@@ -44,22 +44,22 @@ inline constexpr int kMaxSamples = 64;
 inline constexpr int kFootholds = 4;  // touchdowns a horizon may hold
 
 struct WmgSettings {
-  double T_st{0.38};          // single-support duration, s
-  double T_tr{0.02};          // transition sample at the start of each stance, s (0: none)
-  int samples_per_step{4};    // equal samples after the transition: T = (T_st − T_tr)/4 = 0.09 s
-  int N{20};                  // samples in the horizon (20: four stances, 1.52 s)
-  double h{0.0};              // CoM height, m; 0 = the model's nominal height
-  double alpha{1.0};          // velocity tracking weight
-  double beta{1.0e-6};        // CoP-centering weight
-  double gamma{1.0e-5};       // jerk weight
-  double cop_half_width{0.005};  // w_z: the CoP's bound across the line foot, m
-  Vec2 dc_max{0.5, 0.4};      // step bounds along / across the previous foot, m (the MPC's)
-  double w_min{0.08};         // the landing foot stays this far on its own side, m (the MPC's)
-  double step_width{0.2};     // nominal width, only for footholds no sample constrains, m
+  double T_st{0.38};        // single-support duration, s
+  double T_tr{0.02};        // transition sample at the start of each stance, s (0: none)
+  int samples_per_step{4};  // equal samples after the transition: T = (T_st − T_tr)/4 = 0.09 s
+  int N{20};                // samples in the horizon (20: four stances, 1.52 s)
+  double h{0.0};            // CoM height, m; 0 = the model's nominal height
+  double alpha{1.0};        // velocity tracking weight
+  double beta{1.0e-6};      // CoP-centering weight
+  double gamma{1.0e-5};     // jerk weight
+  double cop_half_width{0.005};    // w_z: the CoP's bound across the line foot, m
+  Vec2 dc_max{0.5, 0.4};           // step bounds along / across the previous foot, m (the MPC's)
+  double w_min{0.08};              // the landing foot stays this far on its own side, m (the MPC's)
+  double step_width{0.2};          // nominal width, only for footholds no sample constrains, m
   double min_first_sample{0.005};  // s; a first sample shorter than this is merged with the next
   int qp_max_iterations{100};
   double qp_tolerance{1.0e-9};
-  double rate_hz{50.0};       // stride-wmg's planning rate
+  double rate_hz{50.0};  // stride-wmg's planning rate
 };
 
 [[nodiscard]] WmgSettings loadWmgSettings(const std::filesystem::path& path);
@@ -80,8 +80,7 @@ class WmgPlanner final : public planners::LipPlanner {
 
   [[nodiscard]] std::string_view name() const override { return "wmg"; }
   [[nodiscard]] double stanceDuration() const override { return settings_.T_st; }
-  [[nodiscard]] bool plan(const planners::LipState& state,
-                          const planners::VelocityCommand& command,
+  [[nodiscard]] bool plan(const planners::LipState& state, const planners::VelocityCommand& command,
                           planners::LipPlan& out) override;
   void reset() override { previous_.valid = false; }
 
@@ -97,7 +96,9 @@ class WmgPlanner final : public planners::LipPlanner {
   [[nodiscard]] int sampleCount() const { return settings_.N; }
   [[nodiscard]] int sampleStance(int i) const { return stance_[static_cast<std::size_t>(i)]; }
   [[nodiscard]] Vec2 foothold(int stance) const;  // 0 = the stance foot
-  [[nodiscard]] double footholdYaw(int stance) const { return yaw_[static_cast<std::size_t>(stance)]; }
+  [[nodiscard]] double footholdYaw(int stance) const {
+    return yaw_[static_cast<std::size_t>(stance)];
+  }
 
  private:
   // state of axis a after sample i (i = 0: now), and at any time τ
@@ -115,8 +116,8 @@ class WmgPlanner final : public planners::LipPlanner {
   std::array<double, kFootholds + 1> touchdown_{};
   Eigen::Matrix<double, 3, 2> s0_{};  // ĉ_0 per axis (columns x, y)
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic> Zs_, Zu_, Vs_, Vu_;  // (N x 3), (N x N)
-  Eigen::VectorXd w_;        // δ_i / T (N)
-  Eigen::VectorXd x_;        // the QP's answer (n)
+  Eigen::VectorXd w_;                                                        // δ_i / T (N)
+  Eigen::VectorXd x_;                                                        // the QP's answer (n)
   Vec2 f0_{Vec2::Zero()};
   planners::LipPlan previous_{};
 };
