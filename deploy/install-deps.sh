@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev
   libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless
   cyclonedds-dev cyclonedds-tools
+  iceoryx
   libode-dev
   liburdfdom-dev libtinyxml-dev
   libyaml-cpp-dev

@@ -13,7 +13,9 @@
 #
 # With --hosts each service runs on an emulated host: a network namespace with its own address on
 # a private test network (see deploy/lib/netns.sh) and generated unicast-only DDS profiles; the
-# namespaces are removed afterwards, also on failure. See docs/deploy.md.
+# namespaces are removed afterwards, also on failure. With --shm the services of this host use
+# shared memory (Fast DDS's SHM transport, Cyclone's iceoryx, whose RouDi daemon the launcher starts
+# and stops; deploy/lib/shm.sh). See docs/deploy.md.
 set -uo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -27,6 +29,8 @@ source "$here/lib/profiles.sh"
 source "$here/lib/netns.sh"
 # shellcheck source=deploy/lib/supervise.sh
 source "$here/lib/supervise.sh"
+# shellcheck source=deploy/lib/shm.sh
+source "$here/lib/shm.sh"
 
 usage() {
   cat <<'EOF'
@@ -43,6 +47,8 @@ Usage: deploy/launch.sh --services NAME[,NAME...] [options] [-- ARG...]
   --place SPEC        hosts per service, e.g. "plant=a,wbc=a,mpc=b" (implies --hosts)
   --peers LIST        real multi-host run: comma-separated addresses of all hosts (this one
   --address ADDR        included) and this host's address; generates unicast-only profiles
+  --shm WHICH         shared memory between this host's services: off, fast, cyclone or both
+                      (default: $STRIDE_SHM or off); cyclone starts an iceoryx RouDi if none runs
   --arg NAME=ARG      one extra argument for service NAME (repeat for more)
   --bin DIR           folder of the service binaries (default: $STRIDE_BIN_DIR or build/bin)
   --duration SECONDS  stop everything after this long (default: run until Ctrl-C)
@@ -70,6 +76,7 @@ use_hosts=0
 place_spec=""
 peers_csv=""
 own_address=""
+shm_spec="${STRIDE_SHM:-off}"
 bin_dir="${STRIDE_BIN_DIR:-$root/build/bin}"
 duration=""
 grace=5
@@ -100,6 +107,8 @@ while [[ $# -gt 0 ]]; do
     --place=*) place_spec="${1#*=}"; use_hosts=1; shift ;;
     --peers) need_value "$@"; peers_csv="$2"; shift 2 ;;
     --address) need_value "$@"; own_address="$2"; shift 2 ;;
+    --shm) need_value "$@"; shm_spec="$2"; shift 2 ;;
+    --shm=*) shm_spec="${1#*=}"; shift ;;
     --arg)
       need_value "$@"
       [[ "$2" == *=* ]] || stride_die "--arg '$2': expected NAME=ARG"
@@ -239,6 +248,17 @@ if [[ -n "$peers_csv" || -n "$own_address" ]]; then
   stride_check_ipv4 "$own_address"
 fi
 
+stride_shm_parse "$shm_spec" "--shm"
+if ((use_hosts && (STRIDE_SHM_FAST || STRIDE_SHM_CYCLONE))); then
+  # /dev/shm and RouDi are machine-wide: shared memory would carry data between emulated hosts
+  # past the network under test
+  stride_die "--shm $shm_spec and --hosts/--place exclude each other: the emulated hosts share /dev/shm"
+fi
+need_roudi=0
+if ((STRIDE_SHM_CYCLONE)); then
+  for svc in "${services[@]}"; do [[ "${vendor_of[$svc]}" == cyclone ]] && need_roudi=1; done
+fi
+
 if [[ -z "$log_dir" ]]; then
   log_dir="$root/logs/launch-$(date +%Y%m%d-%H%M%S)-$$"
 fi
@@ -268,6 +288,10 @@ cleanup() {
   if ((${#STRIDE_NETNS_CREATED[@]} > 0)); then
     stride_hosts_destroy
     note "removed emulated hosts"
+  fi
+  if [[ -n "$STRIDE_ROUDI_PID" ]]; then
+    stride_roudi_stop
+    note "stopped the iceoryx RouDi"
   fi
 }
 trap cleanup EXIT
@@ -340,11 +364,15 @@ compose() {
     mapfile -t -O "${#env_list[@]}" env_list < <(stride_host_env "$log_dir/hosts/${host_of[$svc]}")
   elif [[ -n "$peers_csv" ]]; then
     mapfile -t -O "${#env_list[@]}" env_list < <(stride_host_env "$log_dir/profiles")
+  elif ((STRIDE_SHM_FAST || STRIDE_SHM_CYCLONE)); then
+    mapfile -t -O "${#env_list[@]}" env_list < <(stride_shm_env "${STRIDE_PROFILE_DIR:-$root/deploy/profiles}")
   fi
   return 0
 }
 
 if ((dry_run)); then
+  ((need_roudi)) && printf 'roudi: %s -c %s -l info -m off (unless one runs already)\n' \
+    "$STRIDE_ROUDI_BIN" "$STRIDE_ROUDI_CONFIG"
   for svc in "${services[@]}"; do
     compose "$svc"
     where=""
@@ -369,6 +397,20 @@ if ((use_hosts)); then
 elif [[ -n "$peers_csv" ]]; then
   stride_write_host_profiles "$log_dir/profiles" "$own_address" "${peer_list[@]}"
   note "unicast profiles for $own_address with peers ${peer_list[*]} in $log_dir/profiles"
+fi
+if ((STRIDE_SHM_FAST || STRIDE_SHM_CYCLONE)); then
+  note "shared memory: fast $( ((STRIDE_SHM_FAST)) && echo on || echo off), cyclone $( ((STRIDE_SHM_CYCLONE)) && echo on || echo off)"
+fi
+if ((need_roudi)); then
+  # not in a $(...) subshell: RouDi must be this shell's child and STRIDE_ROUDI_PID set here
+  if ! stride_roudi_start "$log_dir/roudi.log" 2>"$log_dir/roudi.err"; then
+    stride_die 1 "--shm $shm_spec: cannot start the iceoryx RouDi: $(cat "$log_dir/roudi.err")"
+  fi
+  if [[ -n "$STRIDE_ROUDI_PID" ]]; then
+    note "started the iceoryx RouDi (pid $STRIDE_ROUDI_PID, log $log_dir/roudi.log)"
+  else
+    note "an iceoryx RouDi already runs on this machine: using it, leaving it running"
+  fi
 fi
 
 # Starts one service (again, after a restart: its log is appended to).

@@ -2,10 +2,14 @@
 // from idl/gen_messages.py. The domain is configured from an XML file (default: loopback only),
 // unless $CYCLONEDDS_URI is set and stride was given no profile.
 #include <dds/dds.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <regex>
 #include <vector>
 
 #include "backends.hpp"
@@ -24,11 +28,39 @@ struct DomainEntry {
 };
 std::map<int, DomainEntry> g_domains;
 
+// Whether a Cyclone XML configuration turns on shared memory (<SharedMemory><Enable>true).
+bool enablesSharedMemory(const std::string& xml) {
+  static const std::regex kEnabled(R"(<SharedMemory\b[^>]*>[\s\S]*?<Enable>\s*true\s*</Enable>)",
+                                   std::regex::icase);
+  return std::regex_search(xml, kEnabled);
+}
+
+// Whether an iceoryx 2.0 RouDi answers on this machine: it binds the datagram socket /tmp/roudi
+// (machine-wide, not per network namespace). Without one, Cyclone's iceoryx runtime would print
+// "RouDi not found - waiting ..." and block the participant's creation forever.
+bool roudiAnswers() {
+  const int fd = socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) return false;
+  sockaddr_un address{};
+  address.sun_family = AF_UNIX;
+  std::strncpy(address.sun_path, "/tmp/roudi", sizeof address.sun_path - 1);
+  const bool ok =
+      connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0;
+  close(fd);
+  return ok;
+}
+
 void acquireDomain(int domain_id, const std::string* profile) {
   std::lock_guard lock(g_domains_mutex);
   auto& entry = g_domains[domain_id];
   if (entry.users++ > 0 || profile == nullptr) return;
   const std::string xml = readProfileFile(*profile);
+  if (enablesSharedMemory(xml) && !roudiAnswers()) {
+    entry.users = 0;
+    throw BusError("stride::bus: Cyclone DDS profile file '" + *profile +
+                   "' turns shared memory on, but no iceoryx RouDi is running (start iox-roudi, "
+                   "or use deploy/launch.sh --shm cyclone)");
+  }
   const dds_entity_t domain =
       dds_create_domain(static_cast<dds_domainid_t>(domain_id), xml.c_str());
   if (domain < 0 && domain != DDS_RETCODE_PRECONDITION_NOT_MET) {  // not-met: exists already

@@ -1,8 +1,18 @@
-// stride-bench-bus-latency: one-way latency of stride::bus over loopback, ping-pong between two
-// processes, for every vendor pair and two message sizes (RobotState, LocomotionPlan).
+// stride-bench-bus-latency: one-way latency of stride::bus between two processes on one host,
+// ping-pong, for every vendor pair, two message sizes (RobotState, LocomotionPlan) and, with
+// --shm, over the shared-memory profiles as well as over UDP on loopback.
 //
 //   stride-bench-bus-latency [--count N] [--rate HZ] [--pairs fast:fast,fast:cyclone,...]
-//                            [--messages robot_state,locomotion_plan] [--domain D] [--json FILE]
+//                            [--messages robot_state,locomotion_plan] [--shm off|on|both]
+//                            [--deadline table|none] [--repeat R] [--domain D] [--json FILE]
+//
+// --shm on runs both sides with deploy/profiles/{fastdds,cyclonedds}_shm.xml (Fast DDS's SHM
+// transport, Cyclone's iceoryx; an iceoryx RouDi must be running for Cyclone, see
+// docs/deploy.md), off with the loopback profiles, both does each row both ways. --deadline none
+// drops the table's deadline from the benchmark's topics (to measure what deadline bookkeeping
+// costs; Cyclone's iceoryx path also needs it). Every row runs in a fresh ping process (Fast DDS
+// keeps its XML profiles per process), is repeated --repeat times, and the load averages before
+// and after it are printed with it: the machine may be shared.
 //
 // The ping process writes a sample, the pong process (this binary, forked and exec'd with
 // --role pong) answers each one at once; ping sends the next only after the answer, paced at
@@ -13,8 +23,11 @@
 // QoS of the stream they stand for (state: reliable keep-last-1 with a 20 ms deadline; plan:
 // reliable keep-last-1 with 100 ms).
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <cstdlib>
 
 #include <algorithm>
 #include <chrono>
@@ -23,6 +36,7 @@
 #include <cstring>
 #include <fstream>
 #include <mutex>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -42,12 +56,26 @@ struct Channel {
   bus::Topic<T> ping;
   bus::Topic<T> pong;
 };
+constexpr bus::QosProfile withoutDeadline(bus::QosProfile qos) {
+  qos.deadline = std::chrono::nanoseconds(0);
+  return qos;
+}
 constexpr Channel<msg::RobotState> kState{
     bus::makeTopic<msg::RobotState>("bench/ping_robot_state", bus::qos::kStateStream),
     bus::makeTopic<msg::RobotState>("bench/pong_robot_state", bus::qos::kStateStream)};
 constexpr Channel<msg::LocomotionPlan> kPlan{
     bus::makeTopic<msg::LocomotionPlan>("bench/ping_locomotion_plan", bus::qos::kPlanStream),
     bus::makeTopic<msg::LocomotionPlan>("bench/pong_locomotion_plan", bus::qos::kPlanStream)};
+constexpr Channel<msg::RobotState> kStateNoDeadline{
+    bus::makeTopic<msg::RobotState>("bench/ping_robot_state",
+                                    withoutDeadline(bus::qos::kStateStream)),
+    bus::makeTopic<msg::RobotState>("bench/pong_robot_state",
+                                    withoutDeadline(bus::qos::kStateStream))};
+constexpr Channel<msg::LocomotionPlan> kPlanNoDeadline{
+    bus::makeTopic<msg::LocomotionPlan>("bench/ping_locomotion_plan",
+                                        withoutDeadline(bus::qos::kPlanStream)),
+    bus::makeTopic<msg::LocomotionPlan>("bench/pong_locomotion_plan",
+                                        withoutDeadline(bus::qos::kPlanStream))};
 
 // Where pong puts what ping needs back: the seq it answers and the forward one-way latency it
 // measured (its receive time - the ping's write stamp), since the bus restamps the header.
@@ -102,11 +130,41 @@ int runPong(bus::Vendor vendor, int domain, const Channel<T>& channel) {
 }
 
 // ---- ping ------------------------------------------------------------------------------------
+// What a ping process hands back to the parent (through a pipe, hence plain numbers only).
 struct Result {
-  std::string message, ping_vendor, pong_vendor;
+  int ok{0};
   int sent{0}, lost{0};
   double p50_us{}, p99_us{}, max_us{}, back_p50_us{}, back_p99_us{}, rtt_half_p50_us{};
+  // per exchange, over the measured ones: UDP datagrams sent in this network namespace (both
+  // sides; tells whether the data went through shared memory, when nothing else runs in the
+  // namespace) and context switches of the ping process (all its threads)
+  double udp_per_exchange{}, ping_switches_per_exchange{};
 };
+
+// Udp OutDatagrams of this network namespace (/proc/net/snmp), or -1.
+long long udpOutDatagrams() {
+  std::ifstream in("/proc/net/snmp");
+  std::string line, header;
+  while (std::getline(in, line)) {
+    if (line.rfind("Udp:", 0) != 0) continue;
+    if (header.empty()) {
+      header = line;
+      continue;
+    }
+    std::istringstream names(header), values(line);
+    std::string name, value;
+    while (names >> name && values >> value) {
+      if (name == "OutDatagrams") return std::atoll(value.c_str());
+    }
+  }
+  return -1;
+}
+
+long long contextSwitches() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_nvcsw + usage.ru_nivcsw;
+}
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
@@ -138,7 +196,12 @@ bool runPing(bus::Vendor vendor, int domain, const Channel<T>& channel, int coun
   forward.reserve(count);
   T answer{};
   auto next = Clock::now();
+  long long udp_start = 0, switches_start = 0;
   for (int i = 0; i < warmup + count; ++i) {
+    if (i == warmup) {
+      udp_start = udpOutDatagrams();
+      switches_start = contextSwitches();
+    }
     next += period;
     const std::int64_t sent_ns = bus::detail::monotonicNowNs();
     if (!out.write(sample)) return false;
@@ -165,6 +228,10 @@ bool runPing(bus::Vendor vendor, int domain, const Channel<T>& channel, int coun
     }
     std::this_thread::sleep_until(next);
   }
+  result.udp_per_exchange =
+      static_cast<double>(udpOutDatagrams() - udp_start) / static_cast<double>(count);
+  result.ping_switches_per_exchange =
+      static_cast<double>(contextSwitches() - switches_start) / static_cast<double>(count);
   result.p50_us = percentile(forward, 0.50);
   result.p99_us = percentile(forward, 0.99);
   result.max_us = forward.empty() ? 0.0 : *std::max_element(forward.begin(), forward.end());
@@ -196,22 +263,93 @@ std::vector<std::string> splitCsv(const std::string& text) {
   std::fprintf(stderr,
                "stride-bench-bus-latency: %s\nusage: stride-bench-bus-latency [--count N] "
                "[--rate HZ] [--pairs fast:cyclone,...] [--messages robot_state,locomotion_plan] "
-               "[--domain D] [--json FILE]\n",
+               "[--shm off|on|both] [--deadline table|none] [--repeat R] [--domain D] "
+               "[--json FILE]\n",
                why.c_str());
   std::exit(2);
 }
 
+// The profile folder: $STRIDE_PROFILE_DIR, else the source tree's deploy/profiles (as stride::bus).
+std::string profileDir() {
+  const char* dir = std::getenv("STRIDE_PROFILE_DIR");
+  return dir != nullptr && *dir != '\0' ? dir : STRIDE_DEFAULT_PROFILE_DIR;
+}
+
+// Points this process (and the pong it forks) at the shared-memory or the loopback profiles.
+void selectProfiles(bool shm) {
+  const std::string dir = profileDir();
+  setenv("STRIDE_FASTDDS_PROFILE", (dir + (shm ? "/fastdds_shm.xml" : "/fastdds_loopback.xml")).c_str(), 1);
+  setenv("STRIDE_CYCLONEDDS_PROFILE",
+         (dir + (shm ? "/cyclonedds_shm.xml" : "/cyclonedds_loopback.xml")).c_str(), 1);
+}
+
 // Forks and execs this binary as the pong side; returns its pid.
-pid_t startPong(const char* self, const std::string& vendor, int domain,
-                const std::string& message) {
+pid_t startPong(const char* self, const std::string& vendor, int domain, const std::string& message,
+                bool no_deadline) {
   const pid_t pid = fork();
   if (pid == 0) {
     const std::string domain_text = std::to_string(domain);
     execl(self, self, "--role", "pong", "--dds", vendor.c_str(), "--domain", domain_text.c_str(),
-          "--messages", message.c_str(), static_cast<char*>(nullptr));
+          "--messages", message.c_str(), "--deadline", no_deadline ? "none" : "table",
+          static_cast<char*>(nullptr));
     _exit(127);
   }
   return pid;
+}
+
+struct Row {
+  std::string message, ping_vendor, pong_vendor;
+  bool shm{false};
+  int repeat{0};
+  double load_before{}, load_after{};
+  Result r;
+};
+
+double loadAverage1() {
+  double load[1] = {0.0};
+  return getloadavg(load, 1) == 1 ? load[0] : -1.0;
+}
+
+// One row in a fresh ping process (forked before this process has touched DDS), which starts its
+// pong; the parent gets the numbers through a pipe.
+Result runRow(const char* self, const std::string& message, const std::string& ping_vendor,
+              const std::string& pong_vendor, bool shm, bool no_deadline, int domain, int count,
+              double rate_hz) {
+  int fds[2];
+  if (pipe(fds) != 0) return {};
+  const pid_t child = fork();
+  if (child == 0) {
+    close(fds[0]);
+    Result r;
+    pid_t pong = -1;
+    try {
+      selectProfiles(shm);
+      const bus::Vendor ping = bus::parseVendor(ping_vendor);
+      pong = startPong(self, pong_vendor, domain, message, no_deadline);
+      bool ok = false;
+      if (message == "robot_state") {
+        ok = runPing(ping, domain, no_deadline ? kStateNoDeadline : kState, count, rate_hz, r);
+      } else {
+        ok = runPing(ping, domain, no_deadline ? kPlanNoDeadline : kPlan, count, rate_hz, r);
+      }
+      r.ok = ok ? 1 : 0;
+    } catch (const bus::BusError& e) {
+      std::fprintf(stderr, "stride-bench-bus-latency: %s\n", e.what());
+    }
+    if (pong > 0) {
+      kill(pong, SIGTERM);
+      waitpid(pong, nullptr, 0);
+    }
+    const ssize_t written = write(fds[1], &r, sizeof r);
+    _exit(written == static_cast<ssize_t>(sizeof r) ? 0 : 1);
+  }
+  close(fds[1]);
+  Result r;
+  const ssize_t got = read(fds[0], &r, sizeof r);
+  close(fds[0]);
+  waitpid(child, nullptr, 0);
+  if (got != static_cast<ssize_t>(sizeof r)) r.ok = 0;
+  return r;
 }
 
 }  // namespace
@@ -219,7 +357,8 @@ pid_t startPong(const char* self, const std::string& vendor, int domain,
 int main(int argc, char** argv) {
   std::string role = "ping", pairs_text = "fast:fast,fast:cyclone,cyclone:fast,cyclone:cyclone";
   std::string messages_text = "robot_state,locomotion_plan", json_file, dds = "fast";
-  int count = 5000, domain = 0;
+  std::string shm_text = "off", deadline_text = "table";
+  int count = 5000, domain = 0, repeat = 1;
   double rate_hz = 1000.0;
   bool domain_given = false;
   for (int i = 1; i < argc; ++i) {
@@ -242,6 +381,12 @@ int main(int argc, char** argv) {
       count = std::atoi(value().c_str());
     else if (arg == "--rate")
       rate_hz = std::atof(value().c_str());
+    else if (arg == "--repeat")
+      repeat = std::atoi(value().c_str());
+    else if (arg == "--shm")
+      shm_text = value();
+    else if (arg == "--deadline")
+      deadline_text = value();
     else if (arg == "--domain") {
       domain = std::atoi(value().c_str());
       domain_given = true;
@@ -249,7 +394,15 @@ int main(int argc, char** argv) {
       usage("unknown argument '" + arg + "'");
   }
   if (count <= 0) usage("--count must be positive");
+  if (repeat <= 0) usage("--repeat must be positive");
   if (!(rate_hz > 0)) usage("--rate must be positive");
+  if (shm_text != "off" && shm_text != "on" && shm_text != "both") {
+    usage("--shm '" + shm_text + "': expected off, on or both");
+  }
+  if (deadline_text != "table" && deadline_text != "none") {
+    usage("--deadline '" + deadline_text + "': expected table or none");
+  }
+  const bool no_deadline = deadline_text == "none";
   // the benchmarks' range of stride/bus/test_domains.hpp, away from every test's domain; by pid so
   // that two benchmark runs at once do not meet
   if (!domain_given) {
@@ -259,13 +412,18 @@ int main(int argc, char** argv) {
   try {
     if (role == "pong") {
       const bus::Vendor vendor = bus::parseVendor(dds);
-      return messages_text == "locomotion_plan" ? runPong(vendor, domain, kPlan)
-                                                : runPong(vendor, domain, kState);
+      if (messages_text == "locomotion_plan") {
+        return runPong(vendor, domain, no_deadline ? kPlanNoDeadline : kPlan);
+      }
+      return runPong(vendor, domain, no_deadline ? kStateNoDeadline : kState);
     }
-    std::vector<Result> results;
-    std::printf("%-16s %-8s %-8s %6s %5s %9s %9s %9s %11s %11s %11s\n", "message", "ping", "pong",
-                "sent", "lost", "p50[us]", "p99[us]", "max[us]", "back p50", "back p99",
-                "rtt/2 p50");
+    std::vector<bool> shm_modes;
+    if (shm_text != "on") shm_modes.push_back(false);
+    if (shm_text != "off") shm_modes.push_back(true);
+    std::vector<Row> rows;
+    std::printf("%-16s %-8s %-8s %-4s %6s %5s %9s %9s %9s %9s %9s %7s %7s %11s\n", "message",
+                "ping", "pong", "shm", "sent", "lost", "p50[us]", "p99[us]", "max[us]", "back p50",
+                "back p99", "udp/x", "csw/x", "load");
     for (const auto& message : splitCsv(messages_text)) {
       if (message != "robot_state" && message != "locomotion_plan") {
         usage("unknown message '" + message + "'");
@@ -274,38 +432,49 @@ int main(int argc, char** argv) {
         const auto colon = pair.find(':');
         if (colon == std::string::npos) usage("bad pair '" + pair + "' (expected PING:PONG)");
         const std::string ping_vendor = pair.substr(0, colon), pong_vendor = pair.substr(colon + 1);
-        const bus::Vendor ping = bus::parseVendor(ping_vendor);
+        bus::parseVendor(ping_vendor);
         bus::parseVendor(pong_vendor);
-        const pid_t pong = startPong(argv[0], pong_vendor, domain, message);
-        Result r{message, ping_vendor, pong_vendor};
-        const bool ok = message == "robot_state" ? runPing(ping, domain, kState, count, rate_hz, r)
-                                                 : runPing(ping, domain, kPlan, count, rate_hz, r);
-        kill(pong, SIGTERM);
-        waitpid(pong, nullptr, 0);
-        if (!ok) {
-          std::fprintf(stderr, "bench: %s %s -> %s failed\n", message.c_str(), ping_vendor.c_str(),
-                       pong_vendor.c_str());
-          return 1;
+        for (const bool shm : shm_modes) {
+          for (int k = 0; k < repeat; ++k) {
+            Row row{message, ping_vendor, pong_vendor, shm, k, loadAverage1(), 0.0, {}};
+            row.r = runRow(argv[0], message, ping_vendor, pong_vendor, shm, no_deadline, domain,
+                           count, rate_hz);
+            row.load_after = loadAverage1();
+            if (row.r.ok == 0) {
+              std::fprintf(stderr, "bench: %s %s -> %s (shm %s) failed\n", message.c_str(),
+                           ping_vendor.c_str(), pong_vendor.c_str(), shm ? "on" : "off");
+              return 1;
+            }
+            const Result& r = row.r;
+            std::printf(
+                "%-16s %-8s %-8s %-4s %6d %5d %9.1f %9.1f %9.1f %9.1f %9.1f %7.2f %7.2f %5.1f-%-5.1f\n",
+                message.c_str(), ping_vendor.c_str(), pong_vendor.c_str(), shm ? "on" : "off", r.sent,
+                r.lost, r.p50_us, r.p99_us, r.max_us, r.back_p50_us, r.back_p99_us, r.udp_per_exchange,
+                r.ping_switches_per_exchange, row.load_before, row.load_after);
+            std::fflush(stdout);
+            rows.push_back(row);
+          }
         }
-        std::printf("%-16s %-8s %-8s %6d %5d %9.1f %9.1f %9.1f %11.1f %11.1f %11.1f\n",
-                    message.c_str(), ping_vendor.c_str(), pong_vendor.c_str(), r.sent, r.lost,
-                    r.p50_us, r.p99_us, r.max_us, r.back_p50_us, r.back_p99_us, r.rtt_half_p50_us);
-        std::fflush(stdout);
-        results.push_back(r);
       }
     }
     if (!json_file.empty()) {
       std::ofstream out(json_file);
       out << "[\n";
-      for (std::size_t i = 0; i < results.size(); ++i) {
-        const auto& r = results[i];
-        out << "  {\"message\": \"" << r.message << "\", \"ping\": \"" << r.ping_vendor
-            << "\", \"pong\": \"" << r.pong_vendor << "\", \"sent\": " << r.sent
-            << ", \"lost\": " << r.lost << ", \"one_way_p50_us\": " << r.p50_us
-            << ", \"one_way_p99_us\": " << r.p99_us << ", \"one_way_max_us\": " << r.max_us
-            << ", \"back_p50_us\": " << r.back_p50_us << ", \"back_p99_us\": " << r.back_p99_us
-            << ", \"rtt_half_p50_us\": " << r.rtt_half_p50_us << ", \"rate_hz\": " << rate_hz << "}"
-            << (i + 1 < results.size() ? "," : "") << "\n";
+      for (std::size_t i = 0; i < rows.size(); ++i) {
+        const auto& row = rows[i];
+        const auto& r = row.r;
+        out << "  {\"message\": \"" << row.message << "\", \"ping\": \"" << row.ping_vendor
+            << "\", \"pong\": \"" << row.pong_vendor << "\", \"shm\": " << (row.shm ? "true" : "false")
+            << ", \"deadline\": \"" << deadline_text << "\", \"repeat\": " << row.repeat
+            << ", \"sent\": " << r.sent << ", \"lost\": " << r.lost
+            << ", \"one_way_p50_us\": " << r.p50_us << ", \"one_way_p99_us\": " << r.p99_us
+            << ", \"one_way_max_us\": " << r.max_us << ", \"back_p50_us\": " << r.back_p50_us
+            << ", \"back_p99_us\": " << r.back_p99_us << ", \"rtt_half_p50_us\": " << r.rtt_half_p50_us
+            << ", \"udp_datagrams_per_exchange\": " << r.udp_per_exchange
+            << ", \"ping_context_switches_per_exchange\": " << r.ping_switches_per_exchange
+            << ", \"rate_hz\": " << rate_hz << ", \"load_before\": " << row.load_before
+            << ", \"load_after\": " << row.load_after << "}" << (i + 1 < rows.size() ? "," : "")
+            << "\n";
       }
       out << "]\n";
     }
