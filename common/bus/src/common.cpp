@@ -1,6 +1,8 @@
 // Vendor-neutral parts of the bus: argument parsing, counters, topic checks.
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
+#include <thread>
 #include <cstdlib>
 #include <ctime>
 #include <string>
@@ -172,7 +174,11 @@ std::int64_t monotonicNowNs() {
 
 TopicSpec applyOverride(const TopicSpec& spec, const QosOverride& qos) {
   TopicSpec out = spec;
-  if (qos.deadline) out.qos.deadline = *qos.deadline;
+  if (qos.deadline) {
+    out.qos.deadline = *qos.deadline;
+    out.qos.deadline_watch = DeadlineWatch::kMatched;
+  }
+  if (qos.deadline_watch) out.qos.deadline_watch = *qos.deadline_watch;
   if (qos.reliability) out.qos.reliability = *qos.reliability;
   if (qos.durability) out.qos.durability = *qos.durability;
   if (qos.history_depth) out.qos.history_depth = *qos.history_depth;
@@ -184,6 +190,119 @@ TopicSpec applyOverride(const TopicSpec& spec, const QosOverride& qos) {
     throw BusError("stride::bus: topic '" + std::string(spec.name) + "': negative deadline");
   }
   return out;
+}
+
+// ---- locally watched deadlines ---------------------------------------------------------------
+namespace {
+
+// One thread for every LocalDeadline of the process; it runs while at least one exists.
+class LocalDeadlineMonitor {
+ public:
+  static LocalDeadlineMonitor& instance() {
+    static LocalDeadlineMonitor monitor;
+    return monitor;
+  }
+
+  void add(LocalDeadline* watch) {
+    std::unique_lock lock(mutex_);
+    watches_.push_back(watch);
+    if (!thread_.joinable()) {
+      if (stopping_) {  // a previous thread is still on its way out
+        cv_.wait(lock, [this] { return !stopping_; });
+      }
+      thread_ = std::thread([this] { run(); });
+    }
+    cv_.notify_all();
+  }
+
+  void remove(LocalDeadline* watch) {
+    std::thread finished;
+    {
+      std::unique_lock lock(mutex_);
+      const bool on_monitor = std::this_thread::get_id() == thread_.get_id();
+      // no miss of this endpoint is reported after its removal (unless an event callback on the
+      // monitor thread itself deletes the endpoint: then the thread keeps running)
+      if (!on_monitor) cv_.wait(lock, [this] { return !scanning_; });
+      watches_.erase(std::remove(watches_.begin(), watches_.end(), watch), watches_.end());
+      if (watches_.empty() && thread_.joinable() && !on_monitor) {
+        stopping_ = true;
+        cv_.notify_all();
+        finished = std::move(thread_);
+      }
+    }
+    if (finished.joinable()) {
+      finished.join();
+      std::lock_guard lock(mutex_);
+      stopping_ = false;
+      cv_.notify_all();
+    }
+  }
+
+ private:
+  void run() {
+    std::unique_lock lock(mutex_);
+    std::vector<std::pair<std::shared_ptr<EndpointState>, std::uint64_t>> missed;
+    while (!stopping_) {
+      std::int64_t tick_ns = 50'000'000;
+      for (LocalDeadline* w : watches_) tick_ns = std::min(tick_ns, w->periodNs() / 4);
+      tick_ns = std::max<std::int64_t>(tick_ns, 1'000'000);
+      cv_.wait_for(lock, std::chrono::nanoseconds(tick_ns), [this] { return stopping_; });
+      if (stopping_) break;
+      // count under the lock (remove() waits for it), report without it: an event callback may
+      // create or delete endpoints
+      const std::int64_t now = monotonicNowNs();
+      missed.clear();
+      for (LocalDeadline* w : watches_) {
+        if (const std::uint64_t n = w->collect(now); n > 0) missed.emplace_back(w->sharedState(), n);
+      }
+      if (missed.empty()) continue;
+      scanning_ = true;
+      lock.unlock();
+      for (auto& [state, n] : missed) state->deadlineMissed(n);
+      lock.lock();
+      scanning_ = false;
+      cv_.notify_all();
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::vector<LocalDeadline*> watches_;
+  std::thread thread_;
+  bool stopping_{false};
+  bool scanning_{false};
+};
+
+}  // namespace
+
+LocalDeadline::LocalDeadline(std::shared_ptr<EndpointState> state, std::chrono::nanoseconds period)
+    : state_(std::move(state)), period_ns_(period.count()) {
+  LocalDeadlineMonitor::instance().add(this);
+}
+
+LocalDeadline::~LocalDeadline() { LocalDeadlineMonitor::instance().remove(this); }
+
+std::uint64_t LocalDeadline::collect(std::int64_t now_ns) {
+  std::int64_t due = next_due_ns_.load(std::memory_order_relaxed);
+  if (due == 0 || now_ns < due) return 0;
+  const auto periods = static_cast<std::uint64_t>((now_ns - due) / period_ns_) + 1;
+  // a renewal in between wins: then nothing was missed
+  if (!next_due_ns_.compare_exchange_strong(due, due + static_cast<std::int64_t>(periods) * period_ns_,
+                                            std::memory_order_relaxed)) {
+    return 0;
+  }
+  return periods;
+}
+
+std::unique_ptr<LocalDeadline> splitLocalDeadline(EndpointConfig& config,
+                                                  EndpointConfig& vendor_config) {
+  vendor_config = config;
+  if (config.topic.qos.deadline.count() <= 0 ||
+      config.topic.qos.deadline_watch != DeadlineWatch::kLocal) {
+    return nullptr;
+  }
+  vendor_config.topic.qos.deadline = std::chrono::nanoseconds(0);
+  return std::make_unique<LocalDeadline>(config.state, config.topic.qos.deadline);
 }
 
 void checkTopicType(const TopicSpec& spec, msg::TypeId cpp_type, std::string_view cpp_type_name) {

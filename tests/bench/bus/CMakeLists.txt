@@ -1,7 +1,7 @@
 # tests/bench/bus: latency of stride::bus over loopback (a ping-pong binary: the two ends must be
 # separate processes, which Google Benchmark's single-process loop does not model).
 #   build/bin/stride-bench-bus-latency [--count N] [--rate HZ] [--pairs ...] [--shm off|on|both]
-#                                      [--deadline table|none] [--repeat R] [--json FILE]
+#                                      [--deadline table|vendor|none] [--repeat R] [--json FILE]
 # Figures and the command are in docs/conformance.md ("Latency") and docs/benchmarks.md.
 if(STRIDE_BUILD_BENCHMARKS)
   add_executable(stride-bench-bus-latency bus_latency.cpp)

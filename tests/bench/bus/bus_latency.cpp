@@ -4,13 +4,15 @@
 //
 //   stride-bench-bus-latency [--count N] [--rate HZ] [--pairs fast:fast,fast:cyclone,...]
 //                            [--messages robot_state,locomotion_plan] [--shm off|on|both]
-//                            [--deadline table|none] [--repeat R] [--domain D] [--json FILE]
+//                            [--deadline table|vendor|none] [--repeat R] [--domain D]
+//                            [--json FILE]
 //
 // --shm on runs both sides with deploy/profiles/{fastdds,cyclonedds}_shm.xml (Fast DDS's SHM
 // transport, Cyclone's iceoryx; an iceoryx RouDi must be running for Cyclone, see
-// docs/deploy.md), off with the loopback profiles, both does each row both ways. --deadline none
-// drops the table's deadline from the benchmark's topics (to measure what deadline bookkeeping
-// costs; Cyclone's iceoryx path also needs it). Every row runs in a fresh ping process (Fast DDS
+// docs/deploy.md), off with the loopback profiles, both does each row both ways. --deadline:
+// table (default) uses the table's QoS, whose state-stream deadline stride::bus watches itself
+// (DeadlineWatch::kLocal); vendor hands that deadline to Fast DDS / Cyclone instead (the baseline:
+// how it was before); none drops it. Every row runs in a fresh ping process (Fast DDS
 // keeps its XML profiles per process), is repeated --repeat times, and the load averages before
 // and after it are printed with it: the machine may be shared.
 //
@@ -60,12 +62,28 @@ constexpr bus::QosProfile withoutDeadline(bus::QosProfile qos) {
   qos.deadline = std::chrono::nanoseconds(0);
   return qos;
 }
+// the table's deadline handed to the vendor (DeadlineWatch::kMatched): how the state stream was
+// configured before its deadline became local; kept as the baseline
+constexpr bus::QosProfile withVendorDeadline(bus::QosProfile qos) {
+  qos.deadline_watch = bus::DeadlineWatch::kMatched;
+  return qos;
+}
 constexpr Channel<msg::RobotState> kState{
     bus::makeTopic<msg::RobotState>("bench/ping_robot_state", bus::qos::kStateStream),
     bus::makeTopic<msg::RobotState>("bench/pong_robot_state", bus::qos::kStateStream)};
 constexpr Channel<msg::LocomotionPlan> kPlan{
     bus::makeTopic<msg::LocomotionPlan>("bench/ping_locomotion_plan", bus::qos::kPlanStream),
     bus::makeTopic<msg::LocomotionPlan>("bench/pong_locomotion_plan", bus::qos::kPlanStream)};
+constexpr Channel<msg::RobotState> kStateVendorDeadline{
+    bus::makeTopic<msg::RobotState>("bench/ping_robot_state",
+                                    withVendorDeadline(bus::qos::kStateStream)),
+    bus::makeTopic<msg::RobotState>("bench/pong_robot_state",
+                                    withVendorDeadline(bus::qos::kStateStream))};
+constexpr Channel<msg::LocomotionPlan> kPlanVendorDeadline{
+    bus::makeTopic<msg::LocomotionPlan>("bench/ping_locomotion_plan",
+                                        withVendorDeadline(bus::qos::kPlanStream)),
+    bus::makeTopic<msg::LocomotionPlan>("bench/pong_locomotion_plan",
+                                        withVendorDeadline(bus::qos::kPlanStream))};
 constexpr Channel<msg::RobotState> kStateNoDeadline{
     bus::makeTopic<msg::RobotState>("bench/ping_robot_state",
                                     withoutDeadline(bus::qos::kStateStream)),
@@ -76,6 +94,21 @@ constexpr Channel<msg::LocomotionPlan> kPlanNoDeadline{
                                         withoutDeadline(bus::qos::kPlanStream)),
     bus::makeTopic<msg::LocomotionPlan>("bench/pong_locomotion_plan",
                                         withoutDeadline(bus::qos::kPlanStream))};
+
+enum class DeadlineMode { kTable, kVendor, kNone };
+const Channel<msg::RobotState>& stateChannel(DeadlineMode mode) {
+  return mode == DeadlineMode::kNone     ? kStateNoDeadline
+         : mode == DeadlineMode::kVendor ? kStateVendorDeadline
+                                         : kState;
+}
+const Channel<msg::LocomotionPlan>& planChannel(DeadlineMode mode) {
+  return mode == DeadlineMode::kNone     ? kPlanNoDeadline
+         : mode == DeadlineMode::kVendor ? kPlanVendorDeadline
+                                         : kPlan;
+}
+const char* toString(DeadlineMode mode) {
+  return mode == DeadlineMode::kNone ? "none" : mode == DeadlineMode::kVendor ? "vendor" : "table";
+}
 
 // Where pong puts what ping needs back: the seq it answers and the forward one-way latency it
 // measured (its receive time - the ping's write stamp), since the bus restamps the header.
@@ -137,7 +170,7 @@ struct Result {
   double p50_us{}, p99_us{}, max_us{}, back_p50_us{}, back_p99_us{}, rtt_half_p50_us{};
   // per exchange, over the measured ones: UDP datagrams sent in this network namespace (both
   // sides; tells whether the data went through shared memory, when nothing else runs in the
-  // namespace) and context switches of the ping process (all its threads)
+  // namespace) and voluntary context switches of the ping process (all its threads)
   double udp_per_exchange{}, ping_switches_per_exchange{};
 };
 
@@ -163,7 +196,7 @@ long long udpOutDatagrams() {
 long long contextSwitches() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
-  return usage.ru_nvcsw + usage.ru_nivcsw;
+  return usage.ru_nvcsw;  // voluntary: waits for data, locks, timers (not the preemptions of a loaded machine)
 }
 
 double percentile(std::vector<double> v, double q) {
@@ -263,7 +296,7 @@ std::vector<std::string> splitCsv(const std::string& text) {
   std::fprintf(stderr,
                "stride-bench-bus-latency: %s\nusage: stride-bench-bus-latency [--count N] "
                "[--rate HZ] [--pairs fast:cyclone,...] [--messages robot_state,locomotion_plan] "
-               "[--shm off|on|both] [--deadline table|none] [--repeat R] [--domain D] "
+               "[--shm off|on|both] [--deadline table|vendor|none] [--repeat R] [--domain D] "
                "[--json FILE]\n",
                why.c_str());
   std::exit(2);
@@ -285,12 +318,12 @@ void selectProfiles(bool shm) {
 
 // Forks and execs this binary as the pong side; returns its pid.
 pid_t startPong(const char* self, const std::string& vendor, int domain, const std::string& message,
-                bool no_deadline) {
+                DeadlineMode deadline) {
   const pid_t pid = fork();
   if (pid == 0) {
     const std::string domain_text = std::to_string(domain);
     execl(self, self, "--role", "pong", "--dds", vendor.c_str(), "--domain", domain_text.c_str(),
-          "--messages", message.c_str(), "--deadline", no_deadline ? "none" : "table",
+          "--messages", message.c_str(), "--deadline", toString(deadline),
           static_cast<char*>(nullptr));
     _exit(127);
   }
@@ -313,7 +346,7 @@ double loadAverage1() {
 // One row in a fresh ping process (forked before this process has touched DDS), which starts its
 // pong; the parent gets the numbers through a pipe.
 Result runRow(const char* self, const std::string& message, const std::string& ping_vendor,
-              const std::string& pong_vendor, bool shm, bool no_deadline, int domain, int count,
+              const std::string& pong_vendor, bool shm, DeadlineMode deadline, int domain, int count,
               double rate_hz) {
   int fds[2];
   if (pipe(fds) != 0) return {};
@@ -325,12 +358,12 @@ Result runRow(const char* self, const std::string& message, const std::string& p
     try {
       selectProfiles(shm);
       const bus::Vendor ping = bus::parseVendor(ping_vendor);
-      pong = startPong(self, pong_vendor, domain, message, no_deadline);
+      pong = startPong(self, pong_vendor, domain, message, deadline);
       bool ok = false;
       if (message == "robot_state") {
-        ok = runPing(ping, domain, no_deadline ? kStateNoDeadline : kState, count, rate_hz, r);
+        ok = runPing(ping, domain, stateChannel(deadline), count, rate_hz, r);
       } else {
-        ok = runPing(ping, domain, no_deadline ? kPlanNoDeadline : kPlan, count, rate_hz, r);
+        ok = runPing(ping, domain, planChannel(deadline), count, rate_hz, r);
       }
       r.ok = ok ? 1 : 0;
     } catch (const bus::BusError& e) {
@@ -399,10 +432,12 @@ int main(int argc, char** argv) {
   if (shm_text != "off" && shm_text != "on" && shm_text != "both") {
     usage("--shm '" + shm_text + "': expected off, on or both");
   }
-  if (deadline_text != "table" && deadline_text != "none") {
-    usage("--deadline '" + deadline_text + "': expected table or none");
+  if (deadline_text != "table" && deadline_text != "vendor" && deadline_text != "none") {
+    usage("--deadline '" + deadline_text + "': expected table, vendor or none");
   }
-  const bool no_deadline = deadline_text == "none";
+  const DeadlineMode deadline = deadline_text == "none"     ? DeadlineMode::kNone
+                                : deadline_text == "vendor" ? DeadlineMode::kVendor
+                                                            : DeadlineMode::kTable;
   // the benchmarks' range of stride/bus/test_domains.hpp, away from every test's domain; by pid so
   // that two benchmark runs at once do not meet
   if (!domain_given) {
@@ -412,10 +447,8 @@ int main(int argc, char** argv) {
   try {
     if (role == "pong") {
       const bus::Vendor vendor = bus::parseVendor(dds);
-      if (messages_text == "locomotion_plan") {
-        return runPong(vendor, domain, no_deadline ? kPlanNoDeadline : kPlan);
-      }
-      return runPong(vendor, domain, no_deadline ? kStateNoDeadline : kState);
+      if (messages_text == "locomotion_plan") return runPong(vendor, domain, planChannel(deadline));
+      return runPong(vendor, domain, stateChannel(deadline));
     }
     std::vector<bool> shm_modes;
     if (shm_text != "on") shm_modes.push_back(false);
@@ -437,7 +470,7 @@ int main(int argc, char** argv) {
         for (const bool shm : shm_modes) {
           for (int k = 0; k < repeat; ++k) {
             Row row{message, ping_vendor, pong_vendor, shm, k, loadAverage1(), 0.0, {}};
-            row.r = runRow(argv[0], message, ping_vendor, pong_vendor, shm, no_deadline, domain,
+            row.r = runRow(argv[0], message, ping_vendor, pong_vendor, shm, deadline, domain,
                            count, rate_hz);
             row.load_after = loadAverage1();
             if (row.r.ok == 0) {

@@ -8,6 +8,8 @@ stride_add_test(NAME test_bus_bad_input SOURCES test_bad_input.cpp
                 LIBS stride::bus stride_idl_cyclone KIND unit AREA bus TIMEOUT 120)
 stride_add_test(NAME test_bus_no_alloc SOURCES test_no_alloc.cpp LIBS stride::bus
                 KIND unit AREA bus TIMEOUT 60)
+stride_add_test(NAME test_bus_local_deadline SOURCES test_local_deadline.cpp LIBS stride::bus
+                KIND unit AREA bus TIMEOUT 60)
 add_test(NAME test_stride_topic
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_stride_topic.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 stride_label_test(test_stride_topic unit bus)

@@ -75,7 +75,9 @@ struct ParticipantOptions {
 // Per-endpoint overrides of the topic table's QoS. Only tests use them (e.g. an incompatible
 // deadline); services take the table as it is.
 struct QosOverride {
+  // an overridden deadline is a DDS (matched) one unless deadline_watch says otherwise
   std::optional<std::chrono::nanoseconds> deadline{};
+  std::optional<DeadlineWatch> deadline_watch{};
   std::optional<Reliability> reliability{};
   std::optional<Durability> durability{};
   std::optional<std::int32_t> history_depth{};
@@ -173,6 +175,37 @@ struct EndpointConfig {
   std::shared_ptr<EndpointState> state;
 };
 
+// A deadline that stride::bus watches itself (DeadlineWatch::kLocal). renew() is the whole cost
+// in the hot path (one relaxed atomic store); a process-wide monitor thread, running while any
+// watch exists and waking every quarter of the shortest period (at least 1 ms), counts the
+// periods that passed without a renewal into the endpoint's deadline_missed. The clock starts at
+// the first renewal (the first write or the first accepted sample), as the vendors' do.
+class LocalDeadline {
+ public:
+  LocalDeadline(std::shared_ptr<EndpointState> state, std::chrono::nanoseconds period);
+  ~LocalDeadline();
+  LocalDeadline(const LocalDeadline&) = delete;
+  LocalDeadline& operator=(const LocalDeadline&) = delete;
+
+  void renew(std::int64_t now_ns) {
+    next_due_ns_.store(now_ns + period_ns_, std::memory_order_relaxed);
+  }
+  // Periods missed by now_ns (0 when none), advancing the clock past them; monitor thread only.
+  std::uint64_t collect(std::int64_t now_ns);
+  std::int64_t periodNs() const { return period_ns_; }
+  const std::shared_ptr<EndpointState>& sharedState() const { return state_; }
+
+ private:
+  std::shared_ptr<EndpointState> state_;
+  std::int64_t period_ns_;
+  std::atomic<std::int64_t> next_due_ns_{0};  // 0: not started
+};
+
+// The configuration a backend gets: a locally watched deadline is not handed to the vendor.
+// Returns nullptr, or the watch the endpoint must renew.
+std::unique_ptr<LocalDeadline> splitLocalDeadline(EndpointConfig& config,
+                                                  EndpointConfig& vendor_config);
+
 class WriterBackend {
  public:
   virtual ~WriterBackend() = default;
@@ -268,10 +301,12 @@ class Writer {
                                                                      : std::string());
       return false;
     }
-    const bool ok = backend_->write(&msg, seq_ + 1, detail::monotonicNowNs());
+    const std::int64_t now = detail::monotonicNowNs();
+    const bool ok = backend_->write(&msg, seq_ + 1, now);
     if (ok) {
       ++seq_;
       state_->countSample();
+      if (local_deadline_) local_deadline_->renew(now);
     } else {
       state_->countWriteFailure();
     }
@@ -292,12 +327,15 @@ class Writer {
     config_.ops = &detail::typeOps<T>();
     config_.state = std::make_shared<detail::EndpointState>(config_.topic.name);
     state_ = config_.state;
-    backend_ = participant.createWriter(config_);
+    detail::EndpointConfig vendor_config;
+    local_deadline_ = detail::splitLocalDeadline(config_, vendor_config);
+    backend_ = participant.createWriter(vendor_config);
   }
 
   detail::EndpointConfig config_;
   std::shared_ptr<detail::EndpointState> state_;
   std::uint64_t seq_{0};
+  std::unique_ptr<detail::LocalDeadline> local_deadline_;
   std::unique_ptr<detail::WriterBackend> backend_;
 };
 
@@ -366,7 +404,9 @@ class Reader final : private detail::ReaderSink {
     config_.state = std::make_shared<detail::EndpointState>(config_.topic.name);
     state_ = config_.state;
     backlog_.resize(static_cast<std::size_t>(config_.topic.qos.history_depth));
-    backend_ = participant.createReader(config_, *this);
+    detail::EndpointConfig vendor_config;
+    local_deadline_ = detail::splitLocalDeadline(config_, vendor_config);
+    backend_ = participant.createReader(vendor_config, *this);
   }
 
   void deliver(const void* plain) override {
@@ -382,6 +422,7 @@ class Reader final : private detail::ReaderSink {
       fresh_ = true;
     }
     state_->countSample();
+    if (local_deadline_) local_deadline_->renew(detail::monotonicNowNs());
     cv_.notify_all();
     std::lock_guard lock(callback_mutex_);
     if (callback_) {
@@ -404,7 +445,8 @@ class Reader final : private detail::ReaderSink {
   bool callback_set_{false};
   std::vector<T> backlog_;  // samples accepted before onData was set
   std::size_t backlog_next_{0}, backlog_count_{0};
-  std::unique_ptr<detail::ReaderBackend> backend_;  // last: destroyed first
+  std::unique_ptr<detail::LocalDeadline> local_deadline_;  // outlives the backend's deliveries
+  std::unique_ptr<detail::ReaderBackend> backend_;         // last: destroyed first
 };
 
 }  // namespace stride::bus

@@ -40,6 +40,7 @@ inline constexpr DomainRange kBench{223, 232};          // tests/bench (bus late
 inline constexpr int kTestBus = 100;          // test_bus: 100, 101 (domain isolation)
 inline constexpr int kTestBadInput = 110;     // test_bus_bad_input: 110..112
 inline constexpr int kTestNoAlloc = 120;      // test_bus_no_alloc
+inline constexpr int kTestLocalDeadline = 121;  // test_bus_local_deadline
 inline constexpr int kTestStrideTopic = 125;  // test_stride_topic.sh (a shell script: keep in step)
 inline constexpr int kTestContractDemoFast = 90;     // test_contract_demo, Fast DDS
 inline constexpr int kTestContractDemoCyclone = 91;  // test_contract_demo, Cyclone DDS
@@ -51,7 +52,8 @@ inline constexpr int kTestMixFirst = 71;         // the eight plant/mpc/wbc vend
 inline constexpr int kTestRogue = 79;            // the rogue participant (hostile input)
 
 static_assert(kBusUnit.contains(kTestBus + 1) && kBusUnit.contains(kTestBadInput + 2) &&
-              kBusUnit.contains(kTestNoAlloc) && kBusUnit.contains(kTestStrideTopic));
+              kBusUnit.contains(kTestNoAlloc) && kBusUnit.contains(kTestStrideTopic) &&
+              kBusUnit.contains(kTestLocalDeadline));
 static_assert(kConformanceTools.contains(kTestContractDemoFast) &&
               kConformanceTools.contains(kTestContractDemoCyclone) &&
               kConformanceTools.contains(kTestNetnsInterop));

@@ -18,12 +18,23 @@ namespace stride::bus {
 
 enum class Reliability : std::uint8_t { kBestEffort, kReliable };
 enum class Durability : std::uint8_t { kVolatile, kTransientLocal };
+// Who watches a deadline:
+// - kMatched: the DDS vendor. It is a DDS QoS, offered and requested, so a reader asking for a
+//   shorter deadline than a writer offers does not match (incompatible-QoS events on both sides).
+// - kLocal: stride::bus in this process. Misses are counted and reported exactly as for kMatched
+//   (status().deadline_missed, kDeadlineMissed events), found within a quarter period; the vendor
+//   sees no deadline, so it takes no part in matching. Two reasons for the 1 kHz streams: Fast DDS
+//   2.9 wakes its timer thread at every write and every receive of a deadline topic (about 6 of
+//   the 13 context switches of a ping-pong exchange), and Cyclone DDS 0.10 serves no topic with a
+//   deadline through shared memory. See docs/bus.md, "Deadlines".
+enum class DeadlineWatch : std::uint8_t { kMatched, kLocal };
 
 struct QosProfile {
   Reliability reliability{Reliability::kReliable};
   Durability durability{Durability::kVolatile};
   std::int32_t history_depth{1};         // keep-last N
   std::chrono::nanoseconds deadline{0};  // 0: no deadline
+  DeadlineWatch deadline_watch{DeadlineWatch::kMatched};
 };
 
 // A topic as the middleware sees it: name, DDS type and QoS.
@@ -49,9 +60,10 @@ constexpr Topic<T> makeTopic(std::string_view name, QosProfile qos) {
 
 namespace qos {
 using std::chrono::milliseconds;
-// 1 kHz state and command streams: reliable (lockstep must not lose a tick), latest only.
+// 1 kHz state and command streams: reliable (lockstep must not lose a tick), latest only; the
+// deadline is watched by the bus (see DeadlineWatch).
 inline constexpr QosProfile kStateStream{Reliability::kReliable, Durability::kVolatile, 1,
-                                         milliseconds(20)};
+                                         milliseconds(20), DeadlineWatch::kLocal};
 // planner output at tens of Hz, latest only.
 inline constexpr QosProfile kPlanStream{Reliability::kReliable, Durability::kVolatile, 1,
                                         milliseconds(100)};
