@@ -59,6 +59,9 @@ if(conformance_domain GREATER 68)
                       "beyond 10..69 (see stride/bus/test_domains.hpp)")
 endif()
 
+# The same cases with shared memory on, and the no-loss check (tests/conformance/shm).
+add_subdirectory(shm)
+
 # Self-test: a publisher that corrupts one field must make the pair fail, naming the field.
 add_test(NAME conformance.fields.detects_corruption
          COMMAND ${CMAKE_COMMAND} -E env STRIDE_CONFORMANCE_CORRUPT=1

@@ -6,6 +6,7 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <map>
@@ -19,6 +20,9 @@ namespace stride::bus::detail {
 namespace {
 
 std::string rcText(dds_return_t rc) { return dds_strretcode(rc); }
+
+// The history depth of a Cyclone reader of a volatile topic, at least (see CycloneReader).
+constexpr std::int32_t kVolatileReaderDepth = 16;
 
 // One explicitly configured domain per domain id and process, shared by its participants.
 std::mutex g_domains_mutex;
@@ -267,6 +271,15 @@ class CycloneReader final : public ReaderBackend {
     const dds_entity_t topic =
         context_->topic(config_.topic, msg::cyclone::VendorType<Plain>::descriptor());
     dds_qos_t* qos = makeQos(config_.topic.qos);
+    // keep-last-1 is what a stride Reader offers (takeLatest); the vendor reader keeps a few more,
+    // because Cyclone's iceoryx path stores every chunk that has arrived before it calls
+    // on_data_available once, so a reader cache of depth 1 overwrote samples (shm_no_loss found
+    // 3.5 % lost at 1 kHz); the listener takes them all, in order. Not for transient-local topics,
+    // whose depth is what a late joiner gets.
+    if (config_.topic.qos.durability == Durability::kVolatile) {
+      dds_qset_history(qos, DDS_HISTORY_KEEP_LAST,
+                       std::max<std::int32_t>(config_.topic.qos.history_depth, kVolatileReaderDepth));
+    }
     dds_listener_t* listener = dds_create_listener(this);
     dds_lset_data_available(listener, &onData);
     dds_lset_subscription_matched(listener, &onMatched);

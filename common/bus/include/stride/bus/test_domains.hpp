@@ -50,6 +50,9 @@ inline constexpr int kBenchBusLatency = 223;         // stride-bench-bus-latency
 inline constexpr int kTestSharedMulticast = 70;  // Fast DDS writer + two Cyclone readers, canary
 inline constexpr int kTestMixFirst = 71;         // the eight plant/mpc/wbc vendor mixes: 71..78
 inline constexpr int kTestRogue = 79;            // the rogue participant (hostile input)
+// shared memory (tests/conformance/shm, CMake arguments: keep in step)
+inline constexpr int kTestShmConformance = 136;  // conformance_shm.* (and 137 for `domains`)
+inline constexpr int kTestShmNoLoss = 138;       // shm_no_loss.*
 
 static_assert(kBusUnit.contains(kTestBus + 1) && kBusUnit.contains(kTestBadInput + 2) &&
               kBusUnit.contains(kTestNoAlloc) && kBusUnit.contains(kTestStrideTopic) &&
@@ -60,5 +63,6 @@ static_assert(kConformanceTools.contains(kTestContractDemoFast) &&
 static_assert(kBench.contains(kBenchBusLatency));
 static_assert(kReliability.contains(kTestSharedMulticast) && kReliability.contains(kTestMixFirst + 7) &&
               kReliability.contains(kTestRogue) && kTestMixFirst + 7 < kTestRogue);
+static_assert(kBusShm.contains(kTestShmConformance + 1) && kBusShm.contains(kTestShmNoLoss));
 
 }  // namespace stride::bus::test_domains
