@@ -21,14 +21,21 @@ namespace {
 
 std::string rcText(dds_return_t rc) { return dds_strretcode(rc); }
 
-// The history depth of a Cyclone reader of a volatile topic, at least (see CycloneReader).
-constexpr std::int32_t kVolatileReaderDepth = 16;
+// The history depth of a Cyclone reader of a volatile topic on a domain with shared memory. Cyclone
+// 0.10 makes the reader's iceoryx queue as long as its history depth; iceoryx discards the oldest
+// chunk of a full queue, and DDS reliability does not cover that path. So a keep-last-1 reader lost
+// every sample that arrived while the previous one was being delivered (shm_no_loss: 3.5 % at
+// 1 kHz), and 16 still lost bursts on the loaded machine. 256 is iceoryx 2.0's longest queue
+// (iox_cfg_max_subscriber_queue_capacity): 0.26 s of a 1 kHz stream. The listener takes every
+// sample in order, and a stride Reader still offers keep-last-1 (takeLatest).
+constexpr std::int32_t kShmVolatileReaderDepth = 256;
 
 // One explicitly configured domain per domain id and process, shared by its participants.
 std::mutex g_domains_mutex;
 struct DomainEntry {
   dds_entity_t handle{0};
   int users{0};
+  bool shared_memory{false};  // the profile turns Cyclone's iceoryx path on
 };
 std::map<int, DomainEntry> g_domains;
 
@@ -54,12 +61,14 @@ bool roudiAnswers() {
   return ok;
 }
 
-void acquireDomain(int domain_id, const std::string* profile) {
+// Returns whether the domain uses shared memory.
+bool acquireDomain(int domain_id, const std::string* profile) {
   std::lock_guard lock(g_domains_mutex);
   auto& entry = g_domains[domain_id];
-  if (entry.users++ > 0 || profile == nullptr) return;
+  if (entry.users++ > 0 || profile == nullptr) return entry.shared_memory;
   const std::string xml = readProfileFile(*profile);
-  if (enablesSharedMemory(xml) && !roudiAnswers()) {
+  entry.shared_memory = enablesSharedMemory(xml);
+  if (entry.shared_memory && !roudiAnswers()) {
     entry.users = 0;
     throw BusError("stride::bus: Cyclone DDS profile file '" + *profile +
                    "' turns shared memory on, but no iceoryx RouDi is running (start iox-roudi, "
@@ -73,6 +82,7 @@ void acquireDomain(int domain_id, const std::string* profile) {
                    "' (dds_create_domain: " + rcText(domain) + ")");
   }
   entry.handle = domain > 0 ? domain : 0;
+  return entry.shared_memory;
 }
 
 void releaseDomain(int domain_id) {
@@ -126,7 +136,7 @@ class CycloneContext {
  public:
   CycloneContext(const ParticipantOptions& options, const std::optional<std::string>& profile)
       : domain_id_(options.domain_id) {
-    acquireDomain(domain_id_, profile ? &*profile : nullptr);
+    shared_memory_ = acquireDomain(domain_id_, profile ? &*profile : nullptr);
     dds_qos_t* qos = dds_create_qos();
     dds_qset_entity_name(qos, options.name.c_str());
     participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain_id_), qos, nullptr);
@@ -165,6 +175,7 @@ class CycloneContext {
   }
 
   dds_entity_t participant() const { return participant_; }
+  bool sharedMemory() const { return shared_memory_; }
 
   // Reads the builtin publication/subscription topics; endpoints of this participant are left out.
   std::vector<DiscoveredEndpoint> discoveredEndpoints() {
@@ -202,6 +213,7 @@ class CycloneContext {
     msg::TypeId type_id{};
   };
   int domain_id_;
+  bool shared_memory_{false};
   dds_entity_t participant_{};
   std::mutex mutex_;
   std::map<std::string, TopicEntry> topics_;  // deleted with the participant
@@ -271,14 +283,12 @@ class CycloneReader final : public ReaderBackend {
     const dds_entity_t topic =
         context_->topic(config_.topic, msg::cyclone::VendorType<Plain>::descriptor());
     dds_qos_t* qos = makeQos(config_.topic.qos);
-    // keep-last-1 is what a stride Reader offers (takeLatest); the vendor reader keeps a few more,
-    // because Cyclone's iceoryx path stores every chunk that has arrived before it calls
-    // on_data_available once, so a reader cache of depth 1 overwrote samples (shm_no_loss found
-    // 3.5 % lost at 1 kHz); the listener takes them all, in order. Not for transient-local topics,
-    // whose depth is what a late joiner gets.
-    if (config_.topic.qos.durability == Durability::kVolatile) {
+    // with shared memory the reader's depth is its iceoryx queue (kShmVolatileReaderDepth); not
+    // for transient-local topics, whose depth is what a late joiner gets (and which stay on UDP)
+    if (context_->sharedMemory() && config_.topic.qos.durability == Durability::kVolatile) {
       dds_qset_history(qos, DDS_HISTORY_KEEP_LAST,
-                       std::max<std::int32_t>(config_.topic.qos.history_depth, kVolatileReaderDepth));
+                       std::max<std::int32_t>(config_.topic.qos.history_depth,
+                                              kShmVolatileReaderDepth));
     }
     dds_listener_t* listener = dds_create_listener(this);
     dds_lset_data_available(listener, &onData);

@@ -39,10 +39,9 @@ foreach(case_name IN LISTS conformance_cases)
       set_tests_properties(${test_name} PROPERTIES TIMEOUT 40 RESOURCE_LOCK stride_shm
                                                    FIXTURES_REQUIRED stride_roudi)
       # Known defect, shown by ctest as "Not Run (Disabled)": between two Cyclone DDS 0.10.2
-      # processes on iceoryx 2.0.3, a transient-local sample written before the reader exists never
-      # reaches it (0.10.2 has no SharedMemory/SubHistoryRequest, so a late iceoryx subscriber asks
-      # for no history), and every case's control channel is transient-local: all seven time out
-      # waiting for the other side. Fast DDS pairs and mixed pairs pass. docs/conformance.md.
+      # processes that both have shared memory on, the cases' control notes (reliable,
+      # transient-local, keep-last 32) never arrive, and all seven cases time out; with shared
+      # memory on one side only they pass. Fast DDS pairs and mixed pairs pass. docs/conformance.md.
       if(pub_vendor STREQUAL "cyclone" AND sub_vendor STREQUAL "cyclone")
         set_tests_properties(${test_name} PROPERTIES DISABLED TRUE)
       endif()
@@ -62,11 +61,4 @@ foreach(pub_vendor fast cyclone)
                                                  FIXTURES_REQUIRED stride_roudi)
   endforeach()
 endforeach()
-# Known defect, shown by ctest as "Not Run (Disabled)": Cyclone DDS 0.10.2 over iceoryx 2.0.3 loses
-# samples of reliable topics when the reader's iceoryx thread is starved for longer than its
-# 256-chunk queue lasts (about 0.26 s at 1 kHz): the oldest chunks are discarded and DDS
-# reliability does not cover that path. Measured on the loaded 2-core machine (load 10-20): 5, 32
-# and 3118 of 10000 samples lost in three runs, none in another; UDP loses none. Run it by hand
-# with `ctest -R shm_no_loss.cyclone_to_cyclone -C any` after removing this line, or
-# tests/conformance/shm/no_loss.sh. docs/conformance.md, "Shared memory".
-set_tests_properties(shm_no_loss.cyclone_to_cyclone PROPERTIES DISABLED TRUE)
+
