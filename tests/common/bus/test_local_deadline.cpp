@@ -1,6 +1,6 @@
 // Deadlines that stride::bus watches itself (DeadlineWatch::kLocal, the 1 kHz state streams of the
 // topic table), on each backend in one process: misses are counted on both sides once the writer
-// stops and never while it keeps its period, and a local deadline takes no part in matching (a
+// stops (one per elapsed period) and not while it keeps its period, and a local deadline takes no part in matching (a
 // reader watching a shorter local deadline still matches and gets data, where a vendor deadline
 // would make the pair incompatible).
 #include <gtest/gtest.h>
@@ -69,32 +69,40 @@ TEST_P(LocalDeadlineTest, MissesCountOnBothSidesOnlyAfterTheWriterStops) {
   msg::RobotState got;
   ASSERT_TRUE(eventually([&] { return writer.write(msg::RobotState{}) && reader.waitFor(got, 2ms); },
                          5000ms));
-  // every 2 ms for 200 ms: ten periods of 20 ms kept, no miss (a loaded machine may stall a
-  // write by more than 18 ms only in the rarest case; measured 0 misses here)
+  // Writes every 2 ms keep the 20 ms deadline: no miss. Measured 0 here; a thread of a machine
+  // loaded far beyond its cores can wait for the CPU longer than the 18 ms of slack (seen once, 2
+  // misses at load 15), hence the bound of 2 wherever the writer is meant to be on time.
+  constexpr std::uint64_t kStalls = 2;
   for (int i = 0; i < 100; ++i) {
     ASSERT_TRUE(writer.write(msg::RobotState{}));
     std::this_thread::sleep_for(2ms);
   }
-  EXPECT_EQ(writer.status().deadline_missed, 0u);
-  EXPECT_EQ(reader.status().deadline_missed, 0u);
-  // silence: 300 ms is 15 periods; the monitor reports within a quarter period
+  const auto w0 = writer.status().deadline_missed, r0 = reader.status().deadline_missed;
+  EXPECT_LE(w0, kStalls);
+  EXPECT_LE(r0, kStalls);
+  // silence: every 20 ms that pass count one miss on each side, reported within a quarter period
+  const auto silence_start = std::chrono::steady_clock::now();
   std::this_thread::sleep_for(300ms);
-  const auto w = writer.status().deadline_missed, r = reader.status().deadline_missed;
-  EXPECT_GE(w, 12u);
-  EXPECT_LE(w, 16u);
-  EXPECT_GE(r, 12u);
-  EXPECT_LE(r, 16u);
+  const auto periods = static_cast<std::uint64_t>(
+      (std::chrono::steady_clock::now() - silence_start) / 20ms);  // 15 when the sleep is on time
+  const auto w = writer.status().deadline_missed - w0, r = reader.status().deadline_missed - r0;
+  EXPECT_GE(w + 3, periods);  // the last period may not be reported yet, the first began early
+  EXPECT_LE(w, periods + 1);
+  EXPECT_GE(r + 3, periods);
+  EXPECT_LE(r, periods + 1);
+  EXPECT_GE(w, 10u);
+  EXPECT_GE(r, 10u);
   EXPECT_GE(reader_events.load(), 1);
   // writing again stops the count
   ASSERT_TRUE(writer.write(msg::RobotState{}));
   ASSERT_TRUE(reader.waitFor(got, 1000ms));
-  std::this_thread::sleep_for(5ms);
+  std::this_thread::sleep_for(10ms);  // a miss collected just before the write is reported by now
   const auto w2 = writer.status().deadline_missed;
   for (int i = 0; i < 25; ++i) {
     ASSERT_TRUE(writer.write(msg::RobotState{}));
     std::this_thread::sleep_for(2ms);
   }
-  EXPECT_EQ(writer.status().deadline_missed, w2);
+  EXPECT_LE(writer.status().deadline_missed, w2 + kStalls);
 }
 
 TEST_P(LocalDeadlineTest, ALocalDeadlineTakesNoPartInMatching) {
