@@ -39,6 +39,24 @@ std::string_view freshName(const char* base) {
   return *names.back();
 }
 
+// Writes count samples, pause apart, and returns how many deadline periods the writing itself
+// left without a sample: the sum over the gaps between consecutive writes of floor(gap / period).
+// 0 when the thread kept its pace; on a machine loaded far beyond its cores a write can wait
+// longer than the period for the CPU, and those misses are real.
+std::uint64_t writeEvery(bus::Writer<msg::RobotState>& writer, int count,
+                         std::chrono::milliseconds pause, std::chrono::milliseconds period) {
+  std::uint64_t allowed = 0;
+  auto last = std::chrono::steady_clock::now();
+  for (int i = 0; i < count; ++i) {
+    EXPECT_TRUE(writer.write(msg::RobotState{}));
+    const auto now = std::chrono::steady_clock::now();
+    allowed += static_cast<std::uint64_t>((now - last) / period);
+    last = now;
+    std::this_thread::sleep_for(pause);
+  }
+  return allowed;
+}
+
 class LocalDeadlineTest : public ::testing::TestWithParam<Vendor> {
  protected:
   std::unique_ptr<bus::Participant> participant(const char* name) {
@@ -69,17 +87,13 @@ TEST_P(LocalDeadlineTest, MissesCountOnBothSidesOnlyAfterTheWriterStops) {
   msg::RobotState got;
   ASSERT_TRUE(eventually([&] { return writer.write(msg::RobotState{}) && reader.waitFor(got, 2ms); },
                          5000ms));
-  // Writes every 2 ms keep the 20 ms deadline: no miss. Measured 0 here; a thread of a machine
-  // loaded far beyond its cores can wait for the CPU longer than the 18 ms of slack (seen once, 2
-  // misses at load 15), hence the bound of 2 wherever the writer is meant to be on time.
-  constexpr std::uint64_t kStalls = 2;
-  for (int i = 0; i < 100; ++i) {
-    ASSERT_TRUE(writer.write(msg::RobotState{}));
-    std::this_thread::sleep_for(2ms);
-  }
+  // Writes every 2 ms keep the 20 ms deadline: no miss (measured 0), except where a write itself
+  // came more than a period after the one before (+1: the delivery of the sample after such a gap
+  // may be later still on the reader's side).
+  const std::uint64_t stalls = writeEvery(writer, 100, 2ms, 20ms);
   const auto w0 = writer.status().deadline_missed, r0 = reader.status().deadline_missed;
-  EXPECT_LE(w0, kStalls);
-  EXPECT_LE(r0, kStalls);
+  EXPECT_LE(w0, stalls);
+  EXPECT_LE(r0, stalls + 1);
   // silence: every 20 ms that pass count one miss on each side, reported within a quarter period
   const auto silence_start = std::chrono::steady_clock::now();
   std::this_thread::sleep_for(300ms);
@@ -98,11 +112,8 @@ TEST_P(LocalDeadlineTest, MissesCountOnBothSidesOnlyAfterTheWriterStops) {
   ASSERT_TRUE(reader.waitFor(got, 1000ms));
   std::this_thread::sleep_for(10ms);  // a miss collected just before the write is reported by now
   const auto w2 = writer.status().deadline_missed;
-  for (int i = 0; i < 25; ++i) {
-    ASSERT_TRUE(writer.write(msg::RobotState{}));
-    std::this_thread::sleep_for(2ms);
-  }
-  EXPECT_LE(writer.status().deadline_missed, w2 + kStalls);
+  const std::uint64_t stalls2 = writeEvery(writer, 25, 2ms, 20ms);
+  EXPECT_LE(writer.status().deadline_missed, w2 + stalls2);
 }
 
 TEST_P(LocalDeadlineTest, ALocalDeadlineTakesNoPartInMatching) {
@@ -119,14 +130,11 @@ TEST_P(LocalDeadlineTest, ALocalDeadlineTakesNoPartInMatching) {
   EXPECT_EQ(writer.status().incompatible_qos, 0u);
   EXPECT_EQ(reader.status().incompatible_qos, 0u);
   // the reader's own 5 ms deadline is watched: writes every 10 ms miss it once or twice each,
-  // while the writer's 20 ms is kept (measured 0; a sleep overrun past 20 ms on a machine loaded
-  // far beyond its cores gave 1 once, hence the bound of 2)
-  for (int i = 0; i < 10; ++i) {
-    ASSERT_TRUE(writer.write(msg::RobotState{}));
-    std::this_thread::sleep_for(10ms);
-  }
+  // while the writer's 20 ms is kept, but for writes that themselves came late
+  const auto w_before = writer.status().deadline_missed;
+  const std::uint64_t stalls = writeEvery(writer, 10, 10ms, 20ms);
   EXPECT_GE(reader.status().deadline_missed, 10u);
-  EXPECT_LE(writer.status().deadline_missed, 2u);
+  EXPECT_LE(writer.status().deadline_missed - w_before, stalls);
 }
 
 INSTANTIATE_TEST_SUITE_P(Vendors, LocalDeadlineTest,

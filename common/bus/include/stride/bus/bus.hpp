@@ -176,9 +176,10 @@ struct EndpointConfig {
 };
 
 // A deadline that stride::bus watches itself (DeadlineWatch::kLocal). renew() is the whole cost
-// in the hot path (one relaxed atomic store); a process-wide monitor thread, running while any
+// in the hot path (one relaxed atomic exchange); a process-wide monitor thread, running while any
 // watch exists and waking every quarter of the shortest period (at least 1 ms), counts the
-// periods that passed without a renewal into the endpoint's deadline_missed. The clock starts at
+// periods that passed without a renewal into the endpoint's deadline_missed (and a late renewal
+// counts those the monitor has not). The clock starts at
 // the first renewal (the first write or the first accepted sample), as the vendors' do.
 class LocalDeadline {
  public:
@@ -187,8 +188,13 @@ class LocalDeadline {
   LocalDeadline(const LocalDeadline&) = delete;
   LocalDeadline& operator=(const LocalDeadline&) = delete;
 
+  // A renewal after the due time counts the periods the monitor has not counted yet, so a miss
+  // is never lost to a monitor thread that did not run between the due time and the renewal.
   void renew(std::int64_t now_ns) {
-    next_due_ns_.store(now_ns + period_ns_, std::memory_order_relaxed);
+    const std::int64_t due = next_due_ns_.exchange(now_ns + period_ns_, std::memory_order_relaxed);
+    if (due != 0 && now_ns >= due) {
+      state_->deadlineMissed(static_cast<std::uint64_t>((now_ns - due) / period_ns_) + 1);
+    }
   }
   // Periods missed by now_ns (0 when none), advancing the clock past them; monitor thread only.
   std::uint64_t collect(std::int64_t now_ns);
