@@ -6,14 +6,15 @@
      a one-line error when no RouDi answers. Cyclone uses iceoryx only between Cyclone endpoints on
      this host whose QoS iceoryx can serve (keep-last, volatile or transient-local with a short
      history, and no deadline: see docs/bus.md, "Shared memory"); all others, and every Fast DDS
-     peer, go over UDP on 127.0.0.1 as with the loopback profile. -->
+     peer, go over UDP on 127.0.0.1 as with the loopback profile, whose settings (AllowMulticast
+     spdp included) this file repeats. -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain Id="any">
     <General>
       <Interfaces>
         <NetworkInterface address="127.0.0.1" multicast="true"/>
       </Interfaces>
-      <AllowMulticast>true</AllowMulticast>
+      <AllowMulticast>spdp</AllowMulticast>
     </General>
     <Discovery>
       <ParticipantIndex>auto</ParticipantIndex>
