@@ -58,8 +58,8 @@ set(STRIDE_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 # Libraries first, then the processes that use them. A component folder joins the build
 # as soon as it has a CMakeLists.txt.
 stride_add_subdirectories(
-  common/math common/model common/qp idl common/bus
-  plant services/perception services/mpc services/wbc services/planners viewer
+  common/math common/model common/qp idl common/bus common/app common/interface
+  plant services/perception services/mpc services/wbc services/planners sim viewer
   experiments/campaign)
 
 if(STRIDE_BUILD_TESTS)

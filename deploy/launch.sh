@@ -346,11 +346,27 @@ stop_all() {
   done
 }
 
+# The services that take part in the plant's lockstep handshake with a LockstepAck (the planners;
+# docs/deploy.md "Lockstep"): the plant waits for those of them that run.
+LOCKSTEP_ACKERS=(mpc wmg hlip perception)
+plant_ack_from() {
+  local svc list=""
+  for svc in "${LOCKSTEP_ACKERS[@]}"; do
+    [[ -n "${is_service[$svc]:-}" ]] && list+="${list:+,}$svc"
+  done
+  printf '%s' "$list"
+}
+
 # Builds the command and environment of one service into the arrays cmd and env_list.
 compose() {
   local svc="$1" vendor="${vendor_of[$1]}" arg
   cmd=("$bin_dir/stride-$svc" --dds "$vendor" --domain "$domain")
   [[ -n "$scenario" ]] && cmd+=(--scenario "$scenario")
+  if [[ "$svc" == plant && "${extra_args[plant]:-}" != *--ack-from* ]]; then
+    local acks
+    acks="$(plant_ack_from)"
+    [[ -n "$acks" ]] && cmd+=(--ack-from "$acks")
+  fi
   if [[ -n "${extra_args[$svc]:-}" ]]; then
     local IFS=$'\x1f'
     for arg in ${extra_args[$svc]}; do cmd+=("$arg"); done

@@ -10,16 +10,17 @@ add_library(stride_plant STATIC
   src/plant.cpp
   src/scenario.cpp
   src/height_scanner.cpp
-  src/scenario_run.cpp)
+  src/scenario_run.cpp
+  src/node.cpp)
 add_library(stride::plant ALIAS stride_plant)
 target_include_directories(stride_plant PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(stride_plant
-  PUBLIC stride::model stride::math Eigen3::Eigen
-  PRIVATE PkgConfig::ODE yaml-cpp nlohmann_json::nlohmann_json)
+  PUBLIC stride::model stride::math stride::app stride::interface stride::msg Eigen3::Eigen
+  PRIVATE PkgConfig::ODE nlohmann_json::nlohmann_json)
 target_compile_definitions(stride_plant PUBLIC STRIDE_PLANT_SCENARIO_DIR="${STRIDE_SOURCE_DIR}/deploy/scenarios")
 
 if(TARGET stride::bus)
-  add_library(stride_plant_io STATIC app/message_io.cpp app/service.cpp)
+  add_library(stride_plant_io STATIC app/service.cpp)
   add_library(stride::plant_io ALIAS stride_plant_io)
   target_include_directories(stride_plant_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
   target_link_libraries(stride_plant_io PUBLIC stride::plant stride::bus stride::msg)

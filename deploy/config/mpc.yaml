@@ -3,7 +3,7 @@
 T_s: 0.04          # prediction time step, s
 N: 14              # horizon
 N_le: 3            # stages with the leg-extension constraint
-T_st: 0.38         # stance duration (fixed-timing single-support gait), s
+# T_st (0.38 s) is in gait.yaml: the gait state machine and every planner share it.
 
 Q_p: [8.0e2, 2.0e3, 3.0e4]
 gamma_p: 1.0
@@ -25,17 +25,19 @@ r_max: [0.4, 0.3]    # leg extension bound at a touchdown stage, m
 M_b: 10.0            # big-M of the leg-extension constraint, m
 w_min: 0.08          # leg-crossing guard: lateral clearance of the landing foot, m
 
-mu: 0.5              # friction coefficient of the line foot
-F_z_max: 1000.0      # N
+mu: 0.5              # friction coefficient of the line foot (tsc.yaml 0.6, the plant 1.0)
+F_z_max: 500.0       # N, the same as tsc.yaml: the planner never plans a force the controller refuses
 
 h_c: 0.0             # CoM height above the terrain, m (0: the model's nominal height)
 step_width: 0.2      # nominal lateral foot spacing used by the foothold reference, m
 foothold_reference: capture_point   # or hlip
+terrain_source: stance_plane   # the plane of eq. (10): the stance foot's plane at its touchdown (the
+                               # paper's), or "estimate": perception's, with that as the fallback
 
 discretization: forward_euler   # the paper's; or zero_order_hold
 # Not in the paper (0 = off): integrates the gap between measured and predicted ṗ_c, Θ̇ as an
 # unmodeled acceleration added to d. It absorbs persistent pushes and forward Euler's lever-arm lag.
-disturbance_gain: 0.3
+disturbance_gain: 0.0
 
 qp_max_iterations: 50
 qp_tolerance: 1.0e-6
@@ -43,5 +45,7 @@ warm_start: false    # true: start the IPM from the previous solution (better me
 failure_dump_dir: ""   # "" = <temp>/stride-mpc
 max_failure_dumps: 5
 
-rate_hz: 50.0          # LocomotionPlan publishing rate of stride-mpc
-input_timeout_s: 0.1   # RobotState older than this makes the service degraded
+rate_hz: 50.0          # LocomotionPlan rate of stride-mpc: sim time in lockstep, wall time in realtime
+input_timeout_s: 0.1   # realtime: a RobotState older than this (wall time) makes the service degraded
+terrain_timeout_s: 0.5 # a TerrainEstimate older than this (sim time) is not used: the MPC falls back
+                       # to the plane of the stance foot at its touchdown

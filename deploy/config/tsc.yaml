@@ -7,13 +7,13 @@ K_P_t: [100, 100, 100, 10, 10, 20]
 K_D_t: [30, 30, 50, 50, 50, 50]
 K_P_sw: [350, 350, 560, 70, 70]
 K_D_sw: [10, 10, 17, 7, 7]
-K_P_q: 1        # joint posture
-K_D_q: 0.2
+K_P_q: 20       # joint posture (Table II: 1/0.2; raised, docs/wbc.md "Where stride departs")
+K_D_q: 9
 K_D_CM: 3       # centroidal angular momentum damping, k̇_G = −K_D k_G
 
 # objective weights of eq. (TSC)
 Q_t: 1
-Q_sw: 0.7
+Q_sw: 5          # Table II: 0.7; raised, docs/wbc.md "Where stride departs"
 Q_q: 0.02
 Q_qdd: 0.005
 Q_CM: 0.3
@@ -28,8 +28,14 @@ contact:
   F_z_max: 500
   roll_free: true   # the foot may roll about its heel-toe line (no roll row in J_c q̈ + J̇_c q̇ = 0)
 
-swing:
-  height: 0.08  # swing-foot clearance at mid-swing (m)
+swing:                 # the swing foot's reference (docs/wbc.md "Swing")
+  height: 0.08           # apex clearance above the higher of lift-off and landing (m)
+  pitch_blend: 0.3       # last fraction of the swing over which the foot pitches to the foothold
+  min_replan_time: 0.03  # s before touchdown after which a moved foothold is ignored
+  touchdown_speed: 0.1   # m/s of descent with which the foot reaches the foothold
+
+weight_shift:            # start-up: double support before the first lift-off (gait.yaml: duration)
+  fraction: 0.6          # of the way from the support centre to the first stance foot
 
 # posture reference: the model's <stride_nominal_posture> unless q_nominal (18 values, URDF joint
 # order) is given here. Arm-swing heuristic (Section III-H):

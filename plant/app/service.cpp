@@ -4,12 +4,13 @@
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
+#include <map>
 #include <mutex>
-#include <set>
 #include <thread>
 
-#include "message_io.hpp"
-#include "stride/plant/scenario_run.hpp"
+#include "stride/app/exit_codes.hpp"
+#include "stride/interface/time.hpp"
+#include "stride/plant/node.hpp"
 
 namespace stride::plant {
 namespace {
@@ -20,278 +21,169 @@ double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// Everything the service writes, and the one place that decides what is due after a tick.
-struct Outputs {
-  bus::Writer<msg::RobotState> state;
-  bus::Writer<msg::ContactWrenches> contacts;
-  bus::Writer<msg::HeightScan> scan;
-  bus::Writer<msg::SimClock> clock;
-  bus::Writer<msg::ServiceHealth> health;
-  bus::Writer<msg::VelocityCommand> velocity;
-  msg::RobotState state_msg{};
-  msg::ContactWrenches contacts_msg{};
-  msg::HeightScan scan_msg{};
-  msg::SimClock clock_msg{};
-  msg::ServiceHealth health_msg{};
-  msg::VelocityCommand velocity_msg{};
-
-  explicit Outputs(bus::Participant& p)
-      : state(p, bus::topics::kRobotState),
-        contacts(p, bus::topics::kContactWrenches),
-        scan(p, bus::topics::kHeightScan),
-        clock(p, bus::topics::kSimClock),
-        health(p, bus::topics::kServiceHealth),
-        velocity(p, bus::topics::kVelocityCommand) {}
-};
-
 }  // namespace
 
 int runPlantService(const ServiceOptions& options, const model::RobotModel& robot,
                     bus::Participant& participant) {
+  namespace topics = bus::topics;
   const Scenario& sc = options.scenario;
-  const PlantModel plant_model(robot, sc.physics);
-  ScenarioRun run(sc, plant_model);
-  const bool lockstep = sc.mode == RunMode::kLockstep;
+  PlantNode node(sc, robot);
   auto say = [&](const std::string& line) {
     if (!options.quiet) std::fprintf(stderr, "stride-plant: %s\n", line.c_str());
   };
 
-  Outputs out(participant);
-  bus::Reader<msg::JointCommand> cmd_in(participant, bus::topics::kJointCommand);
-  bus::Reader<msg::Disturbance> dist_in(participant, bus::topics::kDisturbance);
-  bus::Reader<msg::LockstepAck> ack_in(participant, bus::topics::kLockstepAck);
+  bus::Writer<msg::RobotState> state_out(participant, topics::kRobotState);
+  bus::Writer<msg::ContactWrenches> contacts_out(participant, topics::kContactWrenches);
+  bus::Writer<msg::HeightScan> scan_out(participant, topics::kHeightScan);
+  bus::Writer<msg::SimClock> clock_out(participant, topics::kSimClock);
+  bus::Writer<msg::ServiceHealth> health_out(participant, topics::kServiceHealth);
+  bus::Writer<msg::VelocityCommand> velocity_out(participant, topics::kVelocityCommand);
+  bus::Reader<msg::JointCommand> cmd_in(participant, topics::kJointCommand);
+  bus::Reader<msg::Disturbance> dist_in(participant, topics::kDisturbance);
+  bus::Reader<msg::LockstepAck> ack_in(participant, topics::kLockstepAck);
+  bus::Reader<msg::GaitState> gait_in(participant, topics::kGaitState);
+  bus::Reader<msg::LocomotionPlan> plan_in(participant, topics::kLocomotionPlan);
 
-  // disturbances and lockstep acks arrive on middleware threads; queue them for the loop
+  // disturbances and lockstep acks arrive on middleware threads, every one of them matters
   std::mutex mutex;
   std::condition_variable ack_cv;
-  std::deque<DisturbanceEvent> pending_disturbances;
-  std::set<std::pair<uint64_t, std::string>> acks;
+  std::deque<msg::Disturbance> disturbances;
+  std::deque<msg::LockstepAck> acks;
   dist_in.onData([&](const msg::Disturbance& d) {
     std::lock_guard lock(mutex);
-    pending_disturbances.push_back(io::readDisturbance(d));
+    disturbances.push_back(d);
   });
   ack_in.onData([&](const msg::LockstepAck& a) {
     {
       std::lock_guard lock(mutex);
-      acks.emplace(a.tick, std::string(a.service.view()));
+      acks.push_back(a);
     }
     ack_cv.notify_all();
   });
+  auto drainEvents = [&] {
+    std::lock_guard lock(mutex);
+    while (!disturbances.empty()) {
+      node.onDisturbance(disturbances.front());
+      disturbances.pop_front();
+    }
+    while (!acks.empty()) {
+      node.onLockstepAck(acks.front());
+      acks.pop_front();
+    }
+  };
+  msg::GaitState gait;
+  msg::LocomotionPlan plan;
+  auto takeRecords = [&] {
+    if (gait_in.takeLatest(gait)) node.onGaitState(gait);
+    if (plan_in.takeLatest(plan)) node.onPlan(plan);
+  };
 
   const auto t0 = Clock::now();
-  uint64_t tick_overruns = 0, stale_episodes = 0, messages_in = 0, messages_out = 0;
-  double loop_time_us = 0.0;  // the last tick's step + publish compute time
-  std::string health_reason;
-  msg::HealthMode health_mode = msg::HealthMode::HEALTH_OK;
-
+  PlantOutputs out;
   auto publish = [&](bool force_state) {
-    const PlantState& s = run.state();
-    if (force_state || run.stateDue()) {
-      io::writeRobotState(s, out.state_msg);
-      messages_out += out.state.write(out.state_msg);
-    }
-    if (run.contactDue()) {
-      io::writeContactWrenches(s, out.contacts_msg);
-      messages_out += out.contacts.write(out.contacts_msg);
-    }
-    if (run.clockDue()) {
-      out.clock_msg.header.sim_time_ns = io::toNs(s.time);
-      out.clock_msg.header.source_id.assign(io::kSourceId);
-      out.clock_msg.tick = s.tick;
-      out.clock_msg.sim_time_ns = io::toNs(s.time);
-      out.clock_msg.step_s = sc.physics.dt;
-      out.clock_msg.lockstep = lockstep;
-      const double wall = secondsSince(t0);
-      out.clock_msg.real_time_factor = wall > 0.0 ? s.time / wall : 0.0;
-      messages_out += out.clock.write(out.clock_msg);
-    }
-    if (run.scanDue()) {
-      io::writeHeightScan(run.scan(), out.scan_msg);
-      messages_out += out.scan.write(out.scan_msg);
-    }
-    if (run.velocityCommandDue()) {
-      io::writeVelocityCommand(run.velocityCommandAt(s.time), s.time, out.velocity_msg);
-      messages_out += out.velocity.write(out.velocity_msg);
-    }
-    if (run.healthDue()) {
-      msg::ServiceHealth& h = out.health_msg;
-      h.header.sim_time_ns = io::toNs(s.time);
-      h.header.source_id.assign(io::kSourceId);
-      h.service.assign("plant");
-      h.mode = health_mode;
-      h.reason.assign(health_reason);
-      h.messages_in = messages_in;
-      h.messages_out = messages_out;
-      h.deadline_missed = run.deadlineMissesTotal() + cmd_in.status().deadline_missed;
-      h.rejected_invalid = cmd_in.status().rejected_invalid;
-      h.fallbacks = run.fallbackTicks();  // realtime ticks on a held command or on damping
-      h.solver_failures = 0;
-      h.loop_time_us = loop_time_us;
-      messages_out += out.health.write(h);
-    }
-  };
-  auto drainDisturbances = [&] {
-    std::lock_guard lock(mutex);
-    while (!pending_disturbances.empty()) {
-      run.injectDisturbance(pending_disturbances.front());
-      pending_disturbances.pop_front();
+    node.collectOutputs(force_state, secondsSince(t0), out);
+    if (out.state && state_out.write(out.state_msg)) node.statePublished(state_out.lastSeq());
+    if (out.contacts) (void)contacts_out.write(out.contacts_msg);
+    if (out.clock) (void)clock_out.write(out.clock_msg);
+    if (out.scan) (void)scan_out.write(out.scan_msg);
+    if (out.velocity) (void)velocity_out.write(out.velocity_msg);
+    if (out.health) {
+      const auto c = cmd_in.status();
+      out.health_msg.rejected_invalid += c.rejected_invalid;
+      out.health_msg.deadline_missed += c.deadline_missed;
+      (void)health_out.write(out.health_msg);
     }
   };
 
-  PlantCommand command = run.plant().makeCommand();
-  PlantCommand incoming = run.plant().makeCommand();
   msg::JointCommand cmd_msg{};
   std::string end_reason = "duration";
-  int exit_code = kExitOk;
+  int exit_code = app::kExitOk;
   say("scenario '" + sc.name + "' (" + sc.source + "), mode " + toString(sc.mode) + ", " +
       std::to_string(sc.duration) + " s");
 
-  if (lockstep) {
+  if (node.lockstep()) {
     publish(true);
     const auto timeout = std::chrono::duration<double>(sc.lockstep.timeout_s);
-    while (!run.finished()) {
+    const Clock::duration republish = std::chrono::milliseconds(100);
+    while (!node.finished()) {
       if (options.stop && options.stop->load()) {
         end_reason = "interrupted";
         break;
       }
-      drainDisturbances();
-      // a tick whose state went out waits for the command answering it (JointCommand.state_seq)
-      if (run.stateDue() || run.state().tick == 0) {
-        // Answers to any copy of this tick's state count: while waiting, the state is re-sent
-        // every 100 ms for a reader that matched late (DDS discovery) or lost a sample. The copies
-        // are identical, so the trajectory does not depend on which one is answered.
-        const uint64_t expected = out.state.lastSeq();
-        const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(timeout);
-        const Clock::duration republish = std::chrono::milliseconds(100);
-        bool answered = false;
-        while (!answered) {
-          const auto left = deadline - Clock::now();
-          if (left <= Clock::duration::zero()) break;
-          if (!cmd_in.waitFor(cmd_msg, std::min(left, republish))) {
-            if (deadline - Clock::now() > Clock::duration::zero())
-              messages_out += out.state.write(out.state_msg);
-            continue;
-          }
-          ++messages_in;
-          if (cmd_msg.state_seq < expected || cmd_msg.state_seq > out.state.lastSeq())
-            continue;  // an answer to an older tick's state
-          if (!io::readJointCommand(cmd_msg, incoming)) {
-            run.countInvalidCommand();
-            continue;
-          }
-          command = incoming;
-          answered = true;
-        }
-        const uint64_t tick = run.state().tick;
-        for (const std::string& who : sc.lockstep.ack_from) {
-          if (!answered) break;
-          std::unique_lock lock(mutex);
-          if (!ack_cv.wait_until(lock, deadline, [&] { return acks.count({tick, who}) > 0; })) {
-            answered = false;
-            end_reason =
-                "timeout: no LockstepAck for tick " + std::to_string(tick) + " from '" + who + "'";
-          }
-        }
-        if (!sc.lockstep.ack_from.empty()) {
-          std::lock_guard lock(mutex);
-          acks.erase(acks.begin(), acks.upper_bound({tick, std::string(1, '\x7f')}));
-        }
-        if (!answered) {
-          if (end_reason == "duration")
-            end_reason = "timeout: no JointCommand answering RobotState seq " +
-                         std::to_string(expected) + " (tick " + std::to_string(run.state().tick) +
-                         ") from '" + sc.lockstep.command_source + "' within " +
-                         std::to_string(sc.lockstep.timeout_s) + " s";
-          std::fprintf(stderr, "stride-plant: lockstep %s\n", end_reason.c_str());
-          exit_code = kExitLockstepTimeout;
+      // Wait for the command answering this tick's state and for the acks owed. Answers to any
+      // copy of the state count: while waiting, the state is re-sent every 100 ms for a reader
+      // that matched late (DDS discovery) or lost a sample; the copies are identical, so the
+      // trajectory does not depend on which one is answered.
+      const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(timeout);
+      auto next_resend = Clock::now() + republish;
+      bool ready = false;
+      while (true) {
+        drainEvents();
+        if (node.commandReady() && node.acksReady()) {
+          ready = true;
           break;
         }
+        const auto now = Clock::now();
+        if (now >= deadline) break;
+        if (now >= next_resend) {
+          if (state_out.write(out.state_msg)) node.statePublished(state_out.lastSeq());
+          next_resend = now + republish;
+        }
+        const auto wait = std::min({deadline - now, next_resend - now,
+                                    Clock::duration(std::chrono::milliseconds(50))});
+        if (!node.commandReady()) {
+          if (cmd_in.waitFor(cmd_msg, wait)) node.onJointCommand(cmd_msg, interface::wallNowNs());
+        } else {
+          std::unique_lock lock(mutex);
+          ack_cv.wait_for(lock, wait, [&] { return !acks.empty(); });
+        }
       }
-      const auto tick_start = Clock::now();
-      run.step(command);
+      if (!ready) {
+        const std::string who = node.waitingFor();
+        end_reason = node.commandReady()
+                         ? "timeout: no LockstepAck for tick " +
+                               std::to_string(node.run().state().tick) + " from '" + who + "'"
+                         : "timeout: no JointCommand answering RobotState seq " +
+                               std::to_string(out.state_msg.header.seq) + " (tick " +
+                               std::to_string(node.run().state().tick) + ") from '" + who +
+                               "' within " + std::to_string(sc.lockstep.timeout_s) + " s";
+        std::fprintf(stderr, "stride-plant: lockstep %s\n", end_reason.c_str());
+        exit_code = app::kExitLockstepTimeout;
+        break;
+      }
+      takeRecords();
+      node.stepLockstep();
       publish(false);
-      loop_time_us = 1e6 * secondsSince(tick_start);
     }
   } else {
     // wait (bounded) for a first command so the robot does not start on the damping fallback
     const auto start_deadline = Clock::now() + std::chrono::duration<double>(sc.lockstep.timeout_s);
-    bool have_command = false;
-    while (!have_command && Clock::now() < start_deadline) {
+    while (!node.haveCommand() && Clock::now() < start_deadline &&
+           !(options.stop && options.stop->load())) {
       publish(true);
-      if (cmd_in.waitFor(cmd_msg, std::chrono::milliseconds(10)) &&
-          io::readJointCommand(cmd_msg, incoming)) {
-        command = incoming;
-        have_command = true;
-        ++messages_in;
-      }
+      if (cmd_in.waitFor(cmd_msg, std::chrono::milliseconds(10)))
+        node.onJointCommand(cmd_msg, interface::wallNowNs());
     }
-    if (!have_command)
+    if (!node.haveCommand())
       say("realtime: no JointCommand from '" + sc.lockstep.command_source + "' within " +
           std::to_string(sc.lockstep.timeout_s) + " s; starting on the damping fallback");
     const auto dt =
         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(sc.physics.dt));
-    const auto deadline = std::chrono::duration<double>(sc.realtime.command_deadline_s);
-    const auto grace = std::chrono::duration<double>(sc.realtime.grace_period_s);
-    auto last_command_wall = have_command ? Clock::now() : Clock::now() - deadline - grace;
-    bool stale = !have_command, damping = !have_command;
-    PlantCommand damping_command = run.plant().makeCommand();
-    damping_command.pd_enabled = true;
-    damping_command.kd.setConstant(sc.realtime.fallback_damping);
     auto next = Clock::now();
-    while (!run.finished()) {
+    while (!node.finished()) {
       if (options.stop && options.stop->load()) {
         end_reason = "interrupted";
         break;
       }
-      drainDisturbances();
-      const auto now = Clock::now();
-      if (cmd_in.takeLatest(cmd_msg)) {
-        ++messages_in;
-        if (io::readJointCommand(cmd_msg, incoming)) {
-          command = incoming;
-          last_command_wall = now;
-          if (stale)
-            say("realtime: JointCommand back at t = " + std::to_string(run.state().time) + " s");
-          stale = damping = false;
-          health_mode = msg::HealthMode::HEALTH_OK;
-          health_reason.clear();
-        } else {
-          run.countInvalidCommand();
-        }
-      }
-      const auto age = now - last_command_wall;
-      const PlantCommand* apply = &command;
-      if (age > deadline + grace) {
-        if (!damping) {
-          say("realtime: JointCommand stale beyond the grace period at t = " +
-              std::to_string(run.state().time) + " s: joint damping");
-          damping = true;
-          health_mode = msg::HealthMode::HEALTH_SAFE_STOP;
-          health_reason = "no JointCommand: joint damping";
-        }
-        run.countDampingTick();
-        apply = &damping_command;
-      } else if (age > deadline) {
-        if (!stale) {
-          stale = true;
-          ++stale_episodes;
-          run.countDeadlineMiss(std::string(bus::topics::kJointCommand.spec.name));
-          say("realtime: JointCommand missed its deadline at t = " +
-              std::to_string(run.state().time) + " s: holding the last command");
-          health_mode = msg::HealthMode::HEALTH_DEGRADED;
-          health_reason = "JointCommand stale: holding the last command";
-        }
-        run.countHoldTick();
-      }
-      const auto tick_start = Clock::now();
-      run.step(*apply);
+      drainEvents();
+      takeRecords();
+      if (cmd_in.takeLatest(cmd_msg)) node.onJointCommand(cmd_msg, interface::wallNowNs());
+      node.stepRealtime(interface::wallNowNs());
       publish(false);
-      loop_time_us = 1e6 * secondsSince(tick_start);
       next += dt;
       const auto after = Clock::now();
       if (after > next + dt) {
-        ++tick_overruns;
-        run.countDeadlineMiss("plant_tick");
+        node.run().countDeadlineMiss("plant_tick");
         next = after;  // do not try to catch up a backlog
       } else {
         std::this_thread::sleep_until(next);
@@ -299,20 +191,16 @@ int runPlantService(const ServiceOptions& options, const model::RobotModel& robo
     }
   }
 
-  RunSummary summary = run.summary(secondsSince(t0), end_reason);
+  std::string path;
   // the middleware's own deadline accounting, per endpoint (the topic table's QoS deadlines)
-  summary.deadline_misses[std::string(bus::topics::kJointCommand.spec.name) + " (dds reader)"] =
-      cmd_in.status().deadline_missed;
-  summary.deadline_misses[std::string(bus::topics::kRobotState.spec.name) + " (dds writer)"] =
-      out.state.status().deadline_missed;
-  summary.deadline_misses[std::string(bus::topics::kHeightScan.spec.name) + " (dds writer)"] =
-      out.scan.status().deadline_missed;
-  const std::string path = run.writeSummary(summary);
+  const std::map<std::string, std::uint64_t> dds_deadlines{
+      {"stride/joint_command (dds reader)", cmd_in.status().deadline_missed},
+      {"stride/robot_state (dds writer)", state_out.status().deadline_missed},
+      {"stride/height_scan (dds writer)", scan_out.status().deadline_missed}};
+  const RunSummary summary = node.finish(secondsSince(t0), end_reason, dds_deadlines, path);
   say("end: " + end_reason + "; sim " + std::to_string(summary.sim_time) + " s, fell " +
       (summary.fell ? "yes" : "no") + ", real-time factor " +
       std::to_string(summary.real_time_factor) + (path.empty() ? "" : ", summary " + path));
-  (void)tick_overruns;
-  (void)stale_episodes;
   return exit_code;
 }
 
@@ -345,7 +233,7 @@ int runStandaloneJointPd(const ServiceOptions& options, const model::RobotModel&
                  "min torso height %.3f m, log %s\n",
                  end_reason.c_str(), summary.sim_time, summary.wall_time, summary.real_time_factor,
                  summary.fell ? "yes" : "no", summary.min_torso_height, path.c_str());
-  return kExitOk;
+  return app::kExitOk;
 }
 
 }  // namespace stride::plant

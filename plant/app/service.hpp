@@ -26,12 +26,13 @@ enum ServiceExit : int {
 };
 
 /// Runs the scenario without the bus, under the plant's own joint PD on the nominal posture (kp,
-/// kd): a stand-in controller to check scenarios, contact tuning and logging. Returns a
-/// ServiceExit.
+/// kd): a stand-in controller to check scenarios, contact tuning and logging. Returns an exit
+/// code of stride/app/exit_codes.hpp (0: the run reached its end, fallen or not: read the summary).
 int runStandaloneJointPd(const ServiceOptions& options, const model::RobotModel& robot, double kp,
                          double kd);
 
-/// Runs the scenario to its end. Writes the CSV log and the JSON summary. Returns a ServiceExit.
+/// Runs the scenario to its end. Writes the CSV log and the JSON summary. Returns an exit code of
+/// stride/app/exit_codes.hpp (3: a lockstep partner went silent).
 int runPlantService(const ServiceOptions& options, const model::RobotModel& robot,
                     bus::Participant& participant);
 

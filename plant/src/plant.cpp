@@ -542,8 +542,16 @@ const PlantState& Plant::step(const PlantCommand& command, const Wrench& disturb
   }
   for (int f = 0; f < 2; ++f) {
     FootContactState& fc = state_.feet[static_cast<size_t>(f)];
+    fc.normal_force = normal_sum[static_cast<size_t>(f)];
     if (normal_sum[static_cast<size_t>(f)] > 1e-9)
       fc.cop_W = cop_sum[static_cast<size_t>(f)] / normal_sum[static_cast<size_t>(f)];
+    // the middle of the sole line and its velocity v_com + ω × r
+    const LineFootGeometry& fg = model_->foot(f);
+    dBodyID body = w.bodies[static_cast<size_t>(fg.body)];
+    const Matrix3d R = fromOde(dBodyGetRotation(body));
+    const Vector3d r = R * (0.5 * (fg.heel_B + fg.toe_B) - robot.body(fg.body).com);
+    fc.sole_position_W = vec(dBodyGetPosition(body)) + r;
+    fc.sole_velocity_W = vec(dBodyGetLinearVel(body)) + vec(dBodyGetAngularVel(body)).cross(r);
   }
   return state_;
 }

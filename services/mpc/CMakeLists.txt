@@ -6,7 +6,7 @@ add_library(stride_mpc
   src/srb_model.cpp)
 add_library(stride::mpc ALIAS stride_mpc)
 target_include_directories(stride_mpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(stride_mpc PUBLIC stride::math stride::qp Eigen3::Eigen PRIVATE yaml-cpp)
+target_link_libraries(stride_mpc PUBLIC stride::math stride::qp stride::app Eigen3::Eigen)
 target_compile_definitions(stride_mpc PUBLIC STRIDE_MPC_CONFIG_DIR="${STRIDE_SOURCE_DIR}/deploy/config")
 # M and I come from the robot model when common/model is part of the build.
 if(TARGET stride::model)
@@ -25,18 +25,15 @@ if(TARGET stride::model)
   target_link_libraries(stride-mpc-write-qp PRIVATE stride::mpc stride::model)
 endif()
 
-# Conversions between library types and stride::msg (plain structs, no DDS).
-if(TARGET stride::msg)
-  add_library(stride_mpc_msg src/msg_conversion.cpp)
-  add_library(stride::mpc_msg ALIAS stride_mpc_msg)
-  target_link_libraries(stride_mpc_msg PUBLIC stride::mpc stride::msg)
+# The node: the planner with messages in and out, no bus (stride::interface converts them).
+if(TARGET stride::msg AND TARGET stride::interface AND TARGET stride::model)
+  add_library(stride_mpc_node src/node.cpp src/plan_conversion.cpp)
+  add_library(stride::mpc_node ALIAS stride_mpc_node)
+  target_link_libraries(stride_mpc_node PUBLIC stride::mpc stride::interface stride::msg stride::model)
 endif()
 
-# The service: the library wired to the bus, and its thin main.
-if(TARGET stride::bus AND TARGET stride::model AND TARGET stride::msg)
-  add_library(stride_mpc_service service/mpc_service.cpp)
-  add_library(stride::mpc_service ALIAS stride_mpc_service)
-  target_link_libraries(stride_mpc_service PUBLIC stride::mpc_msg stride::bus stride::model)
-  add_executable(stride-mpc main.cpp)
-  target_link_libraries(stride-mpc PRIVATE stride::mpc_service)
+# The app: the node on the bus, and its main.
+if(TARGET stride::bus AND TARGET stride::mpc_node)
+  add_executable(stride-mpc app/main.cpp)
+  target_link_libraries(stride-mpc PRIVATE stride::mpc_node stride::bus stride::app)
 endif()

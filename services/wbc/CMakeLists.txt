@@ -9,12 +9,11 @@ add_library(stride_wbc
   src/swing_trajectory.cpp
   src/tsc.cpp
   src/plan_reference.cpp
-  src/service.cpp)
+  src/node.cpp)
 add_library(stride::wbc ALIAS stride_wbc)
 target_include_directories(stride_wbc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(stride_wbc PUBLIC stride::model stride::qp stride::math stride::msg
-                                        Eigen3::Eigen
-                                 PRIVATE yaml-cpp)
+                                        stride::interface stride::app Eigen3::Eigen)
 
 # the service: a thin main over stride::bus
 if(TARGET stride::bus)
@@ -22,7 +21,6 @@ if(TARGET stride::bus)
   add_library(stride::wbc_app ALIAS stride_wbc_app)
   target_include_directories(stride_wbc_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
   target_link_libraries(stride_wbc_app PUBLIC stride::wbc stride::bus)
-  add_executable(stride-wbc src/main.cpp)
+  add_executable(stride-wbc app/main.cpp)
   target_link_libraries(stride-wbc PRIVATE stride::wbc_app)
-  target_compile_definitions(stride-wbc PRIVATE STRIDE_SOURCE_DIR="${STRIDE_SOURCE_DIR}")
 endif()

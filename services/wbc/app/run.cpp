@@ -3,67 +3,95 @@
 #include <chrono>
 #include <iostream>
 
-#include "stride/wbc/service.hpp"
+#include "stride/interface/time.hpp"
+#include "stride/wbc/node.hpp"
 
 namespace stride::wbc {
-
-namespace {
-std::int64_t nowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-}  // namespace
 
 int runWbcService(const RunOptions& options, const model::RobotModel& robot,
                   bus::Participant& participant) {
   namespace topics = bus::topics;
-  WbcService service(robot, options.settings);
+  using interface::wallNowNs;
+  WbcNode node(robot, options.settings, options.gait);
   bus::Reader<msg::RobotState> state_in(participant, topics::kRobotState);
   bus::Reader<msg::LocomotionPlan> plan_in(participant, topics::kLocomotionPlan);
+  bus::Reader<msg::VelocityCommand> command_in(participant, topics::kVelocityCommand);
   bus::Reader<msg::SimClock> clock_in(participant, topics::kSimClock);
   bus::Writer<msg::JointCommand> command_out(participant, topics::kJointCommand);
+  bus::Writer<msg::GaitState> gait_out(participant, topics::kGaitState);
   bus::Writer<msg::ServiceHealth> health_out(participant, topics::kServiceHealth);
 
-  const std::int64_t start_ns = nowNs();
+  const std::int64_t start_ns = wallNowNs();
   std::int64_t last_health_ns = 0, last_stale_ns = 0;
-  ServiceMode last_mode = service.mode();
+  ServiceMode last_mode = node.mode();
   msg::RobotState state;
   msg::LocomotionPlan plan;
+  msg::VelocityCommand velocity;
   msg::SimClock clock;
   msg::JointCommand damping;
+  std::uint64_t plan_waits = 0, plan_wait_timeouts = 0;
   constexpr std::int64_t kHealthPeriodNs = 1'000'000'000;
   constexpr std::int64_t kStalePeriodNs = 10'000'000;  // damping commands at 100 Hz while stale
+  // lockstep: how long to wait for an announced plan before answering without it
+  const auto plan_wait_limit = std::chrono::duration<double>(options.plan_wait_timeout_s);
+
+  auto takeInputs = [&] {
+    if (clock_in.takeLatest(clock)) node.onSimClock(clock);
+    while (command_in.takeLatest(velocity)) node.onVelocityCommand(velocity);
+    if (plan_in.takeLatest(plan)) node.onPlan(plan);
+  };
 
   while (!(options.stop && options.stop->load())) {
-    if (clock_in.takeLatest(clock)) service.setLockstep(clock.lockstep);
-    if (plan_in.takeLatest(plan)) service.onPlan(plan);
+    takeInputs();
     if (state_in.waitFor(state, std::chrono::milliseconds(2))) {
-      if (plan_in.takeLatest(plan)) service.onPlan(plan);  // a plan published for this tick
-      command_out.write(service.onRobotState(state, nowNs()));
+      takeInputs();  // a plan or command published for this tick
+      if (node.planMissingFor(state)) {
+        // lockstep: the planner announced a plan for an earlier tick; it is on its way
+        ++plan_waits;
+        const auto deadline = std::chrono::steady_clock::now() +
+                              std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                  plan_wait_limit);
+        while (node.planMissingFor(state) && std::chrono::steady_clock::now() < deadline &&
+               !(options.stop && options.stop->load())) {
+          if (plan_in.waitFor(plan, std::chrono::milliseconds(5))) node.onPlan(plan);
+        }
+        if (node.planMissingFor(state)) {
+          ++plan_wait_timeouts;
+          std::cerr << "stride-wbc: lockstep: the plan announced for tick "
+                    << "before " << state.tick << " did not come within "
+                    << options.plan_wait_timeout_s << " s; answering with the plan held\n";
+        }
+      }
+      const msg::JointCommand& command = node.onRobotState(state, wallNowNs());
+      gait_out.write(node.gaitState());
+      command_out.write(command);
     }
-    const std::int64_t now = nowNs();
+    const std::int64_t now = wallNowNs();
     if (now - last_stale_ns >= kStalePeriodNs) {
       last_stale_ns = now;
-      if (service.checkStale(now, damping)) command_out.write(damping);
+      if (node.checkStale(now, damping)) command_out.write(damping);
     }
-    if (now - last_health_ns >= kHealthPeriodNs || service.mode() != last_mode) {
+    if (now - last_health_ns >= kHealthPeriodNs || node.mode() != last_mode) {
       last_health_ns = now;
-      last_mode = service.mode();
+      last_mode = node.mode();
       const auto s = state_in.status(), p = plan_in.status();
-      service.setBusCounters(s.rejected_invalid + p.rejected_invalid,
-                             s.deadline_missed + p.deadline_missed);
-      health_out.write(service.health());
+      node.setBusCounters(s.rejected_invalid + p.rejected_invalid,
+                          s.deadline_missed + p.deadline_missed);
+      health_out.write(node.health());
     }
-    if (options.duration_s > 0.0 && (now - start_ns) * 1e-9 >= options.duration_s) break;
+    if (options.duration_s > 0.0 &&
+        static_cast<double>(now - start_ns) * 1e-9 >= options.duration_s)
+      break;
   }
+  const auto h = node.health();
   if (!options.quiet) {
-    const auto h = service.health();
     std::cerr << "stride-wbc: stopped: " << h.messages_in << " in, " << h.messages_out << " out, "
               << h.fallbacks << " fallback cycles, " << h.solver_failures << " QP failures, "
-              << service.workspace().qp_fallbacks
+              << node.workspace().qp_fallbacks
               << " QPs handed from the active set to the interior point, " << h.rejected_invalid
-              << " rejected, mode " << toString(service.mode()) << "\n";
+              << " rejected, " << node.plansRejected() << " stale plans rejected, " << plan_waits
+              << " lockstep waits for a plan (" << plan_wait_timeouts << " timed out), "
+              << node.gait().steps << " steps, mode " << toString(node.mode()) << "\n";
   }
   return 0;
 }

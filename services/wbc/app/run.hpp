@@ -5,6 +5,7 @@
 #include <atomic>
 
 #include "stride/bus/bus.hpp"
+#include "stride/interface/gait.hpp"
 #include "stride/model/robot_model.hpp"
 #include "stride/wbc/settings.hpp"
 
@@ -12,13 +13,16 @@ namespace stride::wbc {
 
 struct RunOptions {
   TscSettings settings{TscSettings::paperDefaults()};
+  interface::GaitSettings gait{};
+  double plan_wait_timeout_s{5.0};         // lockstep: bound on waiting for an announced plan
   const std::atomic<bool>* stop{nullptr};  // ends the loop when set
   double duration_s{0.0};                  // wall-clock limit, 0: none
   bool quiet{false};
 };
 
-/// Subscribes RobotState, LocomotionPlan and SimClock; publishes one JointCommand per RobotState,
-/// joint-damping commands while the state is stale, and ServiceHealth (1 Hz and on mode change).
+/// Subscribes RobotState, LocomotionPlan, VelocityCommand and SimClock; publishes a GaitState and a
+/// JointCommand per RobotState, joint-damping commands while the state is stale, and ServiceHealth
+/// (1 Hz and on mode change).
 /// Returns 0 when stopped.
 int runWbcService(const RunOptions& options, const model::RobotModel& robot,
                   bus::Participant& participant);

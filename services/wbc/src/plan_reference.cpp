@@ -7,13 +7,7 @@
 
 namespace stride::wbc {
 
-namespace {
-
-Eigen::Vector3d vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
-
-constexpr double kNsToS = 1e-9;
-
-}  // namespace
+namespace ifc = stride::interface;
 
 const char* toString(PlanStatus status) {
   switch (status) {
@@ -23,112 +17,96 @@ const char* toString(PlanStatus status) {
       return "empty plan";
     case PlanStatus::kExpired:
       return "plan expired";
-    case PlanStatus::kFlight:
-      return "flight phase";
   }
   return "unknown";
 }
 
-bool toContactState(msg::ContactMode mode, ContactState& out) {
-  switch (mode) {
-    case msg::ContactMode::CONTACT_DOUBLE_SUPPORT:
-      out = ContactState::kDoubleSupport;
-      return true;
-    case msg::ContactMode::CONTACT_RIGHT_STANCE:
-      out = ContactState::kRightStance;
-      return true;
-    case msg::ContactMode::CONTACT_LEFT_STANCE:
-      out = ContactState::kLeftStance;
-      return true;
-    case msg::ContactMode::CONTACT_FLIGHT:
-      return false;
-  }
-  return false;
+void footPitchYaw(const Eigen::Matrix3d& R, double& pitch, double& yaw) {
+  const Eigen::Vector3d rpy = math::rotationToRpy(R);
+  pitch = rpy.y();
+  yaw = rpy.z();
 }
 
-std::int64_t planHorizonEnd(const msg::LocomotionPlan& plan) {
-  return plan.horizon_start_ns +
-         static_cast<std::int64_t>(std::llround(plan.knot_count * plan.knot_dt * 1e9));
+void PlanTracker::reset() {
+  swing_foot_ = -1;
+  swing_.stop();
 }
 
-PlanStatus PlanTracker::evaluate(const msg::LocomotionPlan& plan, std::int64_t t_ns,
-                                 const TscWorkspace& ws, double swing_height, TscReference& ref) {
-  const int n = static_cast<int>(std::min<std::uint32_t>(plan.knot_count, 32));
+PlanStatus PlanTracker::evaluate(const ifc::Plan& plan, const ifc::GaitState& gait, ifc::TimeNs t,
+                                 const TscWorkspace& ws, const SwingShape& shape,
+                                 TscReference& ref) {
+  const int n = std::min(plan.knot_count, ifc::kMaxKnots);
   if (n == 0 || !(plan.knot_dt > 0.0)) return PlanStatus::kEmpty;
-  if (t_ns > planHorizonEnd(plan)) return PlanStatus::kExpired;
+  if (t > plan.horizonEnd()) return PlanStatus::kExpired;
 
   // knot interval [k, k+1] containing t and the fraction α inside it
-  const double s = std::max(0.0, (t_ns - plan.horizon_start_ns) * kNsToS / plan.knot_dt);
+  const double s = std::max(0.0, ifc::toSeconds(t - plan.horizon_start) / plan.knot_dt);
   const int k = std::clamp(static_cast<int>(std::floor(s)), 0, std::max(0, n - 2));
   const int k1 = std::min(k + 1, n - 1);
   const double alpha = k1 == k ? 0.0 : std::clamp(s - k, 0.0, 1.0);
-  const msg::SrbKnot& a = plan.knots[static_cast<std::size_t>(k)];
-  const msg::SrbKnot& b = plan.knots[static_cast<std::size_t>(k1)];
-  const msg::SrbKnot& now =
-      plan.knots[static_cast<std::size_t>(std::clamp(static_cast<int>(std::floor(s)), 0, n - 1))];
-
-  ContactState contact{};
-  if (!toContactState(now.contact_mode, contact)) return PlanStatus::kFlight;
-
+  const ifc::PlanKnot& a = plan.knots[static_cast<std::size_t>(k)];
+  const ifc::PlanKnot& b = plan.knots[static_cast<std::size_t>(k1)];
   auto lerp = [alpha](const Eigen::Vector3d& x, const Eigen::Vector3d& y) {
     return ((1.0 - alpha) * x + alpha * y).eval();
   };
+
+  const int stance = gait.stance_foot;
+  const int sw = 1 - stance;
   TscReference out;
-  out.contact = contact;
-  out.com_position = lerp(vec(a.com_position), vec(b.com_position));
-  out.com_velocity = lerp(vec(a.com_velocity), vec(b.com_velocity));
-  out.com_acceleration = k1 == k
-                             ? Eigen::Vector3d::Zero()
-                             : ((vec(b.com_velocity) - vec(a.com_velocity)) / plan.knot_dt).eval();
+  out.contact = stance == 0 ? ContactState::kRightStance : ContactState::kLeftStance;
+  out.com_position = lerp(a.com_position, b.com_position);
+  out.com_velocity = lerp(a.com_velocity, b.com_velocity);
+  out.com_acceleration =
+      k1 == k ? Eigen::Vector3d::Zero() : ((b.com_velocity - a.com_velocity) / plan.knot_dt).eval();
   // yaw is unwrapped towards knot a before blending
-  Eigen::Vector3d rpy_b = vec(b.rpy);
-  rpy_b.z() = math::unwrapNear(rpy_b.z(), a.rpy[2]);
-  const Eigen::Vector3d rpy = lerp(vec(a.rpy), rpy_b);
-  const Eigen::Vector3d rpy_rate = lerp(vec(a.rpy_rate), vec(b.rpy_rate));
+  Eigen::Vector3d rpy_b = b.rpy;
+  rpy_b.z() = math::unwrapNear(rpy_b.z(), a.rpy.z());
+  const Eigen::Vector3d rpy = lerp(a.rpy, rpy_b);
   const Eigen::Matrix3d E = math::rpyRateToWorldOmega(rpy);
   out.torso_rotation = math::rpyToRotation(rpy);
-  out.torso_omega = E * rpy_rate;
+  out.torso_omega = E * lerp(a.rpy_rate, b.rpy_rate);
   out.torso_omega_dot = k1 == k ? Eigen::Vector3d::Zero()
-                                : (E * (vec(b.rpy_rate) - vec(a.rpy_rate)) / plan.knot_dt).eval();
+                                : (E * (b.rpy_rate - a.rpy_rate) / plan.knot_dt).eval();
 
-  // the planned single-rigid-body wrench goes to the stance foot; in double support it is split
-  Vector6d u;
-  u.head<3>() = lerp(vec(a.force), vec(b.force));
-  u.tail<3>() = lerp(vec(a.moment), vec(b.moment));
-  for (int f = 0; f < 2; ++f) {
-    out.foot_wrench[f] =
-        inStance(contact, f) ? (u / numStanceFeet(contact)).eval() : Vector6d::Zero();
+  // the planned wrench, held per knot, for the foot that is actually in stance
+  const int ku = plan.knotAt(t, stance);
+  for (auto& u : out.foot_wrench) u.setZero();
+  if (ku >= 0) {
+    const ifc::PlanKnot& h = plan.knots[static_cast<std::size_t>(ku)];
+    out.foot_wrench[static_cast<std::size_t>(stance)].head<3>() = h.force;
+    out.foot_wrench[static_cast<std::size_t>(stance)].tail<3>() = h.moment;
   }
 
-  // swing foot
-  const int sw = swingFoot(contact);
-  if (sw < 0) {
-    swing_foot_ = -1;
+  // the swing: started at the stance's beginning, aimed at the plan's foothold for that foot
+  const double t_s = ifc::toSeconds(t);
+  const ifc::Footstep* step = plan.footstepFor(sw);
+  SwingTarget target;
+  const model::Placement& X = ws.X_WF[static_cast<std::size_t>(sw)];
+  if (step) {
+    target.position = step->position;
+    target.yaw = step->yaw;
+    target.normal = step->normal;
   } else {
-    const double t = t_ns * kNsToS;
-    if (sw != swing_foot_) {
-      // a new swing starts where the foot is now
-      swing_foot_ = sw;
-      const model::Placement& X = ws.X_WF[sw];
-      swing_.liftoff_position = X.translation;
-      swing_.liftoff_yaw = std::atan2(X.rotation(1, 0), X.rotation(0, 0));
-      swing_.liftoff_time = t;
-      swing_.touchdown_position = swing_.liftoff_position;
-      swing_.touchdown_yaw = swing_.liftoff_yaw;
-      swing_.touchdown_time = plan.stance_end_ns * kNsToS;
-    }
-    // the target follows the plan's latest foothold for this foot (δc adapts it every solve)
-    for (std::uint32_t i = 0; i < std::min<std::uint32_t>(plan.next_footstep_count, 2); ++i) {
-      const msg::Footstep& step = plan.next_footsteps[i];
-      if (static_cast<int>(step.foot) != sw) continue;
-      swing_.touchdown_position = vec(step.position);
-      swing_.touchdown_yaw = step.yaw;
-      swing_.touchdown_time = step.touchdown_time_ns * kNsToS;
-      break;
-    }
-    swing_.height = swing_height;
-    out.swing = swing_.evaluate(t);
+    // no foothold for this foot in the plan: step in place
+    target.position = swing_.active() && swing_foot_ == sw ? swing_.target().position
+                                                           : X.translation;
+    double pitch = 0.0, yaw = 0.0;
+    footPitchYaw(X.rotation, pitch, yaw);
+    target.yaw = swing_.active() && swing_foot_ == sw ? swing_.target().yaw : yaw;
   }
+  target.time = ifc::toSeconds(gait.planned_touchdown);
+  if (sw != swing_foot_ || gait.stance_start != swing_stance_start_ || !swing_.active()) {
+    // a new swing starts where the foot is now
+    double pitch = 0.0, yaw = 0.0;
+    footPitchYaw(X.rotation, pitch, yaw);
+    swing_.start(ifc::toSeconds(gait.stance_start) > t_s ? t_s : ifc::toSeconds(gait.stance_start),
+                 X.translation, yaw, pitch, target, shape);
+    swing_foot_ = sw;
+    swing_stance_start_ = gait.stance_start;
+  } else {
+    (void)swing_.retarget(t_s, target);
+  }
+  out.swing = swing_.evaluate(t_s);
   ref = out;
   return PlanStatus::kOk;
 }

@@ -261,14 +261,20 @@ void TaskSpaceController::buildProblem(const TscReference& ref, TscWorkspace& ws
                   s.K_P_sw.head<3>().cwiseProduct(ref.swing.position - X.translation) +
                   s.K_D_sw.head<3>().cwiseProduct(ref.swing.velocity - twist.head<3>()) -
                   ws.Jdot_v_foot[sw].head<3>();
-    const Eigen::Matrix3d R_d = yawRotation(ref.swing.yaw);
+    // R_d = R_z(ψ^d) R_y(θ^d): the landing yaw and the pitch of the foothold's surface
+    const Eigen::Matrix3d R_yaw = yawRotation(ref.swing.yaw);
+    const Eigen::Matrix3d R_d =
+        R_yaw * Eigen::AngleAxisd(ref.swing.pitch, Eigen::Vector3d::UnitY()).toRotationMatrix();
     const Eigen::Vector3d e = rotationError(R_d * X.rotation.transpose());
-    const Eigen::Vector3d omega_d(0.0, 0.0, ref.swing.yaw_rate);
+    const Eigen::Vector3d omega_d =
+        ref.swing.yaw_rate * Eigen::Vector3d::UnitZ() + ref.swing.pitch_rate * R_yaw.col(1);
+    const Eigen::Vector3d omega_dot_d = ref.swing.yaw_acceleration * Eigen::Vector3d::UnitZ();
     const std::array<Eigen::Vector3d, 2> axes{X.rotation.col(1), Eigen::Vector3d::UnitZ()};
     for (int k = 0; k < 2; ++k) {
       const Eigen::Vector3d& a = axes[k];
       A.row(3 + k).noalias() = a.transpose() * J.bottomRows<3>();
-      b(3 + k) = s.K_P_sw(3 + k) * a.dot(e) + s.K_D_sw(3 + k) * a.dot(omega_d - twist.tail<3>()) -
+      b(3 + k) = a.dot(omega_dot_d) + s.K_P_sw(3 + k) * a.dot(e) +
+                 s.K_D_sw(3 + k) * a.dot(omega_d - twist.tail<3>()) -
                  a.dot(ws.Jdot_v_foot[sw].tail<3>());
     }
     addTask(p, A, b, s.Q_sw);

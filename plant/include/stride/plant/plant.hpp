@@ -114,6 +114,10 @@ struct FootContactState {
   Eigen::Vector3d torque_W{Eigen::Vector3d::Zero()};  // about the sole frame origin, world axes
   Eigen::Vector3d cop_W{Eigen::Vector3d::Zero()};     // normal-force-weighted contact centre
   double max_depth{0.0};                              // deepest point of this step, m
+  double normal_force{0.0};  // N, sum of the contact points' forces along their normals (the
+                             // sole's load cell in RobotState)
+  Eigen::Vector3d sole_position_W{Eigen::Vector3d::Zero()};  // middle of the heel-toe line, W
+  Eigen::Vector3d sole_velocity_W{Eigen::Vector3d::Zero()};  // its velocity (slip when loaded)
 };
 
 struct PlantState {

@@ -11,20 +11,22 @@
 #include <string>
 #include <vector>
 
+#include "stride/app/config.hpp"
+#include "stride/interface/command.hpp"
 #include "stride/plant/plant.hpp"
 #include "stride/plant/terrain.hpp"
 
 namespace stride::plant {
 
-class ScenarioError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+/// A bad scenario file or value, in the house format ("<file>:<line>: <key> = '<value>': why").
+using ScenarioError = app::ConfigError;
 
 enum class RunMode { kLockstep, kRealtime };
 std::string toString(RunMode mode);
 
-/// A wrench on the torso CoM from `start` for `duration` seconds (world axes).
+/// A wrench about the whole-body centre of mass from `start` for `duration` seconds (world axes);
+/// the plant applies the force at the torso body's CoM with the moment that makes the wrench about
+/// the whole-body CoM exactly this one (ScenarioRun::step).
 struct DisturbanceEvent {
   double start{0.0}, duration{0.0};                 // s
   Eigen::Vector3d force{Eigen::Vector3d::Zero()};   // N
@@ -36,6 +38,7 @@ struct DisturbanceEvent {
 struct VelocityCommandPoint {
   double time{0.0};
   double vx{0.0}, vy{0.0}, yaw_rate{0.0};
+  interface::GaitRequest gait{interface::GaitRequest::kAuto};
 };
 
 struct RateSettings {
@@ -64,7 +67,7 @@ struct HeightScanSettings {
 struct LockstepSettings {
   double timeout_s{5.0};              // bounded wait for the answering JointCommand
   std::string command_source{"wbc"};  // who is expected to answer (named in the timeout error)
-  std::vector<std::string> ack_from;  // services that must also send a LockstepAck for each tick
+  std::vector<std::string> ack_from;  // services that also ack (LockstepAck) the ticks they owe
 };
 
 struct RealtimeSettings {

@@ -4,6 +4,7 @@
 // directly with a controller in the same thread.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <cstdio>
 #include <map>
@@ -17,6 +18,39 @@
 #include "stride/plant/terrain.hpp"
 
 namespace stride::plant {
+
+/// One touchdown of the gait (recorded from the controller's GaitState by the plant node).
+struct TouchdownRecord {
+  int foot{0};
+  std::string kind;           // early, on_time, late, forced
+  std::uint64_t tick{0};
+  double time{0.0};           // s, detection
+  double planned_time{0.0};   // s, the swing's scheduled touchdown
+  double liftoff_time{0.0};   // s
+  Eigen::Vector3d planned{Eigen::Vector3d::Zero()};  // the foothold aimed at
+  Eigen::Vector3d actual{Eigen::Vector3d::Zero()};   // the sole at touchdown
+  double terrain_minus_plan{0.0};  // m: the ground height under the actual foothold minus the
+                                   // planned foothold's height (the paper's Fig. 3a)
+};
+
+/// One plan received from a planner (its solve statistics).
+struct PlanRecord {
+  double time{0.0};  // s, the observation it was solved from
+  std::string source;
+  std::string status;
+  int iterations{0};
+  double solve_time_us{0.0};
+  double total_time_us{0.0};
+  bool degraded{false};
+};
+
+/// Ground-truth contact events of the plant: a foot's load onset and the peak normal force in the
+/// 60 ms after it, and the horizontal slip of each loaded stance.
+struct ImpactRecord {
+  int foot{0};
+  double time{0.0};
+  double peak_force{0.0};  // N
+};
 
 struct RunSummary {
   std::string scenario;
@@ -41,6 +75,21 @@ struct RunSummary {
   uint64_t hold_ticks{0};                           // realtime: ticks run on a held (stale) command
   uint64_t damping_ticks{0};     // realtime: ticks run on the joint-damping fallback
   uint64_t invalid_commands{0};  // rejected (non-finite or mis-sized) commands
+  // walking (the plant's ground truth)
+  double max_abs_pitch_after_1s{0.0}, max_abs_roll_after_1s{0.0};  // rad
+  double initial_torso_height{0.0};
+  double max_torso_height_deviation_after_1s{0.0};  // m from the initial torso height
+  double velocity_window_start{0.0}, velocity_window_end{0.0};  // s
+  Eigen::Vector3d mean_commanded_velocity{Eigen::Vector3d::Zero()};  // vx, vy, yaw rate
+  Eigen::Vector3d mean_achieved_velocity{Eigen::Vector3d::Zero()};   // CoM in the heading frame
+  std::vector<ImpactRecord> impacts;
+  uint64_t slips{0};             // stances whose sole slid more than 1 cm while loaded
+  double max_slip_distance{0.0};  // m
+  // the controller's gait, recorded by the plant node (empty without one)
+  std::vector<TouchdownRecord> touchdowns;
+  uint64_t steps{0}, early_touchdowns{0}, on_time_touchdowns{0}, late_touchdowns{0},
+      forced_touchdowns{0};
+  std::vector<PlanRecord> plans;
 };
 
 class ScenarioRun {
@@ -78,8 +127,9 @@ class ScenarioRun {
   /// Duration reached, or fell with stop_on_fall.
   bool finished() const;
   double torsoHeight() const;  // m, base origin above the terrain under it
-  /// Whole-body centre of mass from ODE's bodies, world frame (m).
+  /// Whole-body centre of mass from ODE's bodies, world frame (m), and its velocity.
   Eigen::Vector3d centerOfMass() const;
+  Eigen::Vector3d centerOfMassVelocity() const;
 
   // bookkeeping from the service shell
   void countDeadlineMiss(const std::string& topic) { ++deadline_misses_[topic]; }
@@ -88,9 +138,11 @@ class ScenarioRun {
   void countInvalidCommand() { ++invalid_commands_; }
   uint64_t deadlineMissesTotal() const;
   uint64_t fallbackTicks() const { return hold_ticks_ + damping_ticks_; }
+  uint64_t invalidCommands() const { return invalid_commands_; }
 
   RunSummary summary(double wall_seconds, const std::string& end_reason) const;
-  /// Writes <log folder>/<name>_summary.json (when logging is enabled) and returns its path.
+  /// Writes <log folder>/<name>_summary.json (when logging is enabled), and the touchdowns and
+  /// plans of the summary as <name>_touchdowns.csv and <name>_plans.csv; returns the JSON's path.
   std::string writeSummary(const RunSummary& summary) const;
   std::string csvPath() const { return csv_path_; }
 
@@ -99,6 +151,7 @@ class ScenarioRun {
   bool dueAtRate(double hz) const;
   void writeCsvHeader();
   void writeCsvRow();
+  void updateMetrics(const PlantState& s);
 
   Scenario scenario_;
   std::unique_ptr<Terrain> terrain_;
@@ -113,6 +166,27 @@ class ScenarioRun {
   double max_com_drift_{0.0}, max_base_drift_{0.0};
   std::map<std::string, uint64_t> deadline_misses_;
   uint64_t hold_ticks_{0}, damping_ticks_{0}, invalid_commands_{0};
+  // walking metrics
+  Wrench disturbance_at_com_{};  // the scenario's wrench about the whole-body CoM, this tick
+  double initial_torso_height_{0.0};
+  double max_abs_pitch_late_{0.0}, max_abs_roll_late_{0.0}, max_height_deviation_{0.0};
+  double velocity_window_start_{0.0};
+  Eigen::Vector3d commanded_sum_{Eigen::Vector3d::Zero()}, achieved_sum_{Eigen::Vector3d::Zero()};
+  uint64_t velocity_samples_{0};
+  double yaw_window_start_{0.0}, last_yaw_{0.0}, unwrapped_yaw_{0.0};
+  struct FootTracker {
+    bool loaded{false};
+    double unload_time{-1.0};
+    double onset{-1.0};
+    double peak{0.0};
+    bool in_window{false};
+    double slip{0.0};
+    double load_time{0.0};
+  };
+  std::array<FootTracker, 2> feet_{};
+  std::vector<ImpactRecord> impacts_;
+  uint64_t slips_{0};
+  double max_slip_{0.0};
   std::string csv_path_;
   std::FILE* csv_{nullptr};
 };

@@ -9,6 +9,7 @@
 #pragma once
 
 #include "stride/model/algorithms.hpp"
+#include "stride/model/layout.hpp"
 #include "stride/model/robot_data.hpp"
 #include "stride/model/robot_model.hpp"
 #include "stride/model/spatial.hpp"

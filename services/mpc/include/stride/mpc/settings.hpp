@@ -7,20 +7,26 @@
 #include <stdexcept>
 #include <string>
 
+#include "stride/app/config.hpp"
 #include "stride/mpc/types.hpp"
 
 namespace stride::mpc {
 
-/// A bad config file or value; what() names the file, the key and the value.
-class MpcConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+/// A bad config file or value; what() names the file, the key and the value (the house format of
+/// stride/app/config.hpp).
+using MpcConfigError = app::ConfigError;
 
 /// Which stepping controller provides the foothold reference c^d of eq. (cost_function).
 enum class FootholdReference {
   kCapturePoint,  // LIP capture point with the periodic-gait offset (default)
   kHlip,          // H-LIP step-to-step dynamics with the deadbeat gain (Xiong & Ames 2022)
+};
+
+/// Where the plane of eq. (terrain_plane) comes from.
+enum class TerrainSource {
+  kStancePlane,  // the plane of the stance foot at its touchdown (the paper's "tangent plane of the
+                 // current contact", refreshed at each touchdown), from kinematics
+  kEstimate,     // perception's TerrainEstimate; the stance plane when it is missing or stale
 };
 
 /// How the linearized dynamics are discretized over T_s.
@@ -35,7 +41,8 @@ struct MpcSettings {
   int N{14};         // horizon length
   int N_le{3};       // stages with the leg-extension constraint (eq. leg_extension)
   Discretization discretization{Discretization::kForwardEuler};
-  double T_st{0.38};  // stance duration of the fixed-timing single-support gait, s
+  double T_st{0.38};  // stance duration of the single-support gait, s; the service takes it from
+                      // the gait's settings (deploy/config/gait.yaml), the one home of T_st
 
   // state weights, with one decay rate γ per group (Table I, decay rates in parentheses)
   Vec3 Q_p{8e2, 2e3, 3e4};
@@ -63,12 +70,13 @@ struct MpcSettings {
 
   // line-foot contact (eq. CWC1); l_t and l_h come from the model
   double mu{0.5};
-  double F_z_max{1000.0};  // N
+  double F_z_max{500.0};  // N, the same as the whole-body controller's (docs/mpc.md)
 
   // references
   double h_c{0.0};         // CoM height above the terrain, m; 0 = the model's nominal height
   double step_width{0.2};  // nominal lateral distance between the feet, m
   FootholdReference foothold_reference{FootholdReference::kCapturePoint};
+  TerrainSource terrain_source{TerrainSource::kStancePlane};
 
   // model-error feedback (not in the paper; 0 = off): each iteration, the gap between the measured
   // ṗ_c, Θ̇ and the previous plan's prediction is read as an unmodeled acceleration, integrated
@@ -85,11 +93,12 @@ struct MpcSettings {
 
   // service
   double rate_hz{50.0};         // plan publishing rate
-  double input_timeout_s{0.1};  // RobotState older than this makes the service degraded
+  double input_timeout_s{0.1};  // realtime: a RobotState older than this (wall time) is stale
+  double terrain_timeout_s{0.5};  // a TerrainEstimate older than this (sim time) is not used
 };
 
 /// Reads a YAML file; keys absent from the file keep their defaults. Unknown keys and bad values
-/// throw MpcConfigError naming the file, key and value.
+/// throw MpcConfigError naming the file, key and value. T_st is not read here (gait.yaml).
 [[nodiscard]] MpcSettings loadMpcSettings(const std::filesystem::path& path);
 
 /// Throws MpcConfigError when a value is out of range (source names the file or "settings").

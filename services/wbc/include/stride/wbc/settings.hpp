@@ -10,17 +10,17 @@
 #include <stdexcept>
 #include <string>
 
+#include "stride/app/config.hpp"
+
 namespace stride::wbc {
 
 inline constexpr int kNumJoints = 18;
 inline constexpr int kTorsoTaskDim = 6;  // [CoM position (3); torso orientation (3)]
 inline constexpr int kSwingTaskDim = 5;  // [foot position (3); foot pitch, foot yaw]
 
-/// A settings file problem: the message names the file, the key and the offending value.
-class SettingsError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+/// A settings file problem: the message names the file, the key and the offending value (the
+/// house format of stride/app/config.hpp).
+using SettingsError = app::ConfigError;
 
 /// Line-foot contact geometry and friction (the paper's eq. (CWC1)).
 struct ContactSettings {
@@ -34,9 +34,18 @@ struct ContactSettings {
   bool roll_free{true};
 };
 
-/// Swing-foot trajectory shape (not in the paper's tables).
+/// Swing-foot trajectory shape (not in the paper's tables; docs/wbc.md "Swing").
 struct SwingSettings {
-  double height{0.08};  // apex height above the straight lift-off → touchdown line (m)
+  double height{0.08};          // apex clearance above the higher of lift-off and landing (m)
+  double pitch_blend{0.3};      // last fraction of the swing over which the foot pitches to the
+                                // foothold's surface
+  double min_replan_time{0.03};  // s before touchdown after which a moved foothold is ignored
+  double touchdown_speed{0.1};   // m/s of descent with which the foot reaches the foothold
+};
+
+/// Start-up: the double-support weight shift before the first lift-off.
+struct WeightShiftSettings {
+  double fraction{0.9};  // of the way from the support centre to the first stance foot
 };
 
 /// What the service does when its inputs go away.
@@ -69,6 +78,7 @@ struct TscSettings {
 
   ContactSettings contact{};
   SwingSettings swing{};
+  WeightShiftSettings weight_shift{};
   SafetySettings safety{};
 
   // Joint posture reference (URDF order) and the arm-swing heuristic: shoulder pitch =

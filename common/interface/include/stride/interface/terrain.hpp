@@ -1,0 +1,56 @@
+// Perception's output as the planners and the controller use it (msg::TerrainEstimate <->
+// TerrainEstimate): planes for the footstep constraint (the paper's eq. (10), A_P c = b_P) and a
+// coarse local height grid with a known-cell mask.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <optional>
+
+#include "stride/interface/time.hpp"
+#include "stride/msg/messages.hpp"
+
+namespace stride::interface {
+
+inline constexpr int kMaxTerrainPlanes = 4;
+inline constexpr int kTerrainGridCells = 1024;  // up to 32 x 32
+
+struct TerrainPlane {
+  Eigen::Vector3d normal{Eigen::Vector3d::UnitZ()};  // A_P, unit, z > 0
+  double offset{0.0};                                // b_P: normal · p = offset on the plane
+  Eigen::Vector3d center{Eigen::Vector3d::Zero()};   // centre of the region it was fitted on
+  double radius{0.0};
+  double fit_rms{0.0};
+  std::uint32_t support_count{0};
+
+  /// The horizontal plane through height z.
+  [[nodiscard]] static TerrainPlane flat(double z);
+  /// The height of the plane above (x, y).
+  [[nodiscard]] double heightAt(double x, double y) const;
+  /// A unit normal with z > 0.1 and a finite offset.
+  [[nodiscard]] bool usable() const;
+};
+
+struct TerrainEstimate {
+  TimeNs t{0};  // sim time of the newest scan it used
+  int plane_count{0};
+  std::array<TerrainPlane, kMaxTerrainPlanes> planes{};
+  Eigen::Vector2d grid_origin{Eigen::Vector2d::Zero()};  // x, y of cell (0, 0)
+  double grid_resolution{0.0};
+  int grid_rows{0};  // along x
+  int grid_cols{0};  // along y
+  std::array<float, kTerrainGridCells> grid_height{};
+  std::array<bool, kTerrainGridCells> grid_known{};
+
+  /// The usable plane whose region centre is nearest to `near` in (x, y).
+  [[nodiscard]] std::optional<TerrainPlane> planeNear(const Eigen::Vector3d& near) const;
+  /// The grid height at (x, y) when that cell is known.
+  [[nodiscard]] std::optional<double> gridHeight(double x, double y) const;
+};
+
+void readTerrainEstimate(const msg::TerrainEstimate& in, TerrainEstimate& out);
+/// Fills every field but header.seq, header.wall_time_ns and header.source_id.
+void writeTerrainEstimate(const TerrainEstimate& in, msg::TerrainEstimate& out);
+
+}  // namespace stride::interface

@@ -1,0 +1,12 @@
+# Walking on flat ground with vx = 0.0 m/s, vy = 0.0 m/s, yaw rate 0.3 rad/s for 12 s (issue #11).
+name: walk_turn
+duration: 12
+mode: lockstep
+terrain:
+  type: flat
+velocity_commands:
+  - {time: 0.0, vx: 0.0, vy: 0.0, yaw_rate: 0.3}
+height_scan:
+  enabled: false
+log:
+  folder: logs/walk_turn

@@ -1,0 +1,152 @@
+// stride-mpc: the orientation-aware MPC planner as a bus service (services/mpc/src/node.cpp holds
+// the logic; this is the bus loop).
+//
+//   stride-mpc [--config deploy/config/mpc.yaml] [--gait deploy/config/gait.yaml] [--rate HZ]
+//              [--duration S] [--dds fast|cyclone|inproc] [--domain N] [--model URDF]
+//              [--scenario FILE (accepted, unused)]
+//
+// Subscribes SimClock, RobotState, GaitState, VelocityCommand and TerrainEstimate; publishes
+// LocomotionPlan, LockstepAck (lockstep) and ServiceHealth. In lockstep it plans every 1/rate of sim
+// time and the plant waits for its ack; in realtime every 1/rate of wall time.
+// Exit codes (stride/app/exit_codes.hpp): 0 stopped, 1 internal error, 2 bad input.
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <thread>
+
+#include "stride/app/cli.hpp"
+#include "stride/app/exit_codes.hpp"
+#include "stride/bus/bus.hpp"
+#include "stride/interface/time.hpp"
+#include "stride/model/model.hpp"
+#include "stride/mpc/node.hpp"
+#include "stride/mpc/settings.hpp"
+
+namespace {
+
+std::string defaultConfig() { return stride::app::configPath("mpc.yaml"); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace stride;
+  app::CommandLine cli("stride-mpc",
+                       "[--config FILE] [--gait FILE] [--rate HZ] [--duration S]\n"
+                       "                  [--dds fast|cyclone|inproc] [--domain N] [--model URDF]");
+  cli.option("config").option("gait").option("rate").option("duration").option("dds");
+  cli.option("domain").option("model").option("scenario");
+  if (!cli.parse(argc, argv)) return cli.exitCode();
+  const app::StopFlag stop;
+
+  mpc::MpcSettings settings;
+  interface::GaitSettings gait;
+  std::unique_ptr<model::RobotModel> robot;
+  std::unique_ptr<bus::Participant> participant;
+  double duration = 0.0;
+  try {
+    settings = mpc::loadMpcSettings(cli.value("config", defaultConfig()));
+    if (cli.has("rate")) {
+      settings.rate_hz = cli.number("rate", settings.rate_hz);
+      mpc::validateMpcSettings(settings, "--rate");
+    }
+    gait = interface::loadGaitSettings(cli.value("gait", interface::defaultGaitConfigPath()));
+    duration = cli.seconds("duration", 0.0);
+    robot = std::make_unique<model::RobotModel>(
+        model::loadRobotModel(cli.value("model", model::defaultModelPath())));
+    participant = bus::makeParticipant({.vendor = bus::vendorFromArgs(argc, argv),
+                                        .domain_id = bus::domainFromArgs(argc, argv),
+                                        .name = "mpc"});
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "stride-mpc: %s\n", e.what());
+    return app::kExitBadInput;
+  }
+
+  try {
+    namespace topics = bus::topics;
+    mpc::MpcNode node(settings, gait, *robot);
+    bus::Reader<msg::SimClock> clock_in(*participant, topics::kSimClock);
+    bus::Reader<msg::RobotState> state_in(*participant, topics::kRobotState);
+    bus::Reader<msg::GaitState> gait_in(*participant, topics::kGaitState);
+    bus::Reader<msg::VelocityCommand> command_in(*participant, topics::kVelocityCommand);
+    bus::Reader<msg::TerrainEstimate> terrain_in(*participant, topics::kTerrainEstimate);
+    bus::Writer<msg::LocomotionPlan> plan_out(*participant, topics::kLocomotionPlan);
+    bus::Writer<msg::LockstepAck> ack_out(*participant, topics::kLockstepAck);
+    bus::Writer<msg::ServiceHealth> health_out(*participant, topics::kServiceHealth);
+    std::fprintf(stderr, "stride-mpc: planning at %.1f Hz on %s, domain %d\n", settings.rate_hz,
+                 std::string(bus::toString(participant->vendor())).c_str(),
+                 participant->domainId());
+
+    using Clock = std::chrono::steady_clock;
+    const auto period = std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(1.0 / settings.rate_hz));
+    const auto start = Clock::now();
+    auto next_realtime = start;
+    auto last_health = start - std::chrono::seconds(10);
+    bool clock_seen = false;
+    msg::SimClock clock;
+    msg::RobotState state;
+    msg::GaitState gait_msg;
+    msg::VelocityCommand command;
+    msg::TerrainEstimate terrain;
+    auto take = [&] {
+      if (clock_in.takeLatest(clock)) {
+        node.onSimClock(clock);
+        clock_seen = true;
+      }
+      if (command_in.takeLatest(command)) node.onVelocityCommand(command);
+      if (terrain_in.takeLatest(terrain)) node.onTerrain(terrain);
+      if (gait_in.takeLatest(gait_msg)) node.onGaitState(gait_msg);
+      if (state_in.takeLatest(state)) node.onRobotState(state, interface::wallNowNs());
+    };
+    while (!stop.requested()) {
+      const auto now = Clock::now();
+      if (duration > 0.0 && now - start >= std::chrono::duration<double>(duration)) break;
+      bool published = false;
+      if (clock_seen && node.lockstep()) {
+        // sim time: solve as soon as the due tick's state and gait are in
+        take();
+        if (node.step(interface::wallNowNs())) {
+          published = plan_out.write(node.planMessage());
+          (void)ack_out.write(node.ackMessage());
+        } else if (!node.readyToSolve()) {
+          // wait for the next input without spinning
+          if (state_in.waitFor(state, std::chrono::milliseconds(1)))
+            node.onRobotState(state, interface::wallNowNs());
+          if (gait_in.takeLatest(gait_msg)) node.onGaitState(gait_msg);
+        }
+      } else {
+        // wall time: one cycle per period on the newest inputs
+        std::this_thread::sleep_until(next_realtime);
+        take();
+        if (clock_seen && node.step(interface::wallNowNs()))
+          published = plan_out.write(node.planMessage());
+        next_realtime += period;
+        if (next_realtime < Clock::now()) next_realtime = Clock::now();  // no backlog
+      }
+      (void)published;
+      if (node.healthChanged() || Clock::now() - last_health >= std::chrono::seconds(1)) {
+        last_health = Clock::now();
+        const auto s = state_in.status(), g = gait_in.status(), c = command_in.status(),
+                   t = terrain_in.status();
+        node.setBusCounters(s.rejected_invalid + g.rejected_invalid + c.rejected_invalid +
+                                t.rejected_invalid,
+                            s.deadline_missed + g.deadline_missed + plan_out.status().deadline_missed);
+        (void)health_out.write(node.health());
+      }
+    }
+    const auto& h = node.health();
+    std::fprintf(stderr,
+                 "stride-mpc: stopped (%llu solves, plans out %llu, fallbacks %llu, solver "
+                 "failures %llu, terrain fallbacks %llu)\n",
+                 static_cast<unsigned long long>(node.solves()),
+                 static_cast<unsigned long long>(h.messages_out),
+                 static_cast<unsigned long long>(h.fallbacks),
+                 static_cast<unsigned long long>(h.solver_failures),
+                 static_cast<unsigned long long>(node.terrainFallbacks()));
+    return app::kExitOk;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "stride-mpc: %s\n", e.what());
+    return app::kExitFailure;
+  }
+}

@@ -1,0 +1,270 @@
+#include "stride/mpc/node.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "stride/interface/lockstep.hpp"
+#include "stride/math/rotation.hpp"
+#include "stride/mpc/plan_conversion.hpp"
+
+namespace stride::mpc {
+
+namespace ifc = stride::interface;
+namespace layout = model::layout;
+
+Observation observeState(const model::RobotModel& robot, model::RobotData& data,
+                         const ifc::MeasuredState& s, int stance_foot, double yaw_hint,
+                         Eigen::VectorXd& q, Eigen::VectorXd& v) {
+  if (q.size() != robot.nq()) q.resize(robot.nq());
+  if (v.size() != robot.nv()) v.resize(robot.nv());
+  q = s.q;
+  v = s.v;
+  Observation o;
+  o.time = ifc::toSeconds(s.t);
+  const Vec3 com = model::centerOfMass(robot, data, q);
+  const Vec3 com_velocity = model::comJacobian(robot, data, q) * v;
+  const Mat3 R_WB = layout::baseQuaternion(q).normalized().toRotationMatrix();
+  Vec3 rpy = math::rotationToRpy(R_WB);
+  rpy.z() = math::unwrapNear(rpy.z(), yaw_hint);
+  const Vec3 omega_W = R_WB * layout::baseAngularVelocity(v);
+  const model::Placement& sole =
+      model::framePlacement(robot, data, robot.footFrame(static_cast<model::Foot>(stance_foot)));
+  o.x.segment<3>(state::kPos) = com;
+  o.x.segment<3>(state::kVel) = com_velocity;
+  o.x.segment<3>(state::kRpy) = rpy;
+  o.x.segment<3>(state::kRpyRate) = math::worldOmegaToRpyRate(rpy) * omega_W;
+  o.x.segment<3>(state::kFoot) = sole.translation;
+  o.stance_yaw = math::unwrapNear(std::atan2(sole.rotation(1, 0), sole.rotation(0, 0)), rpy.z());
+  return o;
+}
+
+GaitPhase gaitPhaseOf(const ifc::GaitState& gait, const ifc::GaitSettings& settings, double now) {
+  GaitPhase p;
+  p.stance_foot = gait.stance_foot;
+  p.stance_yaw = gait.stance_foot_yaw;
+  switch (gait.mode) {
+    case ifc::GaitMode::kWalking:
+      p.stance_start = ifc::toSeconds(gait.stance_start);
+      break;
+    case ifc::GaitMode::kWeightShift:
+      p.stance_start = ifc::toSeconds(gait.planned_touchdown);  // the planned lift-off
+      break;
+    case ifc::GaitMode::kStanding:
+      p.stance_start = now + settings.weight_shift_duration;
+      break;
+  }
+  return p;
+}
+
+MpcNode::MpcNode(const MpcSettings& settings, const ifc::GaitSettings& gait,
+                 const model::RobotModel& robot, std::string name)
+    : settings_(settings),
+      gait_settings_(gait),
+      robot_(robot),
+      name_(std::move(name)),
+      data_(robot),
+      q_(Eigen::VectorXd::Zero(robot.nq())),
+      v_(Eigen::VectorXd::Zero(robot.nv())),
+      model_(makeMpcModel(robot)),
+      workspace_(settings, model_) {
+  settings_.T_st = gait.T_st;  // one home of T_st: the gait's settings
+  health_.service.assign(name_);
+  health_.header.source_id.assign(name_);
+  setHealth(msg::HealthMode::HEALTH_DEGRADED, "waiting for RobotState");
+}
+
+void MpcNode::setHealth(msg::HealthMode mode, std::string_view reason) {
+  if (mode != last_mode_) {
+    mode_changed_ = true;
+    if (mode == msg::HealthMode::HEALTH_OK) {
+      std::fprintf(stderr, "stride-%s: healthy\n", name_.c_str());
+    } else {
+      std::fprintf(stderr, "stride-%s: degraded: %.*s\n", name_.c_str(),
+                   static_cast<int>(reason.size()), reason.data());
+    }
+  }
+  health_.mode = mode;
+  health_.reason.assign(reason);
+  last_mode_ = mode;
+}
+
+bool MpcNode::healthChanged() {
+  const bool c = mode_changed_;
+  mode_changed_ = false;
+  return c;
+}
+
+void MpcNode::onSimClock(const msg::SimClock& clock) {
+  time_mode_ = clock.lockstep ? ifc::TimeMode::kLockstep : ifc::TimeMode::kRealtime;
+  if (clock.step_s > 0.0) step_s_ = clock.step_s;
+}
+
+void MpcNode::onRobotState(const msg::RobotState& state, std::int64_t now_wall_ns) {
+  ++health_.messages_in;
+  if (!msg::isFinite(state)) {
+    ++rejected_;
+    return;
+  }
+  if (have_state_ && state.tick < state_.tick) return;  // older than the one held
+  if (!have_state_ || state.tick != state_.tick) state_solved_ = false;
+  ifc::readRobotState(state, state_);
+  have_state_ = true;
+  last_state_wall_ns_ = now_wall_ns;
+}
+
+void MpcNode::onGaitState(const msg::GaitState& gait) {
+  ++health_.messages_in;
+  if (!msg::isFinite(gait)) {
+    ++rejected_;
+    return;
+  }
+  if (have_gait_ && gait.tick < gait_.tick) return;
+  ifc::readGaitState(gait, gait_);
+  have_gait_ = true;
+}
+
+void MpcNode::onVelocityCommand(const msg::VelocityCommand& command) {
+  ++health_.messages_in;
+  if (!msg::isFinite(command)) {
+    ++rejected_;
+    return;
+  }
+  ifc::VelocityCommand c;
+  ifc::readVelocityCommand(command, c);
+  commands_.receive(c);
+}
+
+void MpcNode::onTerrain(const msg::TerrainEstimate& terrain) {
+  ++health_.messages_in;
+  if (!msg::isFinite(terrain)) {
+    ++rejected_;
+    return;
+  }
+  ifc::readTerrainEstimate(terrain, terrain_);
+  have_terrain_ = true;
+}
+
+bool MpcNode::readyToSolve() const {
+  return have_state_ && !state_solved_ && state_.tick >= next_solve_tick_ && have_gait_ &&
+         gait_.tick == state_.tick;
+}
+
+bool MpcNode::step(std::int64_t now_wall_ns) {
+  if (!have_state_) {
+    ++health_.fallbacks;
+    setHealth(msg::HealthMode::HEALTH_DEGRADED, "waiting for RobotState");
+    return false;
+  }
+  if (lockstep()) {
+    if (!readyToSolve()) {
+      if (!have_gait_ || gait_.tick < state_.tick) {
+        if (state_.tick >= next_solve_tick_ && !state_solved_)
+          setHealth(msg::HealthMode::HEALTH_DEGRADED, "waiting for GaitState");
+      }
+      return false;
+    }
+  } else {
+    const double age = static_cast<double>(now_wall_ns - last_state_wall_ns_) * 1e-9;
+    if (age > settings_.input_timeout_s) {
+      ++health_.fallbacks;
+      char reason[96];
+      std::snprintf(reason, sizeof(reason), "RobotState stale: last one %.0f ms ago", age * 1e3);
+      setHealth(msg::HealthMode::HEALTH_DEGRADED, reason);
+      return false;
+    }
+    if (!have_gait_) {
+      ++health_.fallbacks;
+      setHealth(msg::HealthMode::HEALTH_DEGRADED, "waiting for GaitState");
+      return false;
+    }
+    if (state_solved_) return false;  // no new state since the last solve
+  }
+  solve(now_wall_ns);
+  return true;
+}
+
+void MpcNode::solve(std::int64_t now_wall_ns) {
+  (void)now_wall_ns;
+  const auto t_begin = std::chrono::steady_clock::now();
+  const double t = ifc::toSeconds(state_.t);
+  const GaitPhase gait = gaitPhaseOf(gait_, gait_settings_, t);
+  const Observation obs =
+      observeState(robot_, data_, state_, gait.stance_foot, last_yaw_, q_, v_);
+  last_yaw_ = obs.x(state::kRpy + 2);
+
+  MpcInput in;
+  in.time = t;
+  in.x = obs.x;
+  if (plan_.valid) {
+    in.u_applied = plan_.controlAt(t, gait.stance_foot);  // u_t: the previous plan's u at t
+  } else {
+    in.u_applied.setZero();
+    in.u_applied(control::kForce + 2) = model_.mass * model_.gravity;
+  }
+  in.gait = gait;
+  in.gait.stance_yaw = obs.stance_yaw;
+  const ifc::VelocityCommand& c = commands_.at(state_.t);
+  in.command = {c.vx, c.vy, c.yaw_rate};
+  // terrain: the plane of the stance foot at its touchdown (the paper's tangent plane of the
+  // current contact), or perception's estimate near the stance foot when configured and fresh
+  const Vec3& n = gait_.stance_surface_normal;
+  const Vec3 p = gait_.mode == ifc::GaitMode::kWalking ? gait_.stance_foot_position
+                                                      : obs.x.segment<3>(state::kFoot).eval();
+  TerrainPlane stance_plane{n.z() > 0.1 ? n.normalized() : Vec3::UnitZ(), 0.0};
+  stance_plane.offset = stance_plane.normal.dot(p);
+  in.terrain = stance_plane;
+  bool terrain_degraded = false;
+  if (settings_.terrain_source == TerrainSource::kEstimate) {
+    const bool fresh = have_terrain_ && std::abs(ifc::toSeconds(state_.t - terrain_.t)) <=
+                                            settings_.terrain_timeout_s;
+    const auto plane = fresh ? terrain_.planeNear(obs.x.segment<3>(state::kFoot)) : std::nullopt;
+    if (plane) {
+      in.terrain = TerrainPlane{plane->normal, plane->offset};
+    } else {
+      terrain_degraded = true;
+      ++terrain_fallbacks_;
+    }
+  }
+
+  const MpcStatus status = runMpc(settings_, model_, in, workspace_, plan_);
+  ++solves_;
+  state_solved_ = true;
+  const std::uint64_t period = std::max<std::uint64_t>(
+      1, static_cast<std::uint64_t>(std::llround(1.0 / (settings_.rate_hz * step_s_))));
+  next_solve_tick_ = state_.tick + period;
+
+  toPlan(plan_, settings_.T_st, plan_out_);
+  plan_out_.observation_seq = state_.seq;
+  plan_out_.observation_tick = state_.tick;
+  plan_out_.observation_time = state_.t;
+  plan_out_.next_observation_tick = lockstep() ? next_solve_tick_ : 0;
+  ifc::writePlan(plan_out_, plan_msg_);
+  plan_msg_.header.source_id.assign(name_);
+  ++health_.messages_out;
+  if (lockstep()) {
+    ifc::writeLockstepAck({state_.tick, name_, next_solve_tick_}, ack_msg_);
+    ack_msg_.header.sim_time_ns = state_.t;
+    ack_msg_.header.source_id.assign(name_);
+  }
+  health_.header.sim_time_ns = state_.t;
+  health_.solver_failures = static_cast<std::uint64_t>(workspace_.solver_failures);
+  health_.loop_time_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t_begin).count();
+  if (status != MpcStatus::kSolved) {
+    ++health_.fallbacks;
+    char reason[96];
+    std::snprintf(reason, sizeof(reason), "MPC fallback (%s, QP %s)",
+                  std::string(toString(status)).c_str(),
+                  std::string(qp::toString(plan_.qp_status)).c_str());
+    setHealth(msg::HealthMode::HEALTH_DEGRADED, reason);
+  } else if (terrain_degraded) {
+    ++health_.fallbacks;
+    setHealth(msg::HealthMode::HEALTH_DEGRADED,
+              "terrain estimate missing or stale: the stance foot's plane");
+  } else {
+    setHealth(msg::HealthMode::HEALTH_OK, "");
+  }
+}
+
+}  // namespace stride::mpc

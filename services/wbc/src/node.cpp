@@ -1,0 +1,312 @@
+#include "stride/wbc/node.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+
+namespace stride::wbc {
+
+namespace ifc = stride::interface;
+namespace layout = model::layout;
+
+namespace {
+
+std::int64_t steadyNowNs() { return ifc::wallNowNs(); }
+
+/// Minimum-jerk blend s(τ) and its derivatives over a duration T.
+void minimumJerk(double tau, double T, double& s, double& ds, double& dds) {
+  tau = std::clamp(tau, 0.0, 1.0);
+  const double t2 = tau * tau, t3 = t2 * tau, t4 = t3 * tau, t5 = t4 * tau;
+  s = 10 * t3 - 15 * t4 + 6 * t5;
+  ds = (30 * t2 - 60 * t3 + 30 * t4) / T;
+  dds = (60 * tau - 180 * t2 + 120 * t3) / (T * T);
+}
+
+constexpr double kStandBlendDuration = 0.6;  // s to bring the CoM over the support after walking
+
+}  // namespace
+
+const char* toString(ServiceMode mode) {
+  switch (mode) {
+    case ServiceMode::kStarting:
+      return "starting";
+    case ServiceMode::kTracking:
+      return "tracking";
+    case ServiceMode::kStanding:
+      return "standing";
+    case ServiceMode::kNoPlan:
+      return "no_plan";
+    case ServiceMode::kQpFallback:
+      return "qp_fallback";
+    case ServiceMode::kInvalidState:
+      return "invalid_state";
+    case ServiceMode::kStateStale:
+      return "state_stale";
+  }
+  return "unknown";
+}
+
+WbcNode::WbcNode(const model::RobotModel& model, const TscSettings& settings,
+                 const ifc::GaitSettings& gait, std::string name)
+    : controller_(model, settings),
+      ws_(model, controller_.settings()),
+      gait_(gait),
+      name_(std::move(name)),
+      q_(model.neutralConfiguration()),
+      v_(Eigen::VectorXd::Zero(model.nv())) {
+  reason_.reserve(128);  // mode changes do not allocate in the loop
+  const TscSettings& s = controller_.settings();
+  swing_shape_.height = s.swing.height;
+  swing_shape_.pitch_blend = s.swing.pitch_blend;
+  swing_shape_.min_replan_time = s.swing.min_replan_time;
+  swing_shape_.touchdown_speed = s.swing.touchdown_speed;
+  swing_shape_.descent_speed = gait.descent_speed;
+}
+
+void WbcNode::setMode(ServiceMode mode, const char* why) {
+  if (mode != mode_) {
+    std::cerr << "stride-" << name_ << ": mode " << toString(mode_) << " -> " << toString(mode)
+              << (why[0] ? ": " : "") << why << "\n";
+  }
+  mode_ = mode;
+  if (reason_ != why) reason_ = why;
+}
+
+void WbcNode::onSimClock(const msg::SimClock& clock) {
+  time_mode_ = clock.lockstep ? ifc::TimeMode::kLockstep : ifc::TimeMode::kRealtime;
+}
+
+void WbcNode::onVelocityCommand(const msg::VelocityCommand& command) {
+  ++messages_in_;
+  if (!msg::isFinite(command)) {
+    ++rejected_invalid_;
+    return;
+  }
+  ifc::VelocityCommand c;
+  ifc::readVelocityCommand(command, c);
+  commands_.receive(c);
+}
+
+void WbcNode::onPlan(const msg::LocomotionPlan& plan) {
+  ++messages_in_;
+  if (!msg::isFinite(plan)) {
+    ++rejected_invalid_;
+    return;
+  }
+  // never replay an older plan as if it were new
+  if (has_plan_ && plan.observation_sim_time_ns < plan_.observation_time) {
+    ++plans_rejected_;
+    return;
+  }
+  ifc::readPlan(plan, plan_);
+  has_plan_ = true;
+  plan_schedule_.received(plan.observation_tick, plan.next_observation_tick);
+}
+
+bool WbcNode::planMissingFor(const msg::RobotState& state) const {
+  return lockstep() && plan_schedule_.missingFor(state.tick);
+}
+
+TscReference WbcNode::doubleSupportReference(const ifc::GaitState& gait, ifc::TimeNs t) {
+  TscReference ref = controller_.standingReference(ws_, standing_height_);
+  const double l_h = controller_.settings().contact.l_h, l_t = controller_.settings().contact.l_t;
+  if (gait.mode == ifc::GaitMode::kWeightShift) {
+    // move the CoM towards the first stance foot (minimum jerk), so that its lift-off unloads
+    // the other foot
+    const model::Placement& X = ws_.X_WF[static_cast<std::size_t>(gait.stance_foot)];
+    const Eigen::Vector3d foot_center =
+        0.5 * (X.act(Eigen::Vector3d(-l_h, 0, 0)) + X.act(Eigen::Vector3d(l_t, 0, 0)));
+    const double T = std::max(1e-3, ifc::toSeconds(gait.planned_touchdown - gait.stance_start));
+    double s = 0, ds = 0, dds = 0;
+    minimumJerk(ifc::toSeconds(t - gait.stance_start) / T, T, s, ds, dds);
+    Eigen::Vector3d d = Eigen::Vector3d::Zero();
+    d.head<2>() =
+        controller_.settings().weight_shift.fraction * (foot_center - ref.com_position).head<2>();
+    ref.com_position += s * d;
+    ref.com_velocity = ds * d;
+    ref.com_acceleration = dds * d;
+  } else if (stand_blend_) {
+    // after walking: bring the CoM from where it was to over the support, smoothly
+    double s = 0, ds = 0, dds = 0;
+    minimumJerk(ifc::toSeconds(t - stand_blend_start_) / kStandBlendDuration, kStandBlendDuration,
+                s, ds, dds);
+    Eigen::Vector3d d = Eigen::Vector3d::Zero();
+    d.head<2>() = (stand_blend_from_ - ref.com_position).head<2>();
+    ref.com_position += (1.0 - s) * d;
+    ref.com_velocity = -ds * d;
+    ref.com_acceleration = -dds * d;
+    if (s >= 1.0) stand_blend_ = false;
+  }
+  return ref;
+}
+
+const msg::JointCommand& WbcNode::onRobotState(const msg::RobotState& state, std::int64_t now_ns) {
+  const std::int64_t start = steadyNowNs();
+  ++messages_in_;
+  last_state_wall_ns_ = now_ns;
+  last_state_sim_ns_ = state.header.sim_time_ns;
+  if (!msg::isFinite(state)) {
+    ++rejected_invalid_;
+    ++fallbacks_;
+    setMode(ServiceMode::kInvalidState, "RobotState with NaN/inf rejected: joint damping");
+    dampingCommand(state.header.seq, state.header.sim_time_ns, command_);
+    ++messages_out_;
+    return command_;
+  }
+  ifc::readRobotState(state, state_);
+  q_ = state_.q;
+  v_ = state_.v;
+  if (!controller_.updateState(q_, v_, ws_)) {
+    ++rejected_invalid_;
+    ++fallbacks_;
+    setMode(ServiceMode::kInvalidState, "RobotState quaternion not unit: joint damping");
+    dampingCommand(state.header.seq, state.header.sim_time_ns, command_);
+    ++messages_out_;
+    return command_;
+  }
+  const ifc::TimeNs t = state_.t;
+  if (!standing_latched_) {
+    // hold the CoM height the robot has now (or the configured one) above the mean sole height
+    const double sole_z = 0.5 * (ws_.X_WF[0].translation.z() + ws_.X_WF[1].translation.z());
+    const double configured = controller_.settings().standing_com_height;
+    standing_height_ = configured > 0.0 ? configured : ws_.data.com.z() - sole_z;
+    standing_latched_ = true;
+  }
+
+  // the gait: contact events and the operator's request
+  const bool plan_current = has_plan_ && t <= plan_.horizonEnd();
+  ifc::GaitInputs in;
+  in.state_seq = state_.seq;
+  in.tick = state_.tick;
+  in.t = t;
+  in.contact = state_.contact;
+  in.normal_force = state_.normal_force;
+  for (int f = 0; f < 2; ++f) {
+    in.sole_position[static_cast<std::size_t>(f)] = ws_.X_WF[static_cast<std::size_t>(f)].translation;
+    in.sole_rotation[static_cast<std::size_t>(f)] = ws_.X_WF[static_cast<std::size_t>(f)].rotation;
+  }
+  in.command = commands_.at(t);
+  // without a current plan the gait stops at the next touchdown
+  if (!plan_current) in.command.gait = ifc::GaitRequest::kStand;
+  in.planner_ready = plan_current;
+  in.swing_target = tracker_.swingTarget();
+  const ifc::GaitState& gait = gait_.update(in);
+  if (gait.mode == ifc::GaitMode::kStanding && last_gait_mode_ == ifc::GaitMode::kWalking) {
+    stand_blend_ = true;
+    stand_blend_start_ = t;
+    stand_blend_from_ = ws_.data.com;
+  }
+  last_gait_mode_ = gait.mode;
+  ifc::writeGaitState(gait, gait_msg_);
+  gait_msg_.header.source_id.assign(name_);
+
+  // references: the plan on the gait's stance, or standing balance in double support
+  bool tracking = false, no_plan = false;
+  if (gait.singleSupport()) {
+    const ifc::TimeNs t_eval = plan_current || !has_plan_ ? t : plan_.horizonEnd();
+    const PlanStatus ps =
+        has_plan_ ? tracker_.evaluate(plan_, gait, t_eval, ws_, swing_shape_, ref_) : PlanStatus::kEmpty;
+    tracking = ps == PlanStatus::kOk && plan_current;
+    no_plan = !tracking;
+    if (ps != PlanStatus::kOk) {
+      // nothing to track in single support: hold the stance and bring the swing foot down in place
+      ref_ = controller_.standingReference(ws_, standing_height_);
+      ref_.contact = gait.stance_foot == 0 ? ContactState::kRightStance : ContactState::kLeftStance;
+      ref_.com_position.head<2>() = ws_.X_WF[static_cast<std::size_t>(gait.stance_foot)].translation.head<2>();
+      ref_.swing.position = ws_.X_WF[static_cast<std::size_t>(gait.swingFoot())].translation;
+      ref_.wrench_follows_com_task = true;
+    }
+  } else {
+    tracker_.reset();
+    ref_ = doubleSupportReference(gait, t);
+  }
+
+  const TscStatus status = controller_.solve(ref_, ws_);
+  if (status == TscStatus::kSolved) {
+    if (tracking) {
+      setMode(ServiceMode::kTracking, "");
+    } else if (no_plan) {
+      ++fallbacks_;
+      setMode(ServiceMode::kNoPlan, has_plan_ ? "plan expired while walking: stopping"
+                                              : "walking without a plan: stopping");
+    } else {
+      setMode(ServiceMode::kStanding, "");
+    }
+  } else {
+    ++fallbacks_;
+    setMode(ServiceMode::kQpFallback, "QP failed: gravity compensation + joint damping");
+  }
+  fillCommand(ws_.solution, state.header.seq, state.header.sim_time_ns);
+  ++messages_out_;
+  loop_time_us_ = static_cast<double>(steadyNowNs() - start) * 1e-3;
+  return command_;
+}
+
+bool WbcNode::checkStale(std::int64_t now_ns, msg::JointCommand& command) {
+  if (lockstep()) return false;
+  if (last_state_wall_ns_ == 0) last_state_wall_ns_ = now_ns;  // the clock starts at the first check
+  const double age_s = static_cast<double>(now_ns - last_state_wall_ns_) * 1e-9;
+  if (age_s <= controller_.settings().safety.state_stale_s) return false;
+  setMode(ServiceMode::kStateStale, messages_in_ == 0 ? "no RobotState yet: joint damping"
+                                                      : "RobotState stale: joint damping");
+  ++fallbacks_;
+  dampingCommand(0, last_state_sim_ns_, command);
+  ++messages_out_;
+  return true;
+}
+
+void WbcNode::fillCommand(const TscSolution& solution, std::uint64_t state_seq,
+                          std::int64_t sim_time_ns) {
+  ifc::JointCommandData c;
+  c.state_seq = state_seq;
+  c.t = sim_time_ns;
+  const bool damping = solution.joint_damping > 0.0;
+  c.pd_enabled = damping;
+  c.torque = solution.tau;
+  c.q_des = layout::jointPositions(q_);
+  c.kd.setConstant(damping ? solution.joint_damping : 0.0);
+  ifc::writeJointCommand(c, command_);
+  command_.header.source_id.assign(name_);
+}
+
+void WbcNode::dampingCommand(std::uint64_t state_seq, std::int64_t sim_time_ns,
+                             msg::JointCommand& cmd) {
+  ifc::JointCommandData c;
+  c.state_seq = state_seq;
+  c.t = sim_time_ns;
+  c.pd_enabled = true;
+  c.kd.setConstant(controller_.settings().safety.damping_kd);
+  ifc::writeJointCommand(c, cmd);
+  cmd.header.source_id.assign(name_);
+}
+
+msg::ServiceHealth WbcNode::health() const {
+  msg::ServiceHealth h;
+  h.header.sim_time_ns = last_state_sim_ns_;
+  h.header.source_id.assign(name_);
+  h.service.assign(name_);
+  switch (mode_) {
+    case ServiceMode::kTracking:
+    case ServiceMode::kStanding:
+      h.mode = msg::HealthMode::HEALTH_OK;
+      break;
+    case ServiceMode::kStateStale:
+      h.mode = msg::HealthMode::HEALTH_SAFE_STOP;
+      break;
+    default:
+      h.mode = msg::HealthMode::HEALTH_DEGRADED;
+      break;
+  }
+  h.reason.assign(reason_);
+  h.messages_in = messages_in_;
+  h.messages_out = messages_out_;
+  h.rejected_invalid = rejected_invalid_ + rejected_at_bus_;
+  h.deadline_missed = deadline_missed_;
+  h.fallbacks = fallbacks_;
+  h.solver_failures = ws_.qp_failures;
+  h.loop_time_us = loop_time_us_;
+  return h;
+}
+
+}  // namespace stride::wbc

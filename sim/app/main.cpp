@@ -1,0 +1,64 @@
+// stride-sim: the plant, the planner and the whole-body controller in one process, no bus, in
+// lockstep (stride/sim/loop.hpp). Writes the plant's CSV log, its events and its JSON summary.
+//
+//   stride-sim --scenario FILE [--planner mpc|none] [--log-dir DIR] [--duration S]
+//              [--config-dir DIR] [--model URDF] [--quiet]
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "stride/app/cli.hpp"
+#include "stride/app/exit_codes.hpp"
+#include "stride/model/model.hpp"
+#include "stride/sim/loop.hpp"
+
+int main(int argc, char** argv) {
+  using namespace stride;
+  app::CommandLine cli("stride-sim",
+                       "--scenario FILE [--planner mpc|none] [--log-dir DIR] [--duration S]\n"
+                       "                  [--tsc FILE] [--mpc FILE] [--gait FILE] [--model URDF] [--quiet]");
+  cli.option("scenario").option("planner").option("log-dir").option("duration").option("tsc");
+  cli.option("mpc").option("gait").option("model").option("trace").flag("quiet");
+  if (!cli.parse(argc, argv)) return cli.exitCode();
+  sim::LoopOptions options;
+  std::unique_ptr<model::RobotModel> robot;
+  try {
+    if (!cli.has("scenario")) throw app::ConfigError("stride-sim: --scenario is required");
+    options.scenario = plant::loadScenario(*cli.value("scenario"));
+    if (cli.has("log-dir")) options.scenario.log.folder = *cli.value("log-dir");
+    if (cli.has("duration")) options.scenario.duration = cli.seconds("duration", 0.0, true);
+    const std::string planner = cli.value("planner", "mpc");
+    if (planner == "mpc") {
+      options.planner = sim::Planner::kMpc;
+    } else if (planner == "none") {
+      options.planner = sim::Planner::kNone;
+    } else {
+      throw app::ConfigError("stride-sim: --planner = '" + planner + "': expected mpc or none");
+    }
+    options.tsc = wbc::loadTscSettings(cli.value("tsc", app::configPath("tsc.yaml")));
+    options.mpc = mpc::loadMpcSettings(cli.value("mpc", app::configPath("mpc.yaml")));
+    options.gait = interface::loadGaitSettings(cli.value("gait", interface::defaultGaitConfigPath()));
+    robot = std::make_unique<model::RobotModel>(
+        model::loadRobotModel(cli.value("model", model::defaultModelPath())));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "stride-sim: %s\n", e.what());
+    return app::kExitBadInput;
+  }
+  options.quiet = cli.has("quiet");
+  options.trace_path = cli.value("trace", "");
+  try {
+    const sim::LoopResult r = sim::runLoop(options, *robot);
+    std::fprintf(stderr,
+                 "stride-sim: %s: sim %.3f s in %.3f s wall (x%.2f), fell %s, steps %llu, "
+                 "wbc QP failures %llu, mpc failures %llu, summary %s\n",
+                 options.scenario.name.c_str(), r.summary.sim_time, r.wall_seconds,
+                 r.summary.sim_time / std::max(1e-9, r.wall_seconds), r.summary.fell ? "yes" : "no",
+                 static_cast<unsigned long long>(r.summary.steps),
+                 static_cast<unsigned long long>(r.wbc_qp_failures),
+                 static_cast<unsigned long long>(r.mpc_solver_failures), r.summary_path.c_str());
+    return app::kExitOk;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "stride-sim: %s\n", e.what());
+    return app::kExitFailure;
+  }
+}

@@ -1,0 +1,46 @@
+// The whole stack in one process, without a bus: the plant, the planner and the whole-body
+// controller nodes exchanging the same messages the apps exchange over DDS, in the lockstep
+// order, in one thread (deterministic). For tuning, fast closed-loop tests and campaigns; the
+// integration tests run the same nodes as processes over DDS.
+//
+// Per tick k: the plant's outputs go to every node; the controller answers RobotState k with
+// GaitState k and JointCommand k; the planner, when it owes tick k, plans from RobotState k and
+// GaitState k and acks; its plan reaches the controller after the command of tick k, so it is
+// applied from tick k + 1 (the default plan delay, docs/gait.md); the plant steps.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "stride/interface/gait.hpp"
+#include "stride/model/robot_model.hpp"
+#include "stride/mpc/settings.hpp"
+#include "stride/plant/scenario.hpp"
+#include "stride/plant/scenario_run.hpp"
+#include "stride/wbc/settings.hpp"
+
+namespace stride::sim {
+
+enum class Planner { kNone, kMpc };
+
+struct LoopOptions {
+  plant::Scenario scenario;
+  Planner planner{Planner::kMpc};
+  wbc::TscSettings tsc{wbc::TscSettings::paperDefaults()};
+  mpc::MpcSettings mpc{};
+  interface::GaitSettings gait{};
+  bool quiet{false};
+  std::string trace_path;  // non-empty: a CSV of the controller's references and solution per tick
+};
+
+struct LoopResult {
+  plant::RunSummary summary;
+  std::string summary_path;
+  double wall_seconds{0.0};
+  std::uint64_t wbc_qp_failures{0}, wbc_fallbacks{0}, mpc_solver_failures{0}, mpc_fallbacks{0};
+};
+
+/// Runs the scenario to its end (or the fall) and writes the plant's logs and summary.
+LoopResult runLoop(const LoopOptions& options, const model::RobotModel& robot);
+
+}  // namespace stride::sim

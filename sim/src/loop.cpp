@@ -1,0 +1,123 @@
+#include "stride/sim/loop.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <optional>
+
+#include "stride/interface/time.hpp"
+#include "stride/math/rotation.hpp"
+#include "stride/mpc/node.hpp"
+#include "stride/plant/node.hpp"
+#include "stride/wbc/node.hpp"
+
+namespace stride::sim {
+
+LoopResult runLoop(const LoopOptions& options, const model::RobotModel& robot) {
+  plant::Scenario scenario = options.scenario;
+  scenario.mode = plant::RunMode::kLockstep;
+  scenario.lockstep.ack_from.clear();
+  if (options.planner == Planner::kMpc) scenario.lockstep.ack_from.push_back("mpc");
+  plant::PlantNode plant(scenario, robot);
+  wbc::WbcNode wbc(robot, options.tsc, options.gait);
+  std::optional<mpc::MpcNode> planner;
+  if (options.planner == Planner::kMpc) planner.emplace(options.mpc, options.gait, robot);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const interface::TimeNs wall = 0;  // no wall clock: everything is lockstep
+  std::uint64_t seq = 0, plan_seq = 0;
+  plant::PlantOutputs out;
+  msg::LocomotionPlan plan;
+  bool plan_pending = false;
+  bool clock_sent = false;
+  auto deliver = [&](bool force_state) {
+    plant.collectOutputs(force_state, 0.0, out);
+    if (out.clock && !clock_sent) {
+      wbc.onSimClock(out.clock_msg);
+      if (planner) planner->onSimClock(out.clock_msg);
+      clock_sent = true;
+    }
+    if (out.velocity) {
+      wbc.onVelocityCommand(out.velocity_msg);
+      if (planner) planner->onVelocityCommand(out.velocity_msg);
+    }
+    if (out.state) {
+      out.state_msg.header.seq = ++seq;
+      plant.statePublished(seq);
+    }
+  };
+  std::FILE* trace = options.trace_path.empty() ? nullptr : std::fopen(options.trace_path.c_str(), "w");
+  if (trace)
+    std::fprintf(trace,
+                 "t,mode,stance,ref_cx,ref_cy,ref_cz,cx,cy,cz,ref_vx,ref_vy,ref_vz,vx,vy,vz,"
+                 "ref_roll,ref_pitch,ref_yaw,roll,pitch,yaw,sw_rx,sw_ry,sw_rz,sw_x,sw_y,sw_z,"
+                 "ud_fx,ud_fy,ud_fz,ud_mx,ud_my,ud_mz,u_fx,u_fy,u_fz,u_mx,u_my,u_mz,late\n");
+  deliver(true);
+  while (!plant.finished()) {
+    const msg::RobotState& state = out.state_msg;
+    // the controller: the plan of the previous planning tick is in, the state is answered
+    if (plan_pending) {
+      wbc.onPlan(plan);
+      plant.onPlan(plan);
+      plan_pending = false;
+    }
+    msg::JointCommand command = wbc.onRobotState(state, wall);
+    const msg::GaitState& gait = wbc.gaitState();
+    if (trace) {
+      const wbc::TscReference& r = wbc.reference();
+      const wbc::TscWorkspace& ws = wbc.workspace();
+      const Eigen::Vector3d rpy_d = math::rotationToRpy(r.torso_rotation);
+      const Eigen::Vector3d rpy = math::rotationToRpy(ws.data.body_placements[0].rotation);
+      const int st = wbc.gait().singleSupport() ? wbc.gait().stance_foot : 0;
+      const int sw = wbc.gait().swingFoot();
+      const Eigen::Vector3d sw_p = sw >= 0 ? ws.X_WF[static_cast<std::size_t>(sw)].translation
+                                           : Eigen::Vector3d::Zero();
+      const auto& ud = ws.wrench_ref[static_cast<std::size_t>(st)];
+      const auto& u = ws.solution.foot_wrench[static_cast<std::size_t>(st)];
+      std::fprintf(trace, "%.4f,%d,%d", interface::toSeconds(state.header.sim_time_ns),
+                   static_cast<int>(wbc.gait().mode), wbc.gait().stance_foot);
+      for (const Eigen::Vector3d& v :
+           {r.com_position, Eigen::Vector3d(ws.data.com), r.com_velocity,
+            Eigen::Vector3d(ws.data.com_velocity), rpy_d, rpy, r.swing.position, sw_p})
+        std::fprintf(trace, ",%.6g,%.6g,%.6g", v.x(), v.y(), v.z());
+      for (int i = 0; i < 6; ++i) std::fprintf(trace, ",%.6g", ud(i));
+      for (int i = 0; i < 6; ++i) std::fprintf(trace, ",%.6g", u(i));
+      std::fprintf(trace, ",%d\n", wbc.gait().late_descent ? 1 : 0);
+    }
+    plant.onGaitState(gait);
+    // the planner, when it owes this tick
+    if (planner) {
+      planner->onRobotState(state, wall);
+      planner->onGaitState(gait);
+      if (planner->step(wall)) {
+        plan = planner->planMessage();
+        plan.header.seq = ++plan_seq;
+        plan_pending = true;
+        plant.onLockstepAck(planner->ackMessage());
+      }
+    }
+    plant.onJointCommand(command, wall);
+    if (!plant.commandReady() || !plant.acksReady()) {
+      std::fprintf(stderr, "stride-sim: lockstep stalled at tick %llu waiting for '%s'\n",
+                   static_cast<unsigned long long>(plant.run().state().tick),
+                   plant.waitingFor().c_str());
+      break;
+    }
+    plant.stepLockstep();
+    deliver(false);
+  }
+  if (trace) std::fclose(trace);
+  LoopResult result;
+  result.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  result.summary = plant.finish(result.wall_seconds, plant.run().fell() ? "fell" : "duration", {},
+                                result.summary_path);
+  result.wbc_qp_failures = wbc.workspace().qp_failures;
+  result.wbc_fallbacks = wbc.health().fallbacks;
+  if (planner) {
+    result.mpc_solver_failures = static_cast<std::uint64_t>(planner->workspace().solver_failures);
+    result.mpc_fallbacks = planner->health().fallbacks;
+  }
+  return result;
+}
+
+}  // namespace stride::sim
