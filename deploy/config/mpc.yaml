@@ -37,7 +37,10 @@ terrain_source: stance_plane   # the plane of eq. (10): the stance foot's plane 
 discretization: forward_euler   # the paper's; or zero_order_hold
 # Not in the paper (0 = off): integrates the gap between measured and predicted ṗ_c, Θ̇ as an
 # unmodeled acceleration added to d. It absorbs persistent pushes and forward Euler's lever-arm lag.
-disturbance_gain: 0.0
+disturbance_gain: 0.0   # off on the full robot (docs/mpc.md): the estimate below replaces it
+# Not in the paper: the whole-body controller's estimate of an external wrench about the CoM (its
+# centroidal-momentum observer, sent in GaitState) enters d as a known force and torque.
+use_external_wrench_estimate: true
 
 qp_max_iterations: 50
 qp_tolerance: 1.0e-6

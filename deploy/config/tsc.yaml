@@ -18,7 +18,7 @@ Q_q: 0.02
 Q_qdd: 0.005
 Q_CM: 0.3
 R_tau: 1.0e-8
-R_u: 0.01
+R_u: 1.0         # Table II: 0.01; raised, docs/wbc.md "Where stride departs"
 qdd_max: 200    # rad/s²
 
 # line-foot contact wrench cone, eq. (CWC1) (not in Table II); l_h and l_t come from the model's
@@ -42,6 +42,16 @@ weight_shift:            # start-up: double support before the first lift-off (g
 # shoulder pitch = nominal + arm_swing_gain · (opposite hip pitch − its nominal)
 arm_swing_gain: 1.0
 standing_com_height: 0   # ≤ 0: hold the CoM height found when the standing reference starts
+
+# Not in the paper: an estimate of the external wrench about the CoM from the centroidal momentum
+# (measured rate minus the QP's predicted rate, low-passed). The QP does not use it; it goes to the
+# planners in GaitState (docs/wbc.md "External wrench observer").
+external_wrench_observer:
+  enabled: true
+  time_constant: 0.1         # s
+  gate_after_touchdown: 0.04 # s without updates after a touchdown (impact transients)
+  max_force: 300             # N
+  max_torque: 100            # N m
 
 safety:
   state_stale_s: 0.05    # RobotState older than this → joint damping

@@ -9,7 +9,8 @@ add_library(stride_wbc
   src/swing_trajectory.cpp
   src/tsc.cpp
   src/plan_reference.cpp
-  src/node.cpp)
+  src/node.cpp
+  src/wrench_observer.cpp)
 add_library(stride::wbc ALIAS stride_wbc)
 target_include_directories(stride_wbc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(stride_wbc PUBLIC stride::model stride::qp stride::math stride::msg

@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
                        "--scenario FILE [--planner mpc|none] [--log-dir DIR] [--duration S]\n"
                        "                  [--tsc FILE] [--mpc FILE] [--gait FILE] [--model URDF] [--quiet]");
   cli.option("scenario").option("planner").option("log-dir").option("duration").option("tsc");
-  cli.option("mpc").option("gait").option("model").option("trace").flag("quiet");
+  cli.option("mpc").option("gait").option("model").option("trace").flag("quiet").flag("oracle-disturbance");
   if (!cli.parse(argc, argv)) return cli.exitCode();
   sim::LoopOptions options;
   std::unique_ptr<model::RobotModel> robot;
@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
   }
   options.quiet = cli.has("quiet");
   options.trace_path = cli.value("trace", "");
+  options.oracle_disturbance = cli.has("oracle-disturbance");
   try {
     const sim::LoopResult r = sim::runLoop(options, *robot);
     std::fprintf(stderr,

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <optional>
 
 #include "stride/interface/time.hpp"
@@ -50,7 +51,9 @@ LoopResult runLoop(const LoopOptions& options, const model::RobotModel& robot) {
     std::fprintf(trace,
                  "t,mode,stance,ref_cx,ref_cy,ref_cz,cx,cy,cz,ref_vx,ref_vy,ref_vz,vx,vy,vz,"
                  "ref_roll,ref_pitch,ref_yaw,roll,pitch,yaw,sw_rx,sw_ry,sw_rz,sw_x,sw_y,sw_z,"
-                 "ud_fx,ud_fy,ud_fz,ud_mx,ud_my,ud_mz,u_fx,u_fy,u_fz,u_mx,u_my,u_mz,late\n");
+                 "ud_fx,ud_fy,ud_fz,ud_mx,ud_my,ud_mz,u_fx,u_fy,u_fz,u_mx,u_my,u_mz,late,"
+                 "west_fx,west_fy,west_fz,west_tx,west_ty,west_tz,wtrue_fx,wtrue_fy,wtrue_fz,"
+                 "wtrue_tx,wtrue_ty,wtrue_tz\n");
   deliver(true);
   while (!plant.finished()) {
     const msg::RobotState& state = out.state_msg;
@@ -59,6 +62,10 @@ LoopResult runLoop(const LoopOptions& options, const model::RobotModel& robot) {
       wbc.onPlan(plan);
       plant.onPlan(plan);
       plan_pending = false;
+    }
+    if (options.oracle_disturbance && std::getenv("STRIDE_SIM_ORACLE_WBC")) {
+      const plant::Wrench w = plant.run().disturbanceAt(plant.run().state().time);
+      wbc.setExternalWrench(w.force, w.torque);
     }
     msg::JointCommand command = wbc.onRobotState(state, wall);
     const msg::GaitState& gait = wbc.gaitState();
@@ -81,11 +88,20 @@ LoopResult runLoop(const LoopOptions& options, const model::RobotModel& robot) {
         std::fprintf(trace, ",%.6g,%.6g,%.6g", v.x(), v.y(), v.z());
       for (int i = 0; i < 6; ++i) std::fprintf(trace, ",%.6g", ud(i));
       for (int i = 0; i < 6; ++i) std::fprintf(trace, ",%.6g", u(i));
-      std::fprintf(trace, ",%d\n", wbc.gait().late_descent ? 1 : 0);
+      std::fprintf(trace, ",%d", wbc.gait().late_descent ? 1 : 0);
+      const auto& west = wbc.wrenchObserver().estimate();
+      const plant::Wrench wt = plant.run().disturbanceAt(plant.run().state().time);
+      for (int i = 0; i < 6; ++i) std::fprintf(trace, ",%.6g", west(i));
+      std::fprintf(trace, ",%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", wt.force.x(), wt.force.y(),
+                   wt.force.z(), wt.torque.x(), wt.torque.y(), wt.torque.z());
     }
     plant.onGaitState(gait);
     // the planner, when it owes this tick
     if (planner) {
+      if (options.oracle_disturbance) {
+        const plant::Wrench w = plant.run().disturbanceAt(plant.run().state().time);
+        planner->setExternalWrench(w.force, w.torque);
+      }
       planner->onRobotState(state, wall);
       planner->onGaitState(gait);
       if (planner->step(wall)) {

@@ -171,6 +171,8 @@ void readGaitState(const msg::GaitState& in, GaitState& out) {
   o.liftoff_time = e.liftoff_time_ns;
   o.planned_position = get(e.planned_position);
   o.actual_position = get(e.actual_position);
+  out.external_force = get(in.external_force_estimate);
+  out.external_torque = get(in.external_torque_estimate);
 }
 
 void writeGaitState(const GaitState& in, msg::GaitState& out) {
@@ -203,6 +205,8 @@ void writeGaitState(const GaitState& in, msg::GaitState& out) {
   o.liftoff_time_ns = e.liftoff_time;
   put(e.planned_position, o.planned_position);
   put(e.actual_position, o.actual_position);
+  put(in.external_force, out.external_force_estimate);
+  put(in.external_torque, out.external_torque_estimate);
 }
 
 GaitStateMachine::GaitStateMachine(GaitSettings settings) : settings_(settings) {

@@ -336,6 +336,15 @@ void assembleMpcQp(const MpcSettings& settings, const MpcModel& model, const Mpc
   // the observer's unmodeled accelerations act over every stage
   ws.linear.d.segment<3>(state::kVel) += settings.T_s * ws.unmodeled_linear_accel;
   ws.linear.d.segment<3>(state::kRpyRate) += settings.T_s * ws.unmodeled_rpy_accel;
+  // a known external wrench about the CoM: p̈ += F_ext / M, Θ̈ += E⁻¹ I_W⁻¹ τ_ext (eq. nonlin_dyn)
+  if (input.external_force.squaredNorm() + input.external_torque.squaredNorm() > 0.0) {
+    const Vec3 rpy = input.x.segment<3>(state::kRpy);
+    const Mat3 R = math::rpyToRotation(rpy);
+    const Mat3 I_W = R * model.inertia_B * R.transpose();
+    ws.linear.d.segment<3>(state::kVel) += settings.T_s * input.external_force / model.mass;
+    ws.linear.d.segment<3>(state::kRpyRate) +=
+        settings.T_s * (math::worldOmegaToRpyRate(rpy) * I_W.ldlt().solve(input.external_torque));
+  }
   assemble(settings, model, input, ws, false);
 }
 

@@ -204,6 +204,13 @@ void MpcNode::solve(std::int64_t now_wall_ns) {
   }
   in.gait = gait;
   in.gait.stance_yaw = obs.stance_yaw;
+  in.external_force = external_force_;
+  in.external_torque = external_torque_;
+  if (settings_.use_external_wrench_estimate) {
+    // the controller's momentum observer (GaitState), the same tick as the state
+    in.external_force += gait_.external_force;
+    in.external_torque += gait_.external_torque;
+  }
   const ifc::VelocityCommand& c = commands_.at(state_.t);
   in.command = {c.vx, c.vy, c.yaw_rate};
   // terrain: the plane of the stance foot at its touchdown (the paper's tangent plane of the

@@ -46,6 +46,7 @@ MpcSettings loadMpcSettings(const std::filesystem::path& path) {
              {{"forward_euler", Discretization::kForwardEuler},
               {"zero_order_hold", Discretization::kZeroOrderHold}});
   r.read("disturbance_gain", s.disturbance_gain);
+  r.read("use_external_wrench_estimate", s.use_external_wrench_estimate);
   r.read("qp_max_iterations", s.qp_max_iterations, 1, 100000);
   r.read("qp_tolerance", s.qp_tolerance);
   r.read("warm_start", s.warm_start);

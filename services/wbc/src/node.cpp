@@ -52,6 +52,7 @@ WbcNode::WbcNode(const model::RobotModel& model, const TscSettings& settings,
     : controller_(model, settings),
       ws_(model, controller_.settings()),
       gait_(gait),
+      wrench_observer_(settings.wrench_observer),
       name_(std::move(name)),
       q_(model.neutralConfiguration()),
       v_(Eigen::VectorXd::Zero(model.nv())) {
@@ -192,6 +193,18 @@ const msg::JointCommand& WbcNode::onRobotState(const msg::RobotState& state, std
   in.planner_ready = plan_current;
   in.swing_target = tracker_.swingTarget();
   const ifc::GaitState& gait = gait_.update(in);
+  {
+    // the momentum observer: trusted unless an unmodelled contact is possible (the swing foot on
+    // the ground, the first ticks after a touchdown) or the last QP failed
+    const int sw = gait.swingFoot();
+    const double since_touchdown = ifc::toSeconds(t - gait.stance_start);
+    const bool trusted =
+        ws_.solution.status == TscStatus::kSolved &&
+        !(sw >= 0 && state_.contact[static_cast<std::size_t>(sw)]) &&
+        !(gait.singleSupport() &&
+          since_touchdown < controller_.settings().wrench_observer.gate_after_touchdown);
+    wrench_observer_.update(ifc::toSeconds(t), ws_.data.h_G, trusted);
+  }
   if (gait.mode == ifc::GaitMode::kStanding && last_gait_mode_ == ifc::GaitMode::kWalking) {
     stand_blend_ = true;
     stand_blend_start_ = t;
@@ -199,6 +212,11 @@ const msg::JointCommand& WbcNode::onRobotState(const msg::RobotState& state, std
   }
   last_gait_mode_ = gait.mode;
   ifc::writeGaitState(gait, gait_msg_);
+  for (int i = 0; i < 3; ++i) {
+    gait_msg_.external_force_estimate[static_cast<std::size_t>(i)] = wrench_observer_.estimate()(i);
+    gait_msg_.external_torque_estimate[static_cast<std::size_t>(i)] =
+        wrench_observer_.estimate()(3 + i);
+  }
   gait_msg_.header.source_id.assign(name_);
 
   // references: the plan on the gait's stance, or standing balance in double support
@@ -222,6 +240,8 @@ const msg::JointCommand& WbcNode::onRobotState(const msg::RobotState& state, std
     ref_ = doubleSupportReference(gait, t);
   }
 
+  ref_.external_force = external_force_;
+  ref_.external_torque = external_torque_;
   const TscStatus status = controller_.solve(ref_, ws_);
   if (status == TscStatus::kSolved) {
     if (tracking) {
@@ -236,6 +256,10 @@ const msg::JointCommand& WbcNode::onRobotState(const msg::RobotState& state, std
   } else {
     ++fallbacks_;
     setMode(ServiceMode::kQpFallback, "QP failed: gravity compensation + joint damping");
+  }
+  if (status == TscStatus::kSolved) {
+    const Vector6d rate = ws_.data.A_G * ws_.solution.qdd + ws_.data.dA_G_v;
+    wrench_observer_.predict(ifc::toSeconds(t), ws_.data.h_G, rate);
   }
   fillCommand(ws_.solution, state.header.seq, state.header.sim_time_ns);
   ++messages_out_;

@@ -57,6 +57,13 @@ TscSettings readTscSettings(const app::ConfigFile& file) {
   swing.read("min_replan_time", s.swing.min_replan_time, app::Bounds::closed(0.0, 1.0));
   swing.read("touchdown_speed", s.swing.touchdown_speed, app::Bounds::closed(0.0, 2.0));
   r.child("weight_shift").read("fraction", s.weight_shift.fraction, app::Bounds::closed(0.0, 1.0));
+  const app::ConfigNode obs = r.child("external_wrench_observer");
+  obs.read("enabled", s.wrench_observer.enabled);
+  obs.read("time_constant", s.wrench_observer.time_constant, app::Bounds::closed(1e-3, 10.0));
+  obs.read("gate_after_touchdown", s.wrench_observer.gate_after_touchdown,
+           app::Bounds::closed(0.0, 1.0));
+  obs.read("max_force", s.wrench_observer.max_force, app::Bounds::nonNegative());
+  obs.read("max_torque", s.wrench_observer.max_torque, app::Bounds::nonNegative());
   const app::ConfigNode safety = r.child("safety");
   safety.read("state_stale_s", s.safety.state_stale_s, app::Bounds::closed(1e-4, 60.0));
   safety.read("damping_kd", s.safety.damping_kd, app::Bounds::closed(0.0, 1e4));

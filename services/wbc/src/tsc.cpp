@@ -299,6 +299,15 @@ void TaskSpaceController::buildProblem(const TscReference& ref, TscWorkspace& ws
   p.A.topLeftCorner(nv_, nv_) = d.H;
   for (int j = 0; j < nj_; ++j) p.A(6 + j, nv_ + j) = -1.0;  // −S_aᵀ τ
   p.b.head(nv_) = -d.nle;
+  // a known external wrench on the torso (about the whole-body CoM, world axes): its generalized
+  // force J_Tᵀ [F; τ + (p_G − p_T) × F] with J_T the torso's world-aligned Jacobian at its origin
+  if (ref.external_force.squaredNorm() + ref.external_torque.squaredNorm() > 0.0) {
+    const Eigen::Vector3d p_T = d.body_placements[0].translation;
+    Vector6d w;
+    w.head<3>() = ref.external_force;
+    w.tail<3>() = ref.external_torque + (d.com - p_T).cross(ref.external_force);
+    p.b.head(nv_).noalias() += ws.J_base.transpose() * w;
+  }
   const int ns = numStanceFeet(ref.contact);
   const int contact_row = nv_, mx_row = nv_ + 6 * ns;
   int stance = 0;

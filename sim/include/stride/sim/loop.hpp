@@ -30,7 +30,8 @@ struct LoopOptions {
   mpc::MpcSettings mpc{};
   interface::GaitSettings gait{};
   bool quiet{false};
-  std::string trace_path;  // non-empty: a CSV of the controller's references and solution per tick
+  std::string trace_path;
+  bool oracle_disturbance{false};  // the planner is told the scenario's push (an experiment)  // non-empty: a CSV of the controller's references and solution per tick
 };
 
 struct LoopResult {

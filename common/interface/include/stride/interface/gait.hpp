@@ -92,6 +92,8 @@ struct GaitState {
   std::uint64_t late_touchdowns{0};
   std::uint64_t forced_touchdowns{0};
   TouchdownEvent last_touchdown{};
+  Vec3 external_force{Vec3::Zero()};   // the controller's estimate about the CoM, W (N)
+  Vec3 external_torque{Vec3::Zero()};  // N m
 
   [[nodiscard]] bool singleSupport() const { return mode == GaitMode::kWalking; }
   /// The swinging foot in single support, −1 in double support.

@@ -58,6 +58,13 @@ class MpcNode {
   void onVelocityCommand(const msg::VelocityCommand& command);
   void onTerrain(const msg::TerrainEstimate& terrain);
 
+  /// An external wrench about the CoM (world frame) for the next solves' dynamics (e.g. an
+  /// estimate of a persistent push); zero by default.
+  void setExternalWrench(const Vec3& force, const Vec3& torque) {
+    external_force_ = force;
+    external_torque_ = torque;
+  }
+
   /// Lockstep: a due tick's state and gait are in, so step() will solve.
   [[nodiscard]] bool readyToSolve() const;
   /// Lockstep: the tick step() is waiting on (0 before the first state).
@@ -109,6 +116,7 @@ class MpcNode {
   interface::TerrainEstimate terrain_{};
   bool have_terrain_{false};
   std::uint64_t next_solve_tick_{0};
+  Vec3 external_force_{Vec3::Zero()}, external_torque_{Vec3::Zero()};
   double last_yaw_{0.0};
   // outputs
   msg::LocomotionPlan plan_msg_{};

@@ -38,6 +38,10 @@ struct MpcInput {
   GaitPhase gait{};
   VelocityCommand command{};
   TerrainPlane terrain{};
+  // an external wrench about the CoM the dynamics should include (world frame): an estimate of a
+  // persistent push; zero when none is known
+  Vec3 external_force{Vec3::Zero()};
+  Vec3 external_torque{Vec3::Zero()};
 };
 
 /// The references over the horizon, one entry per stage.

@@ -82,6 +82,9 @@ struct MpcSettings {
   // ṗ_c, Θ̇ and the previous plan's prediction is read as an unmodeled acceleration, integrated
   // with this gain and added to d over the horizon (a disturbance observer; see docs/mpc.md)
   double disturbance_gain{0.3};
+  // the whole-body controller's estimate of an external wrench about the CoM (its centroidal
+  // momentum observer, in GaitState) enters d as a known force and torque (not in the paper)
+  bool use_external_wrench_estimate{true};
 
   // solver
   int qp_max_iterations{50};

@@ -30,6 +30,7 @@
 #include "stride/msg/messages.hpp"
 #include "stride/wbc/plan_reference.hpp"
 #include "stride/wbc/tsc.hpp"
+#include "stride/wbc/wrench_observer.hpp"
 
 namespace stride::wbc {
 
@@ -55,6 +56,12 @@ class WbcNode {
   void onPlan(const msg::LocomotionPlan& plan);
   void onVelocityCommand(const msg::VelocityCommand& command);
 
+  /// An external wrench about the CoM (world frame) the controller's dynamics should include.
+  void setExternalWrench(const Eigen::Vector3d& force, const Eigen::Vector3d& torque) {
+    external_force_ = force;
+    external_torque_ = torque;
+  }
+
   /// Lockstep only: true while a plan the planner announced for a tick before this state's has
   /// not arrived (the app waits for it, bounded, before calling onRobotState).
   [[nodiscard]] bool planMissingFor(const msg::RobotState& state) const;
@@ -78,6 +85,7 @@ class WbcNode {
   [[nodiscard]] const TscReference& reference() const { return ref_; }
   [[nodiscard]] const interface::GaitState& gait() const { return gait_.state(); }
   [[nodiscard]] const PlanTracker& tracker() const { return tracker_; }
+  [[nodiscard]] const ExternalWrenchObserver& wrenchObserver() const { return wrench_observer_; }
   [[nodiscard]] bool lockstep() const { return time_mode_ == interface::TimeMode::kLockstep; }
   [[nodiscard]] std::uint64_t commandsOut() const { return messages_out_; }
   [[nodiscard]] std::uint64_t plansRejected() const { return plans_rejected_; }
@@ -99,7 +107,9 @@ class WbcNode {
   TscWorkspace ws_;
   PlanTracker tracker_;
   interface::GaitStateMachine gait_;
+  ExternalWrenchObserver wrench_observer_;
   SwingShape swing_shape_{};
+  Eigen::Vector3d external_force_{Eigen::Vector3d::Zero()}, external_torque_{Eigen::Vector3d::Zero()};
   TscReference ref_;
   std::string name_;
   // inputs

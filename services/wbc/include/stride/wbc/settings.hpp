@@ -11,6 +11,7 @@
 #include <string>
 
 #include "stride/app/config.hpp"
+#include "stride/wbc/wrench_observer.hpp"
 
 namespace stride::wbc {
 
@@ -79,6 +80,7 @@ struct TscSettings {
   ContactSettings contact{};
   SwingSettings swing{};
   WeightShiftSettings weight_shift{};
+  WrenchObserverSettings wrench_observer{};
   SafetySettings safety{};
 
   // Joint posture reference (URDF order) and the arm-swing heuristic: shoulder pitch =

@@ -72,6 +72,10 @@ struct TscReference {
   bool wrench_follows_com_task{false};
   // swing-foot task (single support only)
   SwingSample swing{};
+  // an external wrench acting on the robot, about the whole-body CoM, world axes (an estimate of a
+  // persistent push; zero when none is known): it enters the dynamics rows
+  Eigen::Vector3d external_force{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d external_torque{Eigen::Vector3d::Zero()};
 };
 
 /// Why a tick ended as it did. Only kSolved carries a QP solution; every other value comes with the
