@@ -38,17 +38,17 @@ int runPlantService(const ServiceOptions& options, const model::RobotModel& robo
   bus::Writer<msg::SimClock> clock_out(participant, topics::kSimClock);
   bus::Writer<msg::ServiceHealth> health_out(participant, topics::kServiceHealth);
   bus::Writer<msg::VelocityCommand> velocity_out(participant, topics::kVelocityCommand);
+  // disturbances and lockstep acks arrive on middleware threads, every one of them matters; the
+  // queues are declared before the readers whose callbacks use them, so they outlive them
+  std::mutex mutex;
+  std::condition_variable ack_cv;
+  std::deque<msg::Disturbance> disturbances;
+  std::deque<msg::LockstepAck> acks;
   bus::Reader<msg::JointCommand> cmd_in(participant, topics::kJointCommand);
   bus::Reader<msg::Disturbance> dist_in(participant, topics::kDisturbance);
   bus::Reader<msg::LockstepAck> ack_in(participant, topics::kLockstepAck);
   bus::Reader<msg::GaitState> gait_in(participant, topics::kGaitState);
   bus::Reader<msg::LocomotionPlan> plan_in(participant, topics::kLocomotionPlan);
-
-  // disturbances and lockstep acks arrive on middleware threads, every one of them matters
-  std::mutex mutex;
-  std::condition_variable ack_cv;
-  std::deque<msg::Disturbance> disturbances;
-  std::deque<msg::LockstepAck> acks;
   dist_in.onData([&](const msg::Disturbance& d) {
     std::lock_guard lock(mutex);
     disturbances.push_back(d);
@@ -117,7 +117,12 @@ int runPlantService(const ServiceOptions& options, const model::RobotModel& robo
       const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(timeout);
       auto next_resend = Clock::now() + republish;
       bool ready = false;
+      bool stopped = false;
       while (true) {
+        if (options.stop && options.stop->load()) {
+          stopped = true;  // SIGTERM while waiting: stop cleanly, not after the timeout
+          break;
+        }
         drainEvents();
         if (node.commandReady() && node.acksReady()) {
           ready = true;
@@ -137,6 +142,10 @@ int runPlantService(const ServiceOptions& options, const model::RobotModel& robo
           std::unique_lock lock(mutex);
           ack_cv.wait_for(lock, wait, [&] { return !acks.empty(); });
         }
+      }
+      if (stopped) {
+        end_reason = "interrupted";
+        break;
       }
       if (!ready) {
         const std::string who = node.waitingFor();
@@ -191,6 +200,9 @@ int runPlantService(const ServiceOptions& options, const model::RobotModel& robo
     }
   }
 
+  // no callback may run into the queues once the loop is done
+  dist_in.onData(nullptr);
+  ack_in.onData(nullptr);
   std::string path;
   // the middleware's own deadline accounting, per endpoint (the topic table's QoS deadlines)
   const std::map<std::string, std::uint64_t> dds_deadlines{

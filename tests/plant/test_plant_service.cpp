@@ -13,7 +13,10 @@
 #include <sstream>
 #include <thread>
 
-#include "message_io.hpp"
+#include "stride/app/exit_codes.hpp"
+#include "stride/interface/command.hpp"
+#include "stride/interface/state.hpp"
+#include "stride/plant/node.hpp"
 #include "plant_test_util.hpp"
 #include "service.hpp"
 #include "stride/bus/bus.hpp"
@@ -25,6 +28,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using test::robotModel;
+using app::kExitLockstepTimeout;
+using app::kExitOk;
 
 std::string readFile(const fs::path& path) {
   std::ifstream in(path);
@@ -283,37 +288,84 @@ TEST(PlantService, LockstepAcrossProcessesOverDds) {
   fs::remove_all(dir);
 }
 
-TEST(PlantMessages, RobotStateAndCommandMapping) {
-  // the pure conversions: state fields land where the IDL says; a command round-trips
-  const PlantModel pm(robotModel(), PlantSettings{});
-  const Terrain terrain(TerrainSpec{});
-  Plant plant(pm, terrain);
-  const PlantState& s = plant.step(test::nominalPd(plant));
-  msg::RobotState m{};
-  io::writeRobotState(s, m);
-  EXPECT_EQ(m.tick, 1u);
-  EXPECT_EQ(m.header.sim_time_ns, 1000000);
-  EXPECT_EQ(m.header.source_id.view(), "plant");
-  EXPECT_EQ(m.base_position[2], s.q(2));
-  EXPECT_EQ(m.base_orientation[0], s.q(3));
-  EXPECT_EQ(m.base_angular_velocity[1], s.v(4));
-  EXPECT_EQ(m.joint_position[3], s.q(10));
-  EXPECT_EQ(m.joint_velocity[17], s.v(23));
-  EXPECT_TRUE(m.foot_contact[0] && m.foot_contact[1]);
-  PlantCommand c = test::nominalPd(plant);
-  c.torque(5) = 1.5;
-  msg::JointCommand cm{};
-  io::writeJointCommand(c, 7, cm);
-  PlantCommand back = plant.makeCommand();
-  ASSERT_TRUE(io::readJointCommand(cm, back));
-  EXPECT_EQ(cm.state_seq, 7u);
-  EXPECT_EQ(back.torque, c.torque);
-  EXPECT_EQ(back.q_des, c.q_des);
-  EXPECT_EQ(back.kp, c.kp);
-  EXPECT_TRUE(back.pd_enabled);
-  msg::ContactWrenches w{};
-  io::writeContactWrenches(s, w);
-  EXPECT_EQ(w.feet[1].force[2], s.feet[1].force_W.z());
+TEST(PlantNode, PublishesTheStateAndTheVelocityScheduleAheadOfItsTime) {
+  Scenario sc = loadScenario(std::string(STRIDE_SOURCE_DIR) + "/deploy/scenarios/start_stop.yaml");
+  sc.log.enabled = false;
+  PlantNode node(sc, robotModel());
+  PlantOutputs out;
+  node.collectOutputs(true, 0.0, out);
+  ASSERT_TRUE(out.state);
+  interface::MeasuredState m;
+  interface::readRobotState(out.state_msg, m);
+  EXPECT_EQ(m.tick, 0u);
+  EXPECT_EQ(out.state_msg.header.source_id.view(), "plant");
+  EXPECT_TRUE(m.contact[0] && m.contact[1]);
+  EXPECT_NEAR(m.normal_force[0] + m.normal_force[1], robotModel().totalMass() * 9.81, 30.0);
+  EXPECT_EQ(m.q, node.run().state().q);
+  // the schedule's first entry (t = 0) goes out at once, the second (t = 1 s) 0.1 s ahead of it
+  ASSERT_TRUE(out.velocity);
+  EXPECT_EQ(out.velocity_msg.header.sim_time_ns, 0);
+  interface::VelocityCommandSchedule schedule;
+  double published_at = -1.0;
+  PlantCommand hold = test::nominalPd(node.run().plant());
+  msg::JointCommand cmd;
+  for (int k = 0; k < 1000 && published_at < 0.0; ++k) {
+    node.statePublished(static_cast<std::uint64_t>(k + 1));
+    cmd.state_seq = static_cast<std::uint64_t>(k + 1);
+    cmd.pd_enabled = true;
+    for (int j = 0; j < 18; ++j) {
+      cmd.q_des[static_cast<std::size_t>(j)] = hold.q_des(j);
+      cmd.kp[static_cast<std::size_t>(j)] = hold.kp(j);
+      cmd.kd[static_cast<std::size_t>(j)] = hold.kd(j);
+    }
+    node.onJointCommand(cmd, 0);
+    ASSERT_TRUE(node.commandReady());
+    node.stepLockstep();
+    node.collectOutputs(false, 0.0, out);
+    if (out.velocity && out.velocity_msg.header.sim_time_ns == 1'000'000'000)
+      published_at = node.run().state().time;
+  }
+  EXPECT_NEAR(published_at, 0.9, 1e-9);
+  EXPECT_DOUBLE_EQ(out.velocity_msg.vx, 0.4);
+  interface::VelocityCommand c;
+  interface::readVelocityCommand(out.velocity_msg, c);
+  schedule.receive(c);
+  EXPECT_TRUE(schedule.at(interface::toNanoseconds(0.95)).isStill()) << "not before its time";
+  EXPECT_DOUBLE_EQ(schedule.at(interface::toNanoseconds(1.0)).vx, 0.4);
+}
+
+TEST(PlantNode, InLockstepOnlyAnAnswerToThisTicksStateCounts) {
+  Scenario sc = loadScenario(std::string(STRIDE_SOURCE_DIR) + "/deploy/scenarios/stand_flat.yaml");
+  sc.log.enabled = false;
+  sc.lockstep.ack_from = {"mpc"};
+  PlantNode node(sc, robotModel());
+  node.statePublished(5);
+  node.statePublished(6);  // a re-sent copy
+  msg::JointCommand cmd;
+  cmd.state_seq = 4;  // an answer to an older tick
+  node.onJointCommand(cmd, 0);
+  EXPECT_FALSE(node.commandReady());
+  EXPECT_EQ(node.waitingFor(), "wbc");
+  cmd.state_seq = 6;
+  node.onJointCommand(cmd, 0);
+  EXPECT_TRUE(node.commandReady());
+  EXPECT_FALSE(node.acksReady());
+  EXPECT_EQ(node.waitingFor(), "mpc");
+  msg::LockstepAck ack;
+  ack.tick = 0;
+  ack.service.assign("mpc");
+  ack.next_tick = 20;
+  node.onLockstepAck(ack);
+  EXPECT_TRUE(node.acksReady());
+  node.stepLockstep();
+  EXPECT_FALSE(node.commandReady());
+  EXPECT_TRUE(node.acksReady()) << "tick 1: the MPC owes tick 20 next";
+  msg::JointCommand nan_cmd = cmd;
+  nan_cmd.torque[3] = std::nan("");
+  node.statePublished(7);
+  nan_cmd.state_seq = 7;
+  node.onJointCommand(nan_cmd, 0);
+  EXPECT_FALSE(node.commandReady()) << "a non-finite command is refused";
 }
 
 }  // namespace

@@ -60,9 +60,15 @@ std::string show(const YAML::Node& n) {
 
 std::string describe(const Bounds& b) {
   std::ostringstream os;
-  os << (b.open_low ? "(" : "[") << b.low << ", " << b.high << "]";
-  std::string s = os.str();
-  return s;
+  const bool no_high = b.high >= 1e299, no_low = b.low <= -1e299;
+  if (no_high && !no_low) {
+    os << (b.open_low ? "> " : ">= ") << b.low;
+  } else if (no_low && !no_high) {
+    os << "<= " << b.high;
+  } else {
+    os << (b.open_low ? "(" : "[") << b.low << ", " << b.high << "]";
+  }
+  return os.str();
 }
 
 bool within(double v, const Bounds& b) {

@@ -137,8 +137,8 @@ int main(int argc, char** argv) {
     }
     const auto& h = node.health();
     std::fprintf(stderr,
-                 "stride-mpc: stopped (%llu solves, plans out %llu, fallbacks %llu, solver "
-                 "failures %llu, terrain fallbacks %llu)\n",
+                 "stride-mpc: stopped: %llu solves, %llu plans out, %llu fallbacks, %llu solver "
+                 "failures, %llu terrain fallbacks\n",
                  static_cast<unsigned long long>(node.solves()),
                  static_cast<unsigned long long>(h.messages_out),
                  static_cast<unsigned long long>(h.fallbacks),

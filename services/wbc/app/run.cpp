@@ -87,11 +87,11 @@ int runWbcService(const RunOptions& options, const model::RobotModel& robot,
   if (!options.quiet) {
     std::cerr << "stride-wbc: stopped: " << h.messages_in << " in, " << h.messages_out << " out, "
               << h.fallbacks << " fallback cycles, " << h.solver_failures << " QP failures, "
-              << node.workspace().qp_fallbacks
-              << " QPs handed from the active set to the interior point, " << h.rejected_invalid
-              << " rejected, " << node.plansRejected() << " stale plans rejected, " << plan_waits
-              << " lockstep waits for a plan (" << plan_wait_timeouts << " timed out), "
-              << node.gait().steps << " steps, mode " << toString(node.mode()) << "\n";
+              << node.workspace().qp_fallbacks << " QP hand-overs (active set to interior point), "
+              << h.rejected_invalid << " rejected, " << node.plansRejected()
+              << " stale plans rejected, " << plan_waits << " lockstep plan waits, "
+              << plan_wait_timeouts << " plan-wait timeouts, " << node.gait().steps
+              << " steps, mode " << toString(node.mode()) << "\n";
   }
   return 0;
 }

@@ -8,18 +8,15 @@ stride_add_test(NAME test_mpc_closed_loop
   LIBS stride::mpc_sim
   KIND integration AREA mpc TIMEOUT 300)
 
-if(TARGET stride::mpc_msg)
+if(TARGET stride::mpc_node)
   stride_add_test(NAME test_mpc_messages
     SOURCES test_messages.cpp
-    LIBS stride::mpc_msg
+    LIBS stride::mpc_node
     KIND unit AREA mpc TIMEOUT 60)
-endif()
-
-if(TARGET stride::mpc_service)
-  stride_add_test(NAME test_mpc_service
-    SOURCES test_service.cpp
-    LIBS stride::mpc_service
-    KIND integration AREA mpc TIMEOUT 60)
+  stride_add_test(NAME test_mpc_node
+    SOURCES test_node.cpp
+    LIBS stride::mpc_node
+    KIND unit AREA mpc TIMEOUT 60)
 endif()
 
 stride_add_test(NAME test_mpc_no_alloc

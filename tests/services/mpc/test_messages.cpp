@@ -1,7 +1,10 @@
-// Round trips of the MPC's pure message conversions (library types <-> stride::msg).
+// Round trips of the MPC's plan through the stack's neutral plan type and its message
+// (MpcPlan <-> interface::Plan <-> LocomotionPlan).
 #include <gtest/gtest.h>
 
-#include "stride/mpc/msg_conversion.hpp"
+#include "stride/interface/plan.hpp"
+#include "stride/interface/terrain.hpp"
+#include "stride/mpc/plan_conversion.hpp"
 #include "test_support.hpp"
 
 namespace stride::mpc {
@@ -17,8 +20,11 @@ TEST(MpcMessages, PlanRoundTripsThroughLocomotionPlan) {
   in.terrain.offset = in.terrain.normal.dot(in.x.segment<3>(state::kFoot));
   ASSERT_EQ(runMpc(s, model, in, ws, plan), MpcStatus::kSolved);
 
+  interface::Plan neutral;
+  toPlan(plan, s.T_st, neutral);
+  neutral.observation_seq = 42;
   msg::LocomotionPlan m;
-  writePlanMessage(plan, s.T_st, 42, m);
+  interface::writePlan(neutral, m);
   EXPECT_EQ(m.observation_seq, 42u);
   EXPECT_EQ(m.knot_count, static_cast<std::uint32_t>(s.N + 1));
   EXPECT_EQ(m.contact_mode, msg::ContactMode::CONTACT_RIGHT_STANCE);
@@ -29,7 +35,9 @@ TEST(MpcMessages, PlanRoundTripsThroughLocomotionPlan) {
   EXPECT_NEAR(m.phase, 0.5, 1e-9);
   EXPECT_TRUE(msg::isFinite(m));
 
-  const MpcPlan back = readPlanMessage(m);
+  interface::Plan read_back;
+  interface::readPlan(m, read_back);
+  const MpcPlan back = fromPlan(read_back);
   EXPECT_EQ(back.N, plan.N);
   EXPECT_DOUBLE_EQ(back.T_s, plan.T_s);
   EXPECT_NEAR(back.start_time, plan.start_time, 1e-9);
@@ -59,8 +67,10 @@ TEST(MpcMessages, PlanRoundTripsThroughLocomotionPlan) {
   }
 
   // and once more: message -> plan -> message is the identity
+  interface::Plan neutral_again;
+  toPlan(back, s.T_st, neutral_again);
   msg::LocomotionPlan again;
-  writePlanMessage(back, s.T_st, 42, again);
+  interface::writePlan(neutral_again, again);
   EXPECT_EQ(again.knots, m.knots);
   EXPECT_EQ(again.next_footsteps, m.next_footsteps);
   EXPECT_EQ(again.current_stance, m.current_stance);
@@ -74,34 +84,31 @@ TEST(MpcMessages, DegradedPlanSaysSo) {
   MpcInput in = testing::midStanceInput(model);
   in.x(0) = std::nan("");
   ASSERT_EQ(runMpc(s, model, in, ws, plan), MpcStatus::kInvalidInput);
+  interface::Plan neutral;
+  toPlan(plan, s.T_st, neutral);
   msg::LocomotionPlan m;
-  writePlanMessage(plan, s.T_st, 7, m);
+  interface::writePlan(neutral, m);
   EXPECT_TRUE(m.degraded);
   EXPECT_EQ(m.stats.status, msg::SolveStatus::SOLVE_NOT_RUN);
-  EXPECT_EQ(readPlanMessage(m).status, MpcStatus::kInvalidInput);
+  interface::Plan back;
+  interface::readPlan(m, back);
+  EXPECT_EQ(fromPlan(back).status, MpcStatus::kInvalidInput);
 }
 
-TEST(MpcMessages, VelocityCommandAndTerrainPlaneRoundTrip) {
-  msg::VelocityCommand m;
-  writeVelocityCommand({0.4, -0.1, 0.3}, m);
-  const VelocityCommand c = readVelocityCommand(m);
-  EXPECT_DOUBLE_EQ(c.vx, 0.4);
-  EXPECT_DOUBLE_EQ(c.vy, -0.1);
-  EXPECT_DOUBLE_EQ(c.yaw_rate, 0.3);
-
-  msg::TerrainEstimate t;
+TEST(MpcMessages, TheTerrainPlaneNearestTheFootIsTheUsableOneNearestIt) {
+  interface::TerrainEstimate t;
   t.plane_count = 3;
-  const TerrainPlane far{Vec3(0, 0, 1), 0.5};
-  const TerrainPlane near{Vec3(0.2, 0, 1).normalized(), 0.05};
-  writeTerrainPlane(far, Vec3(2.0, 0, 0.5), t.planes[0]);
-  writeTerrainPlane(near, Vec3(0.1, 0, 0), t.planes[1]);
-  writeTerrainPlane({Vec3(0, 0, 0), 0.0}, Vec3(0, 0, 0), t.planes[2]);  // unusable: zero normal
-  const auto p = readTerrainPlane(t, Vec3(0, 0, 0));
+  t.planes[0] = interface::TerrainPlane::flat(0.5);
+  t.planes[0].center = {2.0, 0, 0.5};
+  t.planes[1].normal = Vec3(0.2, 0, 1).normalized();
+  t.planes[1].offset = 0.05;
+  t.planes[1].center = {0.1, 0, 0};
+  t.planes[2].normal = Vec3::Zero();  // unusable
+  const auto p = t.planeNear(Vec3(0, 0, 0));
   ASSERT_TRUE(p.has_value());
-  EXPECT_TRUE(p->normal.isApprox(near.normal));
-  EXPECT_DOUBLE_EQ(p->offset, near.offset);
-  msg::TerrainEstimate empty;
-  EXPECT_FALSE(readTerrainPlane(empty, Vec3::Zero()).has_value());
+  EXPECT_TRUE(p->normal.isApprox(t.planes[1].normal));
+  EXPECT_DOUBLE_EQ(p->offset, 0.05);
+  EXPECT_FALSE(interface::TerrainEstimate{}.planeNear(Vec3::Zero()).has_value());
 }
 
 }  // namespace

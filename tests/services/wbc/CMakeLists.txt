@@ -10,7 +10,7 @@ stride_add_test(NAME test_wbc_tsc SOURCES test_tsc.cpp LIBS stride::wbc KIND uni
 # a separate binary: it interposes malloc to prove the tick does not allocate
 stride_add_test(NAME test_wbc_no_allocation SOURCES test_no_allocation.cpp LIBS stride::wbc
                 KIND unit AREA wbc)
-stride_add_test(NAME test_wbc_service SOURCES test_service.cpp LIBS stride::wbc KIND unit AREA wbc)
+stride_add_test(NAME test_wbc_node SOURCES test_node.cpp LIBS stride::wbc KIND unit AREA wbc)
 # closed loop over the in-process bus: the real plant service and the real wbc loop in one process
 if(TARGET stride::wbc_app AND TARGET stride::plant_io)
   stride_add_test(NAME test_wbc_closed_loop_inproc SOURCES test_closed_loop_inproc.cpp

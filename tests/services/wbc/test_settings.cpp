@@ -43,25 +43,27 @@ TEST(TscSettings, DefaultsAreTableII) {
   EXPECT_EQ(s.qdd_max, 200.0);
 }
 
-TEST(TscSettings, DeployedFileMatchesTableII) {
+TEST(TscSettings, DeployedFileDepartsFromTableIIOnlyWhereTheDocsSay) {
+  // docs/wbc.md "Where stride departs from Table II": the posture gains, the swing weight and the
+  // wrench weight, each measured on the walking robot; everything else is Table II
   const TscSettings file = stride::wbc::loadTscSettings(configPath());
   const TscSettings paper = TscSettings::paperDefaults();
   EXPECT_EQ(file.K_P_t, paper.K_P_t);
   EXPECT_EQ(file.K_D_t, paper.K_D_t);
   EXPECT_EQ(file.K_P_sw, paper.K_P_sw);
   EXPECT_EQ(file.K_D_sw, paper.K_D_sw);
-  EXPECT_EQ(file.K_P_q, paper.K_P_q);
-  EXPECT_EQ(file.K_D_q, paper.K_D_q);
   EXPECT_EQ(file.K_D_CM, paper.K_D_CM);
   EXPECT_EQ(file.Q_t, paper.Q_t);
-  EXPECT_EQ(file.Q_sw, paper.Q_sw);
   EXPECT_EQ(file.Q_q, paper.Q_q);
   EXPECT_EQ(file.Q_qdd, paper.Q_qdd);
   EXPECT_EQ(file.Q_CM, paper.Q_CM);
   EXPECT_EQ(file.R_tau, paper.R_tau);
-  EXPECT_EQ(file.R_u, paper.R_u);
   EXPECT_EQ(file.qdd_max, paper.qdd_max);
   EXPECT_TRUE(file.q_nominal_from_model);
+  EXPECT_EQ(file.K_P_q, 20.0);
+  EXPECT_EQ(file.K_D_q, 9.0);
+  EXPECT_EQ(file.Q_sw, 5.0);
+  EXPECT_EQ(file.R_u, 1.0);
 }
 
 TEST(TscSettings, ValuesAreRead) {

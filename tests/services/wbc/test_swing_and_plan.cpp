@@ -1,139 +1,225 @@
-// Swing-foot trajectory (boundary conditions, clearance, derivatives by finite differences) and the
-// evaluation of a time-indexed LocomotionPlan at the current sim time.
+// The swing trajectory (stride/wbc/swing_trajectory.hpp): boundary conditions, the apex clearance,
+// derivatives by finite differences, no jump in position, velocity or acceleration when the
+// foothold moves, the late-touchdown descent, the landing pitch; and the plan tracker
+// (plan_reference.hpp): knots at the current time, contact from the gait, the contact-consistent
+// wrench hold, the swing aimed at the plan's foothold; the external wrench observer on a synthetic
+// momentum history.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "stride/wbc/plan_reference.hpp"
+#include "stride/wbc/wrench_observer.hpp"
 #include "tsc_fixture.hpp"
 
 namespace {
 
 using namespace stride::wbc;
-namespace msg = stride::msg;
+namespace ifc = stride::interface;
 using stride::wbc::testing::robotModel;
 using stride::wbc::testing::standingQ;
 using stride::wbc::testing::testSettings;
 using stride::wbc::testing::zeroV;
 
-SwingTrajectory exampleSwing() {
+SwingTarget target(double x, double y, double z, double t) {
+  SwingTarget g;
+  g.position = {x, y, z};
+  g.yaw = 0.3;
+  g.time = t;
+  return g;
+}
+
+SwingTrajectory exampleSwing(SwingShape shape = {}) {
   SwingTrajectory s;
-  s.liftoff_position = {0.0, -0.1, 0.0};
-  s.touchdown_position = {0.25, -0.08, 0.04};
-  s.liftoff_yaw = 0.1;
-  s.touchdown_yaw = 0.3;
-  s.liftoff_time = 1.0;
-  s.touchdown_time = 1.4;
-  s.height = 0.08;
+  s.start(1.0, {0.0, -0.1, 0.0}, 0.1, 0.0, target(0.25, -0.08, 0.04, 1.38), shape);
   return s;
 }
 
-TEST(SwingTrajectory, StartsAndEndsAtRestAtTheFootholds) {
-  const SwingTrajectory s = exampleSwing();
-  const SwingSample a = s.evaluate(1.0), b = s.evaluate(1.4);
-  EXPECT_LT((a.position - s.liftoff_position).norm(), 1e-12);
-  EXPECT_LT((b.position - s.touchdown_position).norm(), 1e-12);
-  EXPECT_LT(a.velocity.norm() + b.velocity.norm(), 1e-12);
-  EXPECT_LT(a.acceleration.norm() + b.acceleration.norm(), 1e-9);
+TEST(SwingTrajectory, LeavesAtRestAndArrivesDescendingAtTheFoothold) {
+  const SwingShape shape;
+  const SwingTrajectory s = exampleSwing(shape);
+  const SwingSample a = s.evaluate(1.0), b = s.evaluate(1.38);
+  EXPECT_LT((a.position - Eigen::Vector3d(0.0, -0.1, 0.0)).norm(), 1e-12);
+  EXPECT_LT(a.velocity.norm(), 1e-12);
+  EXPECT_LT((b.position - Eigen::Vector3d(0.25, -0.08, 0.04)).norm(), 1e-9);
+  EXPECT_LT(b.velocity.head<2>().norm(), 1e-9);
+  EXPECT_NEAR(b.velocity.z(), -shape.touchdown_speed, 1e-9);
   EXPECT_NEAR(b.yaw, 0.3, 1e-12);
-  // clamped outside the swing window
-  EXPECT_LT((s.evaluate(0.5).position - s.liftoff_position).norm(), 1e-12);
-  EXPECT_LT((s.evaluate(2.0).position - s.touchdown_position).norm(), 1e-12);
+  EXPECT_NEAR(b.yaw_rate, 0.0, 1e-9);
 }
 
-TEST(SwingTrajectory, ClearsTheGroundAtMidSwing) {
+TEST(SwingTrajectory, TheApexClearsTheHigherEndByTheHeight) {
   const SwingTrajectory s = exampleSwing();
-  const SwingSample mid = s.evaluate(1.2);
-  // the straight line is at 0.02 m at mid-swing; the clearance adds h there
-  EXPECT_NEAR(mid.position.z(), 0.02 + 0.08, 1e-12);
+  double top = -1;
+  for (double t = 1.0; t <= 1.38; t += 1e-3) top = std::max(top, s.evaluate(t).position.z());
+  EXPECT_NEAR(top, 0.04 + 0.08, 1e-6);
+  EXPECT_NEAR(s.evaluate(1.19).position.z(), 0.12, 1e-9) << "the apex is at mid-swing";
+  // terrain reported under the path raises it
+  SwingTrajectory over;
+  over.start(1.0, {0, 0, 0}, 0, 0, target(0.3, 0, 0, 1.38), SwingShape{}, 0.05);
+  EXPECT_NEAR(over.apexHeight(), 0.05 + 0.08, 1e-12);
 }
 
 TEST(SwingTrajectory, DerivativesMatchFiniteDifferences) {
   const SwingTrajectory s = exampleSwing();
   const double h = 1e-6;
-  for (const double t : {1.05, 1.13, 1.2, 1.31, 1.39}) {
+  for (const double t : {1.05, 1.13, 1.2, 1.31, 1.37, 1.40, 1.45}) {
     const SwingSample m = s.evaluate(t - h), c = s.evaluate(t), p = s.evaluate(t + h);
     EXPECT_LT((c.velocity - (p.position - m.position) / (2 * h)).norm(), 1e-6) << t;
-    EXPECT_LT((c.acceleration - (p.velocity - m.velocity) / (2 * h)).norm(), 1e-5) << t;
-    EXPECT_NEAR(c.yaw_rate, (p.yaw - m.yaw) / (2 * h), 1e-6);
+    EXPECT_LT((c.acceleration - (p.velocity - m.velocity) / (2 * h)).norm(), 1e-4) << t;
+    EXPECT_NEAR(c.yaw_rate, (p.yaw - m.yaw) / (2 * h), 1e-6) << t;
   }
 }
 
-msg::LocomotionPlan examplePlan(msg::ContactMode mode) {
-  msg::LocomotionPlan plan;
-  plan.horizon_start_ns = 2'000'000'000;
-  plan.knot_dt = 0.04;
-  plan.knot_count = 3;
-  for (int k = 0; k < 3; ++k) {
-    auto& knot = plan.knots[k];
-    knot.com_position = {0.1 * k, 0.0, 0.6};
-    knot.com_velocity = {1.0 + k, 0.0, 0.0};
-    knot.rpy = {0.0, 0.0, 0.2 * k};
-    knot.rpy_rate = {0.0, 0.0, 5.0};
-    knot.force = {0.0, 0.0, 240.0};
-    knot.contact_mode = mode;
+TEST(SwingTrajectory, AMovedFootholdIsReplannedWithoutAJump) {
+  for (const double t_move : {1.08, 1.19, 1.30}) {  // before, at and after the apex
+    SwingTrajectory s = exampleSwing();
+    const SwingSample before = s.evaluate(t_move);
+    ASSERT_TRUE(s.retarget(t_move, target(0.32, -0.02, 0.06, 1.40)));
+    const SwingSample after = s.evaluate(t_move);
+    EXPECT_LT((after.position - before.position).norm(), 1e-9) << t_move;
+    EXPECT_LT((after.velocity - before.velocity).norm(), 1e-9) << t_move;
+    EXPECT_LT((after.acceleration - before.acceleration).norm(), 1e-6) << t_move;
+    EXPECT_NEAR(after.yaw - before.yaw, 0.0, 1e-12);
+    const SwingSample end = s.evaluate(1.40);
+    EXPECT_LT((end.position - Eigen::Vector3d(0.32, -0.02, 0.06)).norm(), 1e-9) << t_move;
   }
-  plan.contact_mode = mode;
-  plan.stance_end_ns = 2'300'000'000;
-  return plan;
+  // too close to touchdown: the target is frozen
+  SwingTrajectory s = exampleSwing();
+  EXPECT_FALSE(s.retarget(1.37, target(0.5, 0.0, 0.0, 1.38)));
+  EXPECT_FALSE(s.retarget(1.1, target(0.25, -0.08, 0.04, 1.38))) << "an unchanged target";
+}
+
+TEST(SwingTrajectory, LateItKeepsDescendingAtTheDescentSpeedHoldingXY) {
+  const SwingShape shape;
+  const SwingTrajectory s = exampleSwing(shape);
+  const SwingSample late = s.evaluate(1.38 + 0.1);
+  EXPECT_NEAR(late.velocity.z(), -shape.descent_speed, 1e-9);
+  EXPECT_LT(late.position.z(), 0.04 - 0.02);
+  EXPECT_LT((late.position.head<2>() - Eigen::Vector2d(0.25, -0.08)).norm(), 1e-9);
+  // the speed ramps: continuous at the scheduled touchdown
+  EXPECT_NEAR(s.evaluate(1.38 + 1e-7).velocity.z(), -shape.touchdown_speed, 1e-4);
+}
+
+TEST(SwingTrajectory, TheFootLandsPitchedToTheFootholdsSurface) {
+  SwingTarget g = target(0.3, 0.0, 0.05, 1.38);
+  const double slope = 10 * M_PI / 180;
+  g.yaw = 0.0;
+  g.normal = {-std::sin(slope), 0.0, std::cos(slope)};  // rising along +x
+  SwingTrajectory s;
+  s.start(1.0, {0, 0, 0}, 0.0, 0.0, g, SwingShape{});
+  EXPECT_NEAR(s.evaluate(1.1).pitch, 0.0, 1e-12) << "held early in the swing";
+  EXPECT_NEAR(s.evaluate(1.38).pitch, -slope, 1e-12) << "nose up on an up-slope";
+  EXPECT_NEAR(SwingTrajectory::landingPitch(g.normal, M_PI), slope, 1e-12) << "walking down it";
 }
 
 class PlanTest : public ::testing::Test {
  protected:
   PlanTest() : tsc(robotModel(), testSettings()), ws(robotModel(), tsc.settings()) {
     EXPECT_TRUE(tsc.updateState(standingQ(), zeroV(), ws));
+    plan.horizon_start = 2'000'000'000;
+    plan.knot_dt = 0.04;
+    plan.knot_count = 10;
+    for (int k = 0; k < 10; ++k) {
+      ifc::PlanKnot& knot = plan.knots[static_cast<std::size_t>(k)];
+      knot.com_position = {0.1 * k, 0.0, 0.6};
+      knot.com_velocity = {1.0 + k, 0.0, 0.0};
+      knot.rpy = {0.0, 0.0, 0.2 * k};
+      knot.rpy_rate = {0.0, 0.0, 5.0};
+      knot.force = {0.0, 0.0, 240.0 + k};
+      knot.stance_foot = k < 5 ? 0 : 1;  // the plan's touchdown of the left foot at knot 5
+    }
+    plan.footstep_count = 1;
+    plan.footsteps[0].foot = 1;
+    plan.footsteps[0].position = {0.2, 0.1, 0.0};
+    gait.mode = ifc::GaitMode::kWalking;
+    gait.stance_foot = 0;
+    gait.stance_start = 1'900'000'000;
+    gait.planned_touchdown = 2'280'000'000;
   }
   TaskSpaceController tsc;
   TscWorkspace ws;
   PlanTracker tracker;
+  ifc::Plan plan;
+  ifc::GaitState gait;
 };
 
 TEST_F(PlanTest, InterpolatesKnotsAtTheCurrentTime) {
-  const msg::LocomotionPlan plan = examplePlan(msg::ContactMode::CONTACT_DOUBLE_SUPPORT);
   TscReference ref;
-  // halfway between knots 0 and 1
-  ASSERT_EQ(tracker.evaluate(plan, 2'020'000'000, ws, 0.08, ref), PlanStatus::kOk);
-  EXPECT_EQ(ref.contact, ContactState::kDoubleSupport);
+  ASSERT_EQ(tracker.evaluate(plan, gait, 2'020'000'000, ws, SwingShape{}, ref), PlanStatus::kOk);
+  EXPECT_EQ(ref.contact, ContactState::kRightStance);
   EXPECT_NEAR(ref.com_position.x(), 0.05, 1e-12);
   EXPECT_NEAR(ref.com_velocity.x(), 1.5, 1e-12);
   EXPECT_NEAR(ref.com_acceleration.x(), 1.0 / 0.04, 1e-9);
   EXPECT_NEAR(ref.torso_omega.z(), 5.0, 1e-12);
-  const double yaw = std::atan2(ref.torso_rotation(1, 0), ref.torso_rotation(0, 0));
-  EXPECT_NEAR(yaw, 0.1, 1e-12);
-  // double support splits the planned wrench
-  EXPECT_NEAR(ref.foot_wrench[0](2), 120.0, 1e-12);
-  EXPECT_NEAR(ref.foot_wrench[1](2), 120.0, 1e-12);
+  EXPECT_NEAR(std::atan2(ref.torso_rotation(1, 0), ref.torso_rotation(0, 0)), 0.1, 1e-12);
+  // held, not interpolated: knot 0's wrench, on the stance foot only
+  EXPECT_NEAR(ref.foot_wrench[0](2), 240.0, 1e-12);
+  EXPECT_EQ(ref.foot_wrench[1].norm(), 0.0);
+}
+
+TEST_F(PlanTest, ContactComesFromTheGaitAndTheWrenchFromAKnotOfThatStance) {
+  TscReference ref;
+  // the left foot landed early (before knot 5): the gait says left stance at knot 3's time
+  gait.stance_foot = 1;
+  gait.stance_start = 2'120'000'000;
+  gait.planned_touchdown = 2'500'000'000;
+  ASSERT_EQ(tracker.evaluate(plan, gait, 2'125'000'000, ws, SwingShape{}, ref), PlanStatus::kOk);
+  EXPECT_EQ(ref.contact, ContactState::kLeftStance);
+  EXPECT_NEAR(ref.foot_wrench[1](2), 245.0, 1e-12) << "the first knot planned for the left foot";
+  EXPECT_EQ(ref.foot_wrench[0].norm(), 0.0) << "the right foot is in the air now";
+  // the right foot stays down past the plan's touchdown (late): it keeps its own last knot
+  gait.stance_foot = 0;
+  gait.stance_start = 1'900'000'000;
+  ASSERT_EQ(tracker.evaluate(plan, gait, 2'250'000'000, ws, SwingShape{}, ref), PlanStatus::kOk);
+  EXPECT_NEAR(ref.foot_wrench[0](2), 244.0, 1e-12);
 }
 
 TEST_F(PlanTest, ExpiresAfterItsHorizon) {
-  const msg::LocomotionPlan plan = examplePlan(msg::ContactMode::CONTACT_DOUBLE_SUPPORT);
   TscReference ref;
-  EXPECT_EQ(planHorizonEnd(plan), 2'120'000'000);
-  EXPECT_EQ(tracker.evaluate(plan, 2'119'000'000, ws, 0.08, ref), PlanStatus::kOk);
-  EXPECT_EQ(tracker.evaluate(plan, 2'121'000'000, ws, 0.08, ref), PlanStatus::kExpired);
-  msg::LocomotionPlan empty;
-  EXPECT_EQ(tracker.evaluate(empty, 0, ws, 0.08, ref), PlanStatus::kEmpty);
-  EXPECT_EQ(
-      tracker.evaluate(examplePlan(msg::ContactMode::CONTACT_FLIGHT), 2'000'000'000, ws, 0.08, ref),
-      PlanStatus::kFlight);
+  EXPECT_EQ(plan.horizonEnd(), 2'400'000'000);
+  EXPECT_EQ(tracker.evaluate(plan, gait, 2'399'000'000, ws, SwingShape{}, ref), PlanStatus::kOk);
+  EXPECT_EQ(tracker.evaluate(plan, gait, 2'401'000'000, ws, SwingShape{}, ref),
+            PlanStatus::kExpired);
+  EXPECT_EQ(tracker.evaluate(ifc::Plan{}, gait, 0, ws, SwingShape{}, ref), PlanStatus::kEmpty);
 }
 
-TEST_F(PlanTest, SwingGoesFromWhereTheFootWasToThePlannedFoothold) {
-  msg::LocomotionPlan plan = examplePlan(msg::ContactMode::CONTACT_RIGHT_STANCE);
-  plan.knot_count = 10;
-  for (int k = 3; k < 10; ++k) plan.knots[k] = plan.knots[2];
-  plan.next_footstep_count = 1;
-  plan.next_footsteps[0].foot = 1;  // left foot swings
-  plan.next_footsteps[0].position = {0.2, 0.1, 0.0};
-  plan.next_footsteps[0].yaw = 0.0;
-  plan.next_footsteps[0].touchdown_time_ns = 2'300'000'000;
+TEST_F(PlanTest, TheSwingGoesFromWhereTheFootWasToThePlannedFootholdAtTheGaitsTouchdown) {
   TscReference ref;
-  ASSERT_EQ(tracker.evaluate(plan, 2'000'000'000, ws, 0.08, ref), PlanStatus::kOk);
-  EXPECT_EQ(ref.contact, ContactState::kRightStance);
-  EXPECT_LT((ref.swing.position - ws.X_WF[1].translation).norm(), 1e-9);
-  EXPECT_EQ(ref.foot_wrench[1].norm(), 0.0);
-  EXPECT_NEAR(ref.foot_wrench[0](2), 240.0, 1e-12);
-  ASSERT_EQ(tracker.evaluate(plan, 2'300'000'000, ws, 0.08, ref), PlanStatus::kOk);
+  ASSERT_EQ(tracker.evaluate(plan, gait, 2'000'000'000, ws, SwingShape{}, ref), PlanStatus::kOk);
+  EXPECT_EQ(tracker.swingFoot(), 1);
+  EXPECT_NEAR(tracker.swing().liftoffTime(), 1.9, 1e-12);
+  EXPECT_LT((tracker.swing().liftoffPosition() - ws.X_WF[1].translation).norm(), 1e-12);
+  ASSERT_EQ(tracker.evaluate(plan, gait, 2'280'000'000, ws, SwingShape{}, ref), PlanStatus::kOk);
   EXPECT_LT((ref.swing.position - Eigen::Vector3d(0.2, 0.1, 0.0)).norm(), 1e-9);
-  EXPECT_NEAR(tracker.swing().liftoff_time, 2.0, 1e-12);
+}
+
+TEST(ExternalWrenchObserver, RecoversAConstantWrenchFromTheMomentumItDidNotPredict) {
+  WrenchObserverSettings settings;
+  settings.time_constant = 0.05;
+  ExternalWrenchObserver obs(settings);
+  using V6 = ExternalWrenchObserver::Vector6d;
+  V6 w;
+  w << -50, 5, 0, 0, 20, -1;  // the push
+  V6 h = V6::Zero();
+  const V6 predicted = V6::Constant(0.3);  // what the QP expects from its contacts
+  const double dt = 1e-3;
+  for (int k = 0; k < 500; ++k) {
+    obs.update(k * dt, h, true);
+    obs.predict(k * dt, h, predicted);
+    h += dt * (predicted + w);  // the robot also feels the push
+  }
+  EXPECT_LT((obs.estimate() - w).norm(), 1e-3 * w.norm());
+  // untrusted ticks (an unmodelled contact) hold it
+  const V6 held = obs.estimate();
+  obs.update(0.5, h + V6::Constant(100), false);
+  EXPECT_EQ(obs.estimate(), held);
+  // bounded
+  ExternalWrenchObserver small(WrenchObserverSettings{true, 0.001, 0.0, 10.0, 1.0});
+  small.predict(0.0, V6::Zero(), V6::Zero());
+  small.update(0.001, V6::Constant(1.0), true);
+  EXPECT_LE(small.estimate().head<3>().cwiseAbs().maxCoeff(), 10.0);
+  EXPECT_LE(small.estimate().tail<3>().cwiseAbs().maxCoeff(), 1.0);
 }
 
 }  // namespace

@@ -1,0 +1,22 @@
+# Full-body walking over DDS (issue #11): plant, MPC and whole-body controller as processes.
+if(NOT TARGET stride-plant OR NOT TARGET stride-mpc OR NOT TARGET stride-wbc)
+  return()
+endif()
+add_executable(test_walking test_walking.cpp)
+target_link_libraries(test_walking PRIVATE stride::bus stride::test_support GTest::gtest
+                                           GTest::gtest_main)
+target_compile_definitions(test_walking PRIVATE STRIDE_SOURCE_DIR="${STRIDE_SOURCE_DIR}"
+                                                STRIDE_BINARY_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(test_walking stride-plant stride-mpc stride-wbc)
+# one ctest entry per case, so that ctest -j runs them side by side (each has its own domain)
+foreach(case IN ITEMS ForwardAtThePapersSpeedForTwentySeconds SidewaysBackwardAndTurning
+                      StartsFromStandingAndStopsStanding SurvivesThePapersPushWhileStepping
+                      TheTaskSpaceControllerAloneFallsUnderThePapersPush
+                      MixedVendorsPlantOnFastDdsPlannerAndControllerOnCyclone
+                      TwoLockstepRunsAreByteIdentical RealtimeModeWalksTwentySeconds)
+  add_test(NAME walking.${case} COMMAND test_walking --gtest_filter=Walking.${case})
+  stride_label_test(walking.${case} integration wbc)
+  set_tests_properties(walking.${case} PROPERTIES TIMEOUT 600)
+endforeach()
+# realtime is paced by the wall clock: it runs alone
+set_tests_properties(walking.RealtimeModeWalksTwentySeconds PROPERTIES RUN_SERIAL TRUE)

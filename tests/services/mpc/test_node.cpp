@@ -1,0 +1,137 @@
+// The MPC node (stride/mpc/node.hpp) with messages in and out, no bus: in lockstep it plans at the
+// due ticks of sim time from the RobotState and the GaitState of that tick, announces the next
+// plan and acks; in realtime it judges staleness by the wall clock; it waits for a GaitState and
+// says so; the plan's contact schedule starts at the gait's real touchdown.
+#include <gtest/gtest.h>
+
+#include "stride/interface/gait.hpp"
+#include "stride/interface/plan.hpp"
+#include "stride/interface/state.hpp"
+#include "stride/model/model.hpp"
+#include "stride/mpc/node.hpp"
+
+namespace stride::mpc {
+namespace {
+
+namespace ifc = stride::interface;
+
+const model::RobotModel& robot() {
+  static const model::RobotModel r = model::loadRobotModel(model::defaultModelPath());
+  return r;
+}
+
+msg::RobotState state(std::uint64_t tick) {
+  ifc::MeasuredState s;
+  s.seq = tick + 1;
+  s.tick = tick;
+  s.t = static_cast<ifc::TimeNs>(tick) * 1'000'000;
+  s.q = robot().nominalConfiguration();
+  s.contact = {true, true};
+  msg::RobotState m;
+  ifc::writeRobotState(s, m);
+  m.header.seq = s.seq;
+  return m;
+}
+
+msg::GaitState walking(std::uint64_t tick, ifc::TimeNs stance_start) {
+  ifc::GaitState g;
+  g.tick = tick;
+  g.state_seq = tick + 1;
+  g.t = static_cast<ifc::TimeNs>(tick) * 1'000'000;
+  g.mode = ifc::GaitMode::kWalking;
+  g.stance_foot = 0;
+  g.stance_start = stance_start;
+  g.planned_touchdown = stance_start + ifc::toNanoseconds(0.38);
+  msg::GaitState m;
+  ifc::writeGaitState(g, m);
+  return m;
+}
+
+msg::SimClock clock(bool lockstep) {
+  msg::SimClock c;
+  c.lockstep = lockstep;
+  c.step_s = 0.001;
+  return c;
+}
+
+TEST(MpcNode, InLockstepPlansAtEachPeriodOfSimTimeAndAnnouncesTheNext) {
+  MpcNode node(MpcSettings{}, ifc::GaitSettings{}, robot());
+  node.onSimClock(clock(true));
+  EXPECT_FALSE(node.step(0));
+  EXPECT_EQ(node.health().mode, msg::HealthMode::HEALTH_DEGRADED);
+  node.onRobotState(state(0), 0);
+  EXPECT_FALSE(node.readyToSolve()) << "the GaitState of the tick is not in";
+  EXPECT_FALSE(node.step(0));
+  EXPECT_NE(node.health().reason.view().find("GaitState"), std::string_view::npos);
+  node.onGaitState(walking(0, -100'000'000));
+  ASSERT_TRUE(node.readyToSolve());
+  ASSERT_TRUE(node.step(0));
+  const msg::LocomotionPlan& p = node.planMessage();
+  EXPECT_EQ(p.observation_tick, 0u);
+  EXPECT_EQ(p.next_observation_tick, 20u);  // 50 Hz of 1 kHz sim time
+  EXPECT_EQ(p.stats.status, msg::SolveStatus::SOLVE_SOLVED);
+  EXPECT_EQ(node.ackMessage().tick, 0u);
+  EXPECT_EQ(node.ackMessage().next_tick, 20u);
+  EXPECT_EQ(node.ackMessage().service.view(), "mpc");
+  // the touchdown the plan expects is the gait's: stance_start + T_st
+  EXPECT_EQ(p.stance_start_ns, -100'000'000);
+  ASSERT_GE(p.next_footstep_count, 1u);
+  EXPECT_EQ(p.next_footsteps[0].touchdown_time_ns, -100'000'000 + 380'000'000);
+  EXPECT_EQ(node.health().mode, msg::HealthMode::HEALTH_OK);
+  // no solve before the next due tick, whatever the wall clock says
+  for (std::uint64_t t = 1; t < 20; ++t) {
+    node.onRobotState(state(t), 0);
+    node.onGaitState(walking(t, -100'000'000));
+    EXPECT_FALSE(node.step(static_cast<std::int64_t>(t) * 1'000'000'000)) << t;
+  }
+  node.onRobotState(state(20), 0);
+  node.onGaitState(walking(20, -100'000'000));
+  ASSERT_TRUE(node.step(0));
+  EXPECT_EQ(node.planMessage().observation_tick, 20u);
+  EXPECT_EQ(node.solves(), 2u);
+}
+
+TEST(MpcNode, InRealtimeAStateOlderThanTheTimeoutOfWallTimeIsStale) {
+  MpcSettings settings;
+  settings.input_timeout_s = 0.1;
+  MpcNode node(settings, ifc::GaitSettings{}, robot());
+  node.onSimClock(clock(false));
+  node.onRobotState(state(0), 1'000'000'000);
+  node.onGaitState(walking(0, 0));
+  EXPECT_TRUE(node.step(1'010'000'000));
+  EXPECT_EQ(node.planMessage().next_observation_tick, 0u) << "no promise in realtime";
+  EXPECT_FALSE(node.step(1'020'000'000)) << "no new state: nothing to plan";
+  EXPECT_FALSE(node.step(1'200'000'000));
+  EXPECT_EQ(node.health().mode, msg::HealthMode::HEALTH_DEGRADED);
+  EXPECT_NE(node.health().reason.view().find("stale"), std::string_view::npos);
+  node.onRobotState(state(5), 1'210'000'000);
+  EXPECT_TRUE(node.step(1'215'000'000));
+  EXPECT_EQ(node.health().mode, msg::HealthMode::HEALTH_OK);
+}
+
+TEST(MpcNode, AMissingTerrainEstimateFallsBackToTheStancePlaneAndSaysSo) {
+  MpcSettings settings;
+  settings.terrain_source = TerrainSource::kEstimate;
+  MpcNode node(settings, ifc::GaitSettings{}, robot());
+  node.onSimClock(clock(true));
+  node.onRobotState(state(0), 0);
+  node.onGaitState(walking(0, 0));
+  ASSERT_TRUE(node.step(0));
+  EXPECT_EQ(node.planMessage().stats.status, msg::SolveStatus::SOLVE_SOLVED);
+  EXPECT_EQ(node.health().mode, msg::HealthMode::HEALTH_DEGRADED);
+  EXPECT_NE(node.health().reason.view().find("terrain"), std::string_view::npos);
+  EXPECT_EQ(node.terrainFallbacks(), 1u);
+}
+
+TEST(MpcNode, RejectsNonFiniteInput) {
+  MpcNode node(MpcSettings{}, ifc::GaitSettings{}, robot());
+  msg::RobotState bad = state(0);
+  bad.base_position[0] = std::nan("");
+  node.onRobotState(bad, 0);
+  EXPECT_FALSE(node.step(0));
+  node.setBusCounters(0, 0);
+  EXPECT_EQ(node.health().rejected_invalid, 1u);
+}
+
+}  // namespace
+}  // namespace stride::mpc
