@@ -21,6 +21,12 @@ R_tau: 1.0e-8
 R_u: 1.0         # Table II: 0.01; raised, docs/wbc.md "Where stride departs"
 qdd_max: 200    # rad/s²
 
+# Feedforward of the CoM, torso and angular-momentum tasks while a plan is tracked (docs/wbc.md
+# "Plan feedforward"): planned_states differences the plan's knots (the paper's reading);
+# contact_wrench takes what the planned contact wrench u^d does in this QP's own model. They agree
+# unless the planner was told of an external wrench, which the QP's dynamics do not hold.
+plan_feedforward: contact_wrench
+
 # line-foot contact wrench cone, eq. (CWC1) (not in Table II); l_h and l_t come from the model's
 # heel and toe frames
 contact:

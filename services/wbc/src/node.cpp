@@ -227,6 +227,19 @@ const msg::JointCommand& WbcNode::onRobotState(const msg::RobotState& state, std
         has_plan_ ? tracker_.evaluate(plan_, gait, t_eval, ws_, swing_shape_, ref_) : PlanStatus::kEmpty;
     tracking = ps == PlanStatus::kOk && plan_current;
     no_plan = !tracking;
+    const Vector6d& u_d = ref_.foot_wrench[static_cast<std::size_t>(gait.stance_foot)];
+    if (tracking && u_d(2) > 0.0 &&
+        controller_.settings().plan_feedforward == TscSettings::PlanFeedforward::kContactWrench) {
+      // what the planned contact wrench does in the QP's own model (no external wrench): the
+      // push the planner was told of brings its share of the planned motion by itself
+      const model::RobotModel& robot = controller_.model();
+      const Eigen::Vector3d r =
+          ws_.X_WF[static_cast<std::size_t>(gait.stance_foot)].translation - ws_.data.com;
+      const Eigen::Vector3d k_dot = r.cross(u_d.head<3>()) + u_d.tail<3>();
+      ref_.com_acceleration = u_d.head<3>() / robot.totalMass() + robot.gravity();
+      ref_.angular_momentum_rate = k_dot;
+      ref_.torso_omega_dot = ws_.data.I_com.ldlt().solve(k_dot);
+    }
     if (ps != PlanStatus::kOk) {
       // nothing to track in single support: hold the stance and bring the swing foot down in place
       ref_ = controller_.standingReference(ws_, standing_height_);

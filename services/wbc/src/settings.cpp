@@ -64,6 +64,9 @@ TscSettings readTscSettings(const app::ConfigFile& file) {
            app::Bounds::closed(0.0, 1.0));
   obs.read("max_force", s.wrench_observer.max_force, app::Bounds::nonNegative());
   obs.read("max_torque", s.wrench_observer.max_torque, app::Bounds::nonNegative());
+  r.readEnum("plan_feedforward", s.plan_feedforward,
+             {{"planned_states", TscSettings::PlanFeedforward::kPlannedStates},
+              {"contact_wrench", TscSettings::PlanFeedforward::kContactWrench}});
   const app::ConfigNode safety = r.child("safety");
   safety.read("state_stale_s", s.safety.state_stale_s, app::Bounds::closed(1e-4, 60.0));
   safety.read("damping_kd", s.safety.damping_kd, app::Bounds::closed(0.0, 1e4));

@@ -286,12 +286,12 @@ void TaskSpaceController::buildProblem(const TscReference& ref, TscWorkspace& ws
     p.P(6 + j, 6 + j) += s.Q_q;
     p.q(6 + j) -= s.Q_q * cmd;
   }
-  // centroidal angular momentum damping: k̇_G = A_G,k q̈ + (Ȧ_G v)_k = −K_D_CM k_G
+  // centroidal angular momentum damping: k̇_G = A_G,k q̈ + (Ȧ_G v)_k = k̇_G^d − K_D_CM k_G
   {
     auto A = ws.task_A.topRows<3>();
     auto b = ws.task_b.head<3>();
     A = d.A_G.bottomRows<3>();
-    b = -s.K_D_CM * d.h_G.tail<3>() - d.dA_G_v.tail<3>();
+    b = ref.angular_momentum_rate - s.K_D_CM * d.h_G.tail<3>() - d.dA_G_v.tail<3>();
     addTask(p, A, b, s.Q_CM);
   }
 

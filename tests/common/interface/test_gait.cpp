@@ -4,6 +4,8 @@
 // first.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 
 #include "stride/interface/gait.hpp"

@@ -331,6 +331,9 @@ TEST(MpcSettingsFile, DeployConfigHoldsTheTableIDefaults) {
   EXPECT_DOUBLE_EQ(file.T_st, 0.38);
   EXPECT_TRUE(file.Q_p.isApprox(d.Q_p));
   EXPECT_TRUE(file.Q_Theta.isApprox(Vec3(750, 75, 1250)));
+  // the one departure (docs/mpc.md): Table I's pitch-rate weight 2e3 is 20 in the deployed file
+  EXPECT_TRUE(d.Q_Theta_dot.isApprox(Vec3(8e2, 2e3, 3e4)));
+  EXPECT_TRUE(file.Q_Theta_dot.isApprox(Vec3(8e2, 20, 3e4)));
   EXPECT_DOUBLE_EQ(file.gamma_m, 0.5);
   EXPECT_TRUE(file.R_c.isApprox(d.R_c));
   EXPECT_TRUE(file.dc_max.isApprox(Vec2(0.5, 0.4)));

@@ -64,6 +64,9 @@ TEST(TscSettings, DeployedFileDepartsFromTableIIOnlyWhereTheDocsSay) {
   EXPECT_EQ(file.K_D_q, 9.0);
   EXPECT_EQ(file.Q_sw, 5.0);
   EXPECT_EQ(file.R_u, 1.0);
+  // not a weight of Table II: where the tasks' feedforward comes from (docs/wbc.md)
+  EXPECT_EQ(file.plan_feedforward, TscSettings::PlanFeedforward::kContactWrench);
+  EXPECT_EQ(paper.plan_feedforward, TscSettings::PlanFeedforward::kPlannedStates);
 }
 
 TEST(TscSettings, ValuesAreRead) {

@@ -83,6 +83,16 @@ struct TscSettings {
   WrenchObserverSettings wrench_observer{};
   SafetySettings safety{};
 
+  // Feedforward of the torso and centroidal tasks while tracking a plan (docs/wbc.md "Plan
+  // feedforward"). kPlannedStates: p̈ᵈ and ω̇ᵈ differenced from the plan's knots, k̇_Gᵈ = 0 (the
+  // paper's reading). Those knots are the planner's prediction under u^d and any external wrench
+  // it was told of (the observer's estimate), which the QP's dynamics do not hold, so the tasks ask
+  // the contacts for the push's share as well. kContactWrench: the feedforward is what the planned
+  // contact wrench u^d does in the QP's own model, p̈ᵈ = F^d/m + g, k̇_Gᵈ = (c − p_G) × F^d + m^d,
+  // ω̇ᵈ = I_G⁻¹ k̇_Gᵈ; without an external wrench the two agree (to the SRBM's linearization).
+  enum class PlanFeedforward : std::uint8_t { kPlannedStates, kContactWrench };
+  PlanFeedforward plan_feedforward{PlanFeedforward::kPlannedStates};
+
   // Joint posture reference (URDF order) and the arm-swing heuristic: shoulder pitch =
   // nominal + arm_swing_gain · (opposite hip pitch − its nominal).
   // Unless the settings file gives q_nominal, the controller takes the model's nominal posture.

@@ -63,6 +63,9 @@ struct TscReference {
   Eigen::Matrix3d torso_rotation{Eigen::Matrix3d::Identity()};  // R_WB^d
   Eigen::Vector3d torso_omega{Eigen::Vector3d::Zero()};         // ω^d in W
   Eigen::Vector3d torso_omega_dot{Eigen::Vector3d::Zero()};     // ω̇^d in W
+  // feedforward of the centroidal angular momentum task, k̇_G = k̇_G^d − K_D_CM k_G (about the
+  // CoM, W); zero unless plan_feedforward is contact_wrench
+  Eigen::Vector3d angular_momentum_rate{Eigen::Vector3d::Zero()};
   // planned wrench u^d of each foot (used for stance feet only), [F; m] at the sole origin in W
   std::array<Vector6d, 2> foot_wrench{Vector6d::Zero(), Vector6d::Zero()};
   // Without a planner (standing balance) there is no u^d consistent with the task feedback: a
