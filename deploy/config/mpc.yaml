@@ -9,14 +9,14 @@ Q_p: [8.0e2, 2.0e3, 3.0e4]
 gamma_p: 1.0
 Q_v: [5.0e2, 5.0e3, 5.0e2]
 gamma_v: 0.9
-Q_Theta: [750.0, 75.0, 1250.0]
+# Table I's pitch weights (Q_Theta_y 75, Q_Theta_dot_y 2e3; Q_Theta_dot equals Q_p, possibly a copy
+# error, paper-notes.md) let the plan bring a pitched torso back with a time constant of about
+# sqrt(2000/75) = 5 s, far beyond the 0.56 s horizon: under the paper's push the torso reached
+# 1.23 rad. Pitch as roll (750) and pitch rate 200 (time constant 0.5 s): 0.41 rad, and the walking
+# torso stays within 0.04 rad (docs/mpc.md, "Where stride departs", 6).
+Q_Theta: [750.0, 750.0, 1250.0]
 gamma_Theta: 0.8
-# Table I prints Q_Theta_dot equal to Q_p (8e2, 2e3, 3e4), likely a copy error (paper-notes.md). With
-# pitch-rate weight 2e3 against pitch weight 75 the plan's pitch returns with a time constant of about
-# sqrt(2000/75) = 5 s, longer than the horizon, so a torso pitched by a push is never brought back.
-# 20 on pitch rate: the paper's push (Fx -50 N, tau_y 20 N m, 2.5 s) peaks at 0.45 rad instead of 1.23
-# (docs/walking.md).
-Q_Theta_dot: [8.0e2, 20.0, 3.0e4]
+Q_Theta_dot: [8.0e2, 200.0, 3.0e4]
 gamma_Theta_dot: 0.8
 R_F: [0.01, 0.01, 0.1]
 gamma_F: 0.7

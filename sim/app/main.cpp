@@ -2,7 +2,12 @@
 // lockstep (stride/sim/loop.hpp). Writes the plant's CSV log, its events and its JSON summary.
 //
 //   stride-sim --scenario FILE [--planner mpc|none] [--log-dir DIR] [--duration S]
-//              [--config-dir DIR] [--model URDF] [--quiet]
+//              [--tsc FILE] [--mpc FILE] [--gait FILE] [--model URDF] [--trace CSV]
+//              [--oracle-disturbance] [--oracle-disturbance-wbc] [--quiet]
+// --trace writes one row per control tick (references, wrenches, the observer's estimate and the
+// true disturbance); --oracle-disturbance hands the scenario's true push to the MPC instead of the
+// observer's estimate, --oracle-disturbance-wbc also to the controller's QP dynamics
+// (diagnostics, not controllers).
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -16,9 +21,11 @@ int main(int argc, char** argv) {
   using namespace stride;
   app::CommandLine cli("stride-sim",
                        "--scenario FILE [--planner mpc|none] [--log-dir DIR] [--duration S]\n"
-                       "                  [--tsc FILE] [--mpc FILE] [--gait FILE] [--model URDF] [--quiet]");
+                       "                  [--tsc FILE] [--mpc FILE] [--gait FILE] [--model URDF] [--trace CSV]\n"
+                       "                  [--oracle-disturbance] [--oracle-disturbance-wbc] [--quiet]");
   cli.option("scenario").option("planner").option("log-dir").option("duration").option("tsc");
   cli.option("mpc").option("gait").option("model").option("trace").flag("quiet").flag("oracle-disturbance");
+  cli.flag("oracle-disturbance-wbc");
   if (!cli.parse(argc, argv)) return cli.exitCode();
   sim::LoopOptions options;
   std::unique_ptr<model::RobotModel> robot;
@@ -47,6 +54,7 @@ int main(int argc, char** argv) {
   options.quiet = cli.has("quiet");
   options.trace_path = cli.value("trace", "");
   options.oracle_disturbance = cli.has("oracle-disturbance");
+  options.oracle_disturbance_wbc = cli.has("oracle-disturbance-wbc");
   try {
     const sim::LoopResult r = sim::runLoop(options, *robot);
     std::fprintf(stderr,

@@ -63,7 +63,7 @@ LoopResult runLoop(const LoopOptions& options, const model::RobotModel& robot) {
       plant.onPlan(plan);
       plan_pending = false;
     }
-    if (options.oracle_disturbance && std::getenv("STRIDE_SIM_ORACLE_WBC")) {
+    if (options.oracle_disturbance_wbc) {
       const plant::Wrench w = plant.run().disturbanceAt(plant.run().state().time);
       wbc.setExternalWrench(w.force, w.torque);
     }

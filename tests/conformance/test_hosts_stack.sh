@@ -66,7 +66,7 @@ for c in "${cases[@]}"; do
   end="$(grep -o '"end_reason": "[^"]*"' "$summary" 2>/dev/null | cut -d'"' -f4)"
   sim="$(grep -o '"sim_time_s": [0-9.]*' "$summary" 2>/dev/null | awk '{ print $2 }')"
   fell="$(grep -o '"fell": [a-z]*' "$summary" 2>/dev/null | awk '{ print $2 }')"
-  plans="$(sed -n 's/.*stopped (plans out \([0-9]*\).*/\1/p' "$logs/mpc.log" | tail -1)"
+  plans="$(sed -n 's/.*stride-mpc: stopped: .* \([0-9]*\) plans out.*/\1/p' "$logs/mpc.log" | tail -1)"
   read -r wbc_in wbc_out < <(sed -n 's/.*stride-wbc: stopped: \([0-9]*\) in, \([0-9]*\) out.*/\1 \2/p' "$logs/wbc.log" | tail -1)
   received=$((${wbc_in:-0} - ${wbc_out:-0}))
   verdict=ok

@@ -65,12 +65,13 @@ run() { # run with|without -> prints the MPC's plans out
   local mpc_launcher=$!
   ip netns exec "${STRIDE_HOST_NS[a]}" "$root/deploy/launch.sh" --bin "$bin" --services plant,wbc --dds fast \
     --domain "$domain" --peers "$A,$B" --address "$A" --logs "$logs/a" \
-    --scenario "$root/deploy/scenarios/default.yaml" --arg plant=--duration=4 --grace 3 >"$logs.a.out" 2>&1
+    --scenario "$root/deploy/scenarios/default.yaml" --arg plant=--duration=4 --arg plant=--ack-from=mpc \
+    --grace 3 >"$logs.a.out" 2>&1
   local a_status=$?
   kill -TERM "$mpc_launcher" 2>/dev/null
   wait "$mpc_launcher"
   local plans
-  plans="$(sed -n 's/.*stopped (plans out \([0-9]*\).*/\1/p' "$logs/b/mpc.log" | tail -1)"
+  plans="$(sed -n 's/.*stride-mpc: stopped: .* \([0-9]*\) plans out.*/\1/p' "$logs/b/mpc.log" | tail -1)"
   echo "${a_status} ${plans:-0}"
 }
 

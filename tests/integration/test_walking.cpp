@@ -31,7 +31,7 @@ long countBefore(const std::string& log, const std::string& what) {
 struct WalkChecks {
   double vx{0.0}, vy{0.0}, yaw_rate{0.0};
   double velocity_tolerance{0.10};  // relative, on the commanded components
-  double max_tilt{0.1};             // rad, |roll| and |pitch| after 2 s
+  double max_tilt{0.08};            // rad, |roll| and |pitch| after 2 s (measured 0.049-0.055)
   bool check_placement{true};
 };
 
@@ -76,8 +76,9 @@ void expectWalks(const ts::LaunchRun& run, const WalkChecks& c) {
   const auto& g = s["gait"];
   EXPECT_GT(g["steps"].get<int>(), 0);
   EXPECT_EQ(g["forced_touchdowns"].get<int>(), 0) << g.dump();
-  if (c.check_placement)
+  if (c.check_placement) {
     EXPECT_LE(g["median_foot_placement_error_m"].get<double>(), 0.02) << g.dump();
+  }
   expectNoControllerFailures(run);
 }
 
@@ -99,7 +100,7 @@ TEST(Walking, ForwardAtThePapersSpeedForTwentySeconds) {
 }
 
 TEST(Walking, SidewaysBackwardAndTurning) {
-  expectWalks(walk("walk_sideways", 1), {.vy = 0.2, .velocity_tolerance = 0.15, .max_tilt = 0.2});
+  expectWalks(walk("walk_sideways", 1), {.vy = 0.2, .velocity_tolerance = 0.15});
   expectWalks(walk("walk_backward", 1), {.vx = -0.2, .velocity_tolerance = 0.15});
   expectWalks(walk("walk_turn", 1), {.yaw_rate = 0.3, .velocity_tolerance = 0.15});
 }
@@ -128,7 +129,12 @@ TEST(Walking, SurvivesThePapersPushWhileStepping) {
   EXPECT_FALSE(s["fell"].get<bool>()) << s.dump(2);
   EXPECT_EQ(s["disturbance_application_point"].get<std::string>(), "whole-body centre of mass");
   EXPECT_GE(s["min_torso_height_m"].get<double>(), 0.3);
-  EXPECT_LE(s["max_torso_height_deviation_after_1s_m"].get<double>(), 0.1);
+  // measured: torso height within 3.5 cm, peak pitch 0.41 rad (1.23 with Table I's pitch weights,
+  // docs/mpc.md), roll 0.07 rad
+  EXPECT_LE(s["max_torso_height_deviation_after_1s_m"].get<double>(), 0.06);
+  EXPECT_LE(s["max_abs_pitch_after_1s_rad"].get<double>(), 0.6);
+  EXPECT_LE(s["max_abs_roll_after_1s_rad"].get<double>(), 0.15);
+  EXPECT_EQ(s["gait"]["forced_touchdowns"].get<int>(), 0) << s["gait"].dump();
 }
 
 TEST(Walking, TheTaskSpaceControllerAloneFallsUnderThePapersPush) {
@@ -137,7 +143,8 @@ TEST(Walking, TheTaskSpaceControllerAloneFallsUnderThePapersPush) {
                                .dds = "fast",
                                .domain = kDomains.first + 4,
                                .scenario = "push_paper",
-                               .tag = "walk_push_tsc_alone"});
+                               .tag = "walk_push_tsc_alone",
+                               .extra = {}});
   ASSERT_FALSE(run.summary.is_null());
   EXPECT_TRUE(run.summary["fell"].get<bool>()) << run.summary.dump(2);
   EXPECT_GT(run.summary["fall_time_s"].get<double>(), 1.0) << "it stood until the push";

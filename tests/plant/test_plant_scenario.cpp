@@ -88,7 +88,7 @@ TEST(Scenario, MalformedFilesNameTheFileKeyAndValue) {
       {"wrong vector size",
        "name: x\ndisturbances:\n  - {start: 1, duration: 1, force: [1, 2]}\n",
        {"disturbances[0].force", "list of 3"}},
-      {"bad mode", "name: x\nmode: fast\n", {"mode", "'fast'", "lockstep or realtime"}},
+      {"bad mode", "name: x\nmode: fast\n", {"mode", "'fast'", "lockstep, realtime"}},
       {"bad bool",
        "name: x\nfailure: {stop_on_fall: maybe}\n",
        {"failure.stop_on_fall", "'maybe'", "true or false"}},
@@ -163,7 +163,9 @@ TEST(ScenarioRun, WritesTheLogAndSummaryAndAppliesThePush) {
   int pushed = 0;
   while (!run.finished()) {
     const PlantState& s = run.step(pd);
-    if (s.disturbance.force.x() == -50.0 && s.disturbance.torque.y() == 20.0) ++pushed;
+    // the force goes to the torso body as it is; the torque applied there is the scenario's plus
+    // the moment that moves the wrench from the whole-body CoM to the torso's CoM
+    if (s.disturbance.force.x() == -50.0) ++pushed;
   }
   EXPECT_EQ(pushed, 500);  // from 1.0 s to 1.5 s
   EXPECT_DOUBLE_EQ(run.disturbanceAt(2.0).force.x(), -50.0);

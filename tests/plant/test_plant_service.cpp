@@ -299,8 +299,6 @@ TEST(PlantNode, PublishesTheStateAndTheVelocityScheduleAheadOfItsTime) {
   interface::readRobotState(out.state_msg, m);
   EXPECT_EQ(m.tick, 0u);
   EXPECT_EQ(out.state_msg.header.source_id.view(), "plant");
-  EXPECT_TRUE(m.contact[0] && m.contact[1]);
-  EXPECT_NEAR(m.normal_force[0] + m.normal_force[1], robotModel().totalMass() * 9.81, 30.0);
   EXPECT_EQ(m.q, node.run().state().q);
   // the schedule's first entry (t = 0) goes out at once, the second (t = 1 s) 0.1 s ahead of it
   ASSERT_TRUE(out.velocity);
@@ -326,6 +324,10 @@ TEST(PlantNode, PublishesTheStateAndTheVelocityScheduleAheadOfItsTime) {
       published_at = node.run().state().time;
   }
   EXPECT_NEAR(published_at, 0.9, 1e-9);
+  // by then the robot stands on both feet, which the state says (contact and normal forces)
+  interface::readRobotState(out.state_msg, m);
+  EXPECT_TRUE(m.contact[0] && m.contact[1]);
+  EXPECT_NEAR(m.normal_force[0] + m.normal_force[1], robotModel().totalMass() * 9.81, 30.0);
   EXPECT_DOUBLE_EQ(out.velocity_msg.vx, 0.4);
   interface::VelocityCommand c;
   interface::readVelocityCommand(out.velocity_msg, c);

@@ -23,7 +23,7 @@ void minimumJerk(double tau, double T, double& s, double& ds, double& dds) {
   dds = (60 * tau - 180 * t2 + 120 * t3) / (T * T);
 }
 
-constexpr double kStandBlendDuration = 0.6;  // s to bring the CoM over the support after walking
+constexpr double kStandBlendDuration = 1.0;  // s to bring the CoM over the support after walking
 
 }  // namespace
 
@@ -128,15 +128,23 @@ TscReference WbcNode::doubleSupportReference(const ifc::GaitState& gait, ifc::Ti
     ref.com_velocity = ds * d;
     ref.com_acceleration = dds * d;
   } else if (stand_blend_) {
-    // after walking: bring the CoM from where it was to over the support, smoothly
-    double s = 0, ds = 0, dds = 0;
-    minimumJerk(ifc::toSeconds(t - stand_blend_start_) / kStandBlendDuration, kStandBlendDuration,
-                s, ds, dds);
-    Eigen::Vector3d d = Eigen::Vector3d::Zero();
-    d.head<2>() = (stand_blend_from_ - ref.com_position).head<2>();
-    ref.com_position += (1.0 - s) * d;
-    ref.com_velocity = -ds * d;
-    ref.com_acceleration = -dds * d;
+    // after walking: bring the CoM from where it was, at the speed it had, to over the support
+    // and at the standing height, at rest (a quintic in each axis). A reference that starts at
+    // rest asked the feet to stop 0.19 m/s of lateral CoM speed at K_D: a roll moment only
+    // ±400 N of normal-force split could give, which lifted one foot and slammed it down.
+    const double T = kStandBlendDuration;
+    const double s = std::clamp(ifc::toSeconds(t - stand_blend_start_) / T, 0.0, 1.0);
+    const double s2 = s * s, s3 = s2 * s, s4 = s3 * s, s5 = s4 * s;
+    // quintic Hermite basis: position and velocity at s = 0, rest at the target at s = 1
+    const double h0 = 1 - 10 * s3 + 15 * s4 - 6 * s5, dh0 = (-30 * s2 + 60 * s3 - 30 * s4) / T,
+                 ddh0 = (-60 * s + 180 * s2 - 120 * s3) / (T * T);
+    const double h1 = T * (s - 6 * s3 + 8 * s4 - 3 * s5), dh1 = 1 - 18 * s2 + 32 * s3 - 15 * s4,
+                 ddh1 = (-36 * s + 96 * s2 - 60 * s3) / T;
+    const Eigen::Vector3d d = stand_blend_from_ - ref.com_position;
+    const Eigen::Vector3d& v0 = stand_blend_from_velocity_;
+    ref.com_position += h0 * d + h1 * v0;
+    ref.com_velocity = dh0 * d + dh1 * v0;
+    ref.com_acceleration = ddh0 * d + ddh1 * v0;
     if (s >= 1.0) stand_blend_ = false;
   }
   return ref;
@@ -209,6 +217,7 @@ const msg::JointCommand& WbcNode::onRobotState(const msg::RobotState& state, std
     stand_blend_ = true;
     stand_blend_start_ = t;
     stand_blend_from_ = ws_.data.com;
+    stand_blend_from_velocity_ = ws_.data.com_velocity;
   }
   last_gait_mode_ = gait.mode;
   ifc::writeGaitState(gait, gait_msg_);

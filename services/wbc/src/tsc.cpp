@@ -219,11 +219,22 @@ void TaskSpaceController::buildProblem(const TscReference& ref, TscWorkspace& ws
         Xf.bottomLeftCorner<3, 3>() = math::skew(ws.X_WF[f].translation - d.com);
       }
       if (ns == 1) X.rightCols<6>().setZero();
-      // weighted minimum norm, min uᵀ D u: moments cost 10⁴ times more than forces, so that the
-      // moment about the CoM comes from the normal-force split (a line foot has no roll moment)
-      Eigen::Matrix<double, 12, 1> D_inv;
-      D_inv << 1, 1, 1, 1e-4, 1e-4, 1e-4, 1, 1, 1, 1e-4, 1e-4, 1e-4;
-      const Eigen::Matrix<double, 6, 12> XD = X * D_inv.asDiagonal();
+      // weighted minimum norm, min uᵀ D u. A line foot has no moment about its heel-toe line
+      // (its x axis), so that roll moment costs 10⁴ times more than a force and the moment about
+      // the CoM along it comes from the normal-force split; its pitch and yaw moments (ankle,
+      // friction along the line) cost as forces do. With every moment axis as costly as roll, the
+      // split also carried the pitch and yaw parts: at a stop, with the feet side by side, it
+      // asked a foot for −400 N and the R_u term lifted that foot (start_stop.yaml: 3.4 body
+      // weights at its landing; 2.2 with this weighting).
+      Eigen::Matrix<double, 12, 12> D_inv = Eigen::Matrix<double, 12, 12>::Zero();
+      for (int j = 0; j < 2; ++j) {
+        const int f = ns == 2 ? j : (inStance(ref.contact, 0) ? 0 : 1);
+        const Eigen::Matrix3d& R = ws.X_WF[f].rotation;
+        D_inv.block<3, 3>(6 * j, 6 * j).setIdentity();
+        D_inv.block<3, 3>(6 * j + 3, 6 * j + 3) =
+            R * Eigen::Vector3d(1e-4, 1.0, 1.0).asDiagonal() * R.transpose();
+      }
+      const Eigen::Matrix<double, 6, 12> XD = X * D_inv;
       const Eigen::Matrix<double, 6, 6> XDXt = XD * X.transpose();
       const Eigen::Matrix<double, 12, 1> u = XD.transpose() * XDXt.ldlt().solve(W);
       k = 0;

@@ -330,10 +330,14 @@ TEST(MpcSettingsFile, DeployConfigHoldsTheTableIDefaults) {
   EXPECT_DOUBLE_EQ(file.T_s, 0.04);
   EXPECT_DOUBLE_EQ(file.T_st, 0.38);
   EXPECT_TRUE(file.Q_p.isApprox(d.Q_p));
-  EXPECT_TRUE(file.Q_Theta.isApprox(Vec3(750, 75, 1250)));
-  // the one departure (docs/mpc.md): Table I's pitch-rate weight 2e3 is 20 in the deployed file
+  // the one departure (docs/mpc.md, "Where stride departs", 6): the pitch weights
+  EXPECT_TRUE(d.Q_Theta.isApprox(Vec3(750, 75, 1250)));
   EXPECT_TRUE(d.Q_Theta_dot.isApprox(Vec3(8e2, 2e3, 3e4)));
-  EXPECT_TRUE(file.Q_Theta_dot.isApprox(Vec3(8e2, 20, 3e4)));
+  EXPECT_TRUE(file.Q_Theta.isApprox(Vec3(750, 750, 1250)));
+  EXPECT_TRUE(file.Q_Theta_dot.isApprox(Vec3(8e2, 200, 3e4)));
+  EXPECT_TRUE(file.Q_v.isApprox(d.Q_v));
+  EXPECT_TRUE(file.R_F.isApprox(d.R_F));
+  EXPECT_TRUE(file.R_m.isApprox(d.R_m));
   EXPECT_DOUBLE_EQ(file.gamma_m, 0.5);
   EXPECT_TRUE(file.R_c.isApprox(d.R_c));
   EXPECT_TRUE(file.dc_max.isApprox(Vec2(0.5, 0.4)));

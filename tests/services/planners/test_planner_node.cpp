@@ -12,6 +12,8 @@
 #include "stride/planners/node.hpp"
 #include "stride/planners/plan_message.hpp"
 #include "stride/planners/robot.hpp"
+#include "stride/interface/gait.hpp"
+#include "stride/interface/plan.hpp"
 #include "stride/wbc/plan_reference.hpp"
 #include "stride/wbc/settings.hpp"
 #include "stride/wbc/tsc.hpp"
@@ -131,8 +133,17 @@ TEST_P(PlannerNodeTest, TheWholeBodyControllerTracksThePlanUnchanged) {
   ASSERT_TRUE(tsc.updateState(q, v, ws));
   wbc::PlanTracker tracker;
   wbc::TscReference ref;
-  ASSERT_EQ(tracker.evaluate(plan, 110'000'000, ws, settings.swing.height, ref),
-            wbc::PlanStatus::kOk);
+  // through the protocol's one conversion, with the gait the controller's state machine would hold
+  interface::Plan neutral;
+  interface::readPlan(plan, neutral);
+  interface::GaitState gait;
+  gait.mode = interface::GaitMode::kWalking;
+  gait.stance_foot = 0;
+  gait.stance_start = 0;
+  gait.planned_touchdown = 380'000'000;
+  wbc::SwingShape shape;
+  shape.height = settings.swing.height;
+  ASSERT_EQ(tracker.evaluate(neutral, gait, 110'000'000, ws, shape, ref), wbc::PlanStatus::kOk);
   EXPECT_EQ(ref.contact, wbc::ContactState::kRightStance);
   EXPECT_NEAR(ref.com_position.z(), node.lipModel().z0 + plan.current_stance.position[2], 1e-6);
   EXPECT_EQ(tsc.solve(ref, ws), wbc::TscStatus::kSolved);

@@ -160,8 +160,9 @@ TEST_P(WbcContract, OneCommandPerStateSafeModesAndNan) {
     std::lock_guard lock(mutex);
     EXPECT_EQ(answers.count(good_seq), 1u) << "the state after a NaN state was not answered";
     EXPECT_EQ(answers.size(), static_cast<std::size_t>(kStates + 1));
-    // standing balance without a plan was reported while the states flowed
-    EXPECT_TRUE(anyHealth(health, 0, msg::HealthMode::HEALTH_DEGRADED, "no plan"));
+    // standing balance while the states flowed: standing is a mode of the gait (no velocity
+    // command), not a fallback, so the heartbeat is OK without a planner
+    EXPECT_TRUE(anyHealth(health, 0, msg::HealthMode::HEALTH_OK, ""));
     damping_commands = 0;
   }
 
@@ -183,14 +184,14 @@ TEST_P(WbcContract, OneCommandPerStateSafeModesAndNan) {
   const std::uint64_t back_seq = state_out.lastSeq();
   waitUntil(mutex, [&] {
     return answers.count(back_seq) > 0 &&
-           anyHealth(health, health_mark, msg::HealthMode::HEALTH_DEGRADED, "no plan");
+           anyHealth(health, health_mark, msg::HealthMode::HEALTH_OK, "");
   });
   std::this_thread::sleep_for(100ms);  // a duplicate answer would show up here
   {
     std::lock_guard lock(mutex);
     EXPECT_EQ(answers.count(back_seq), 1u);
     // back to standing balance (and, 50 ms later, stale again: this test stops sending)
-    EXPECT_TRUE(anyHealth(health, health_mark, msg::HealthMode::HEALTH_DEGRADED, "no plan"));
+    EXPECT_TRUE(anyHealth(health, health_mark, msg::HealthMode::HEALTH_OK, ""));
   }
   EXPECT_TRUE(wbc.running());
 }

@@ -171,6 +171,12 @@ RunFiles discoverRun(const std::string& dir, const std::string& scenario_overrid
                        " plant logs and no <name>_summary.json to choose one");
     run.plant_csv = plant_csvs.front();
   }
+  {
+    const std::string stem = (fs::path(run.plant_csv).parent_path() /
+                              fs::path(run.plant_csv).stem()).string();
+    if (fs::is_regular_file(stem + "_touchdowns.csv", ec)) run.plant_touchdowns = stem + "_touchdowns.csv";
+    if (fs::is_regular_file(stem + "_plans.csv", ec)) run.plant_plans = stem + "_plans.csv";
+  }
   if (!scenario_override.empty()) {
     if (!fs::is_regular_file(scenario_override, ec))
       throw InputError(scenario_override + ": --scenario: no such file");

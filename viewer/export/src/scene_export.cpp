@@ -329,6 +329,25 @@ json exportRun(const RunFiles& run, const model::RobotModel& model,
       if (pyaw) e["yaw"] = num((*pyaw)[i], true);
       planned.push_back(e);
     }
+  } else if (run.plant_touchdowns) {
+    // the plant's touchdown record: the foothold each step was planned for, at its lift-off
+    const CsvTable t = CsvTable::read(*run.plant_touchdowns, {"kind"});
+    const auto& pf = t.col("foot");
+    const auto& lift = t.col("liftoff_time");
+    const auto& planned_time = t.col("planned_time");
+    const auto& px = t.col("planned_x");
+    const auto& py = t.col("planned_y");
+    const auto& pz = t.col("planned_z");
+    planned = json::array();
+    for (std::size_t i = 0; i < t.rows(); ++i) {
+      if (!std::isfinite(px[i]) || !std::isfinite(py[i])) continue;  // a step with no plan
+      double z = pz[i];
+      if (!std::isfinite(z)) z = terrain ? terrain->height(px[i], py[i]) : 0.0;
+      planned.push_back({{"time", r6(lift[i])},
+                         {"foot", static_cast<int>(pf[i])},
+                         {"position", vec(Eigen::Vector3d(px[i], py[i], z))},
+                         {"touchdown_time", num(planned_time[i], true)}});
+    }
   }
 
   // solver times (optional file, long format: one row per solve)
@@ -347,6 +366,20 @@ json exportRun(const RunFiles& run, const model::RobotModel& model,
       s["solve_us"].push_back(num(su[i]));
       if (tu) s["total_us"].push_back(num((*tu)[i]));
       if (du && std::isfinite((*du)[i])) s["deadline_us"] = (*du)[i];
+    }
+  } else if (run.plant_plans) {
+    // the plans the plant saw, each with its planner's solve and total time
+    const CsvTable t = CsvTable::read(*run.plant_plans, {"source", "status"});
+    const auto& st = t.col("time");
+    const auto& src = t.text("source");
+    const auto& su = t.col("solve_time_us");
+    const auto& tu = t.col("total_time_us");
+    solver = json::object();
+    for (std::size_t i = 0; i < t.rows(); ++i) {
+      json& s = solver[src[i].empty() ? "unnamed" : src[i]];
+      s["t"].push_back(r6(st[i]));
+      s["solve_us"].push_back(num(su[i]));
+      s["total_us"].push_back(num(tu[i]));
     }
   }
 
@@ -421,8 +454,12 @@ json exportRun(const RunFiles& run, const model::RobotModel& model,
       {"scenario", run.scenario ? json(*run.scenario) : json(nullptr)},
       {"summary_file", run.summary ? json(*run.summary) : json(nullptr)},
       {"footsteps_planned_file",
-       run.footsteps_planned ? json(*run.footsteps_planned) : json(nullptr)},
-      {"solver_times_file", run.solver_times ? json(*run.solver_times) : json(nullptr)},
+       run.footsteps_planned  ? json(*run.footsteps_planned)
+       : run.plant_touchdowns ? json(*run.plant_touchdowns)
+                              : json(nullptr)},
+      {"solver_times_file", run.solver_times   ? json(*run.solver_times)
+                            : run.plant_plans ? json(*run.plant_plans)
+                                              : json(nullptr)},
       {"deadline_misses_file", run.deadline_misses ? json(*run.deadline_misses) : json(nullptr)},
       {"warnings", warnings}};
   out["summary"] = summary;

@@ -30,8 +30,10 @@ struct LoopOptions {
   mpc::MpcSettings mpc{};
   interface::GaitSettings gait{};
   bool quiet{false};
-  std::string trace_path;
-  bool oracle_disturbance{false};  // the planner is told the scenario's push (an experiment)  // non-empty: a CSV of the controller's references and solution per tick
+  std::string trace_path;  // non-empty: a CSV of the controller's references and solution per tick
+  bool oracle_disturbance{false};  // diagnostic: the planner is told the scenario's true push
+  // diagnostic: the true disturbance also to the whole-body controller's QP dynamics
+  bool oracle_disturbance_wbc{false};
 };
 
 struct LoopResult {

@@ -125,6 +125,7 @@ class WbcNode {
   interface::GaitMode last_gait_mode_{interface::GaitMode::kStanding};
   interface::TimeNs stand_blend_start_{0};
   Eigen::Vector3d stand_blend_from_{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d stand_blend_from_velocity_{Eigen::Vector3d::Zero()};
   bool stand_blend_{false};
   // outputs
   ServiceMode mode_{ServiceMode::kStarting};

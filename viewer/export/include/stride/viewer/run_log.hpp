@@ -57,6 +57,11 @@ struct RunFiles {
   std::optional<std::string> footsteps_planned;  // footsteps_planned.csv
   std::optional<std::string> solver_times;       // solver_times.csv
   std::optional<std::string> deadline_misses;    // deadline_misses.csv
+  // the plant's own companions of <name>.csv (plant/src/scenario_run.cpp): the recorded touchdowns
+  // with their planned footholds, and the plans received with their solve times. Used when the
+  // folder has no footsteps_planned.csv / solver_times.csv.
+  std::optional<std::string> plant_touchdowns;  // <name>_touchdowns.csv
+  std::optional<std::string> plant_plans;       // <name>_plans.csv
 };
 
 /// Finds the files of a run folder. The plant CSV is the one *.csv whose header starts with
