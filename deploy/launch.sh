@@ -346,9 +346,11 @@ stop_all() {
   done
 }
 
-# The services that take part in the plant's lockstep handshake with a LockstepAck (the planners;
-# docs/deploy.md "Lockstep"): the plant waits for those of them that run.
-LOCKSTEP_ACKERS=(mpc wmg hlip perception)
+# The services that take part in the plant's lockstep handshake with a LockstepAck (docs/gait.md
+# "Lockstep"): the plant waits for those of them that run. Only the MPC acks today; the baseline
+# planners (stride-wmg, stride-hlip) still plan on their own gait clock and send no ack (issue #13),
+# so waiting for them would stall every run at tick 0.
+LOCKSTEP_ACKERS=(mpc)
 plant_ack_from() {
   local svc list=""
   for svc in "${LOCKSTEP_ACKERS[@]}"; do

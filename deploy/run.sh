@@ -41,11 +41,12 @@ if [[ -n "$summary" && -f "$summary" ]]; then
   echo "run: summary $summary"
   cat "$summary"
   echo
+  run_dir="$(dirname "$summary")"
   if [[ -x "$build/bin/stride-plot" ]]; then
-    "$build/bin/stride-plot" "$log_dir" || echo "run: stride-plot failed (status $?)" >&2
+    "$build/bin/stride-plot" "$run_dir" || echo "run: stride-plot failed (status $?)" >&2
   fi
   if [[ -x "$build/bin/stride-view" ]]; then
-    echo "run: replay the run in a browser with: $build/bin/stride-view $log_dir"
+    echo "run: replay the run in a browser with: $build/bin/stride-view $run_dir"
   fi
 fi
 exit "$status"

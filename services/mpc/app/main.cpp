@@ -109,6 +109,10 @@ int main(int argc, char** argv) {
         if (node.step(interface::wallNowNs())) {
           published = plan_out.write(node.planMessage());
           (void)ack_out.write(node.ackMessage());
+        } else if (node.takeRepeatOwed()) {
+          // the plant re-sent a state this node answered: a late-matched reader missed the answer
+          published = plan_out.write(node.planMessage());
+          (void)ack_out.write(node.ackMessage());
         } else if (!node.readyToSolve()) {
           // wait for the next input without spinning
           if (state_in.waitFor(state, std::chrono::milliseconds(1)))

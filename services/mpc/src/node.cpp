@@ -107,6 +107,7 @@ void MpcNode::onRobotState(const msg::RobotState& state, std::int64_t now_wall_n
     return;
   }
   if (have_state_ && state.tick < state_.tick) return;  // older than the one held
+  if (have_state_ && state.tick == state_.tick && state_solved_ && lockstep()) repeat_owed_ = true;
   if (!have_state_ || state.tick != state_.tick) state_solved_ = false;
   ifc::readRobotState(state, state_);
   have_state_ = true;

@@ -91,6 +91,27 @@ TEST(MpcNode, InLockstepPlansAtEachPeriodOfSimTimeAndAnnouncesTheNext) {
   EXPECT_EQ(node.solves(), 2u);
 }
 
+TEST(MpcNode, InLockstepAResentStateOfASolvedTickAsksForTheSameAnswerAgain) {
+  // the plant re-sends the state it waits on every 100 ms; an ack sent before the plant's reader
+  // matched the MPC's writer is lost, so a re-sent state of a solved tick is answered again
+  MpcNode node(MpcSettings{}, ifc::GaitSettings{}, robot());
+  node.onSimClock(clock(true));
+  node.onRobotState(state(0), 0);
+  node.onGaitState(walking(0, -100'000'000));
+  ASSERT_TRUE(node.step(0));
+  EXPECT_FALSE(node.takeRepeatOwed());
+  msg::RobotState again = state(0);
+  again.header.seq = 99;
+  node.onRobotState(again, 0);
+  EXPECT_FALSE(node.step(0)) << "no second solve of the same tick";
+  EXPECT_TRUE(node.takeRepeatOwed());
+  EXPECT_FALSE(node.takeRepeatOwed()) << "once per re-sent state";
+  EXPECT_EQ(node.ackMessage().tick, 0u);
+  EXPECT_EQ(node.solves(), 1u);
+  node.onRobotState(state(1), 0);
+  EXPECT_FALSE(node.takeRepeatOwed()) << "a new tick is not a repeat";
+}
+
 TEST(MpcNode, InRealtimeAStateOlderThanTheTimeoutOfWallTimeIsStale) {
   MpcSettings settings;
   settings.input_timeout_s = 0.1;

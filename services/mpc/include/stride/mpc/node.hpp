@@ -75,6 +75,14 @@ class MpcNode {
   bool step(std::int64_t now_wall_ns);
   [[nodiscard]] const msg::LocomotionPlan& planMessage() const { return plan_msg_; }
   [[nodiscard]] const msg::LockstepAck& ackMessage() const { return ack_msg_; }
+  /// Lockstep: true once after the plant re-sent the state of a tick this node already solved
+  /// (it re-sends while it waits, e.g. for an ack that went out before its reader matched the
+  /// writer): the app then sends the same plan and ack again. Idempotent at both readers.
+  [[nodiscard]] bool takeRepeatOwed() {
+    const bool owed = repeat_owed_;
+    repeat_owed_ = false;
+    return owed;
+  }
   [[nodiscard]] bool lockstep() const { return time_mode_ == interface::TimeMode::kLockstep; }
 
   [[nodiscard]] const msg::ServiceHealth& health() const { return health_; }
@@ -109,6 +117,7 @@ class MpcNode {
   interface::MeasuredState state_{};
   bool have_state_{false};
   bool state_solved_{false};
+  bool repeat_owed_{false};
   std::int64_t last_state_wall_ns_{0};
   interface::GaitState gait_{};
   bool have_gait_{false};
