@@ -203,6 +203,10 @@ struct ActiveSetQpSolver::Impl {
 
   // --- answer in the original variables and its residuals ---
   VectorXd rho, t_c, px, ax, gx, aty, gtz, stationarity, y_work;
+  // the problem is solved equilibrated (scaling.hpp); the measures are those of the original
+  detail::Equilibration<DenseQpProblem> equilibration;
+  DenseQpProblem scaled;
+  detail::KktEvaluator<DenseQpProblem> kkt;
 
   void resize(const QpDimensions& d_in) {
     dims = d_in;
@@ -252,6 +256,9 @@ struct ActiveSetQpSolver::Impl {
     gtz.setZero(n);
     stationarity.setZero(n);
     y_work.setZero(me);
+    equilibration.resize(dims);
+    scaled = DenseQpProblem(dims);
+    kkt.resize(dims);
     result.x.setZero(n);
     result.y_eq.setZero(me);
     result.z_ineq.setZero(mi);
@@ -672,8 +679,16 @@ struct ActiveSetQpSolver::Impl {
     ax.noalias() = p.A * r.x;
     g_pattern.multiplyVector(r.x, gx);
     aty.noalias() = p.A.transpose() * r.y_eq;
-    detail::fillKktResiduals(p.q, p.b, p.l, p.u, p.x_lower, p.x_upper, px, ax, gx, aty, gtz,
-                             stationarity, r);
+    const detail::Scaling& sc = equilibration.scaling();
+    kkt.prepare(p, sc);
+    detail::copyMeasures(
+        kkt.evaluate(p, sc, r.x, r.y_eq, r.z_ineq, r.z_bound, px, ax, gx, aty, gtz, stationarity),
+        r);
+    // the answer in the original variables
+    r.x.array() *= sc.d.array();
+    r.y_eq.array() *= sc.e.array() / sc.c;
+    r.z_ineq.array() *= sc.f.array() / sc.c;
+    r.z_bound.array() /= sc.d.array() * sc.c;
     (void)n;
   }
 
@@ -731,12 +746,14 @@ QpStatus ActiveSetQpSolver::solve(const DenseQpProblem& problem) {
       return r.status;
     }
   }
-  if (!s.analyzed || !s.structureHolds(problem.A)) s.analyze(problem.A);
-  if (!s.p_pattern.gather(problem.P)) s.p_pattern.grow(problem.P);
-  if (!s.g_pattern.gather(problem.G)) s.g_pattern.grow(problem.G);
+  s.equilibration.compute(problem, s.settings.equilibrate, 0, s.scaled);
+  const DenseQpProblem& scaled = s.scaled;
+  if (!s.analyzed || !s.structureHolds(scaled.A)) s.analyze(scaled.A);
+  if (!s.p_pattern.gather(scaled.P)) s.p_pattern.grow(scaled.P);
+  if (!s.g_pattern.gather(scaled.G)) s.g_pattern.grow(scaled.G);
 
   int changes = 0;
-  bool ok = s.eliminateEqualities(problem) && s.reduce(problem);
+  bool ok = s.eliminateEqualities(scaled) && s.reduce(scaled);
   if (ok) {
     if (s.nz > 0) {
       ok = s.goldfarbIdnani(changes);
@@ -753,7 +770,7 @@ QpStatus ActiveSetQpSolver::solve(const DenseQpProblem& problem) {
   }
   if (ok) {
     s.polish();
-    s.recover(problem);
+    s.recover(scaled);
     if (!s.meetsTolerances()) {
       s.fallback_reason = "the active-set answer misses the tolerances (relative primal " +
                           std::to_string(r.relative_primal_residual) + ", dual " +

@@ -8,6 +8,7 @@
 
 #include "interior_point.hpp"
 #include "problem_products.hpp"
+#include "scaling.hpp"
 #include "stride/qp/solver.hpp"
 #include "validation.hpp"
 
@@ -29,6 +30,15 @@ class DenseBackend : public detail::ProblemProducts<DenseQpProblem> {
     sqrt_d_.setZero(d.n_ineq);
     t_.setZero(d.n);
     w_.setZero(d.n_eq);
+    d_ineq_.setZero(d.n_ineq);
+    d_bound_.setZero(d.n);
+    rhs_x_.setZero(d.n);
+    rhs_y_.setZero(d.n_eq);
+    res_x_.setZero(d.n);
+    res_y_.setZero(d.n_eq);
+    corr_x_.setZero(d.n);
+    corr_y_.setZero(d.n_eq);
+    gx_.setZero(d.n_ineq);
   }
   void bind(const DenseQpProblem& p) { p_ = &p; }
 
@@ -37,6 +47,8 @@ class DenseBackend : public detail::ProblemProducts<DenseQpProblem> {
 
   bool factor(ConstVecRef d_ineq, ConstVecRef d_bound, double rho, double delta) {
     const Eigen::Index n = h_.rows(), me = s_.rows();
+    d_ineq_ = d_ineq;
+    d_bound_ = d_bound;
     h_.triangularView<Eigen::Lower>() = p_->P;
     if (d_ineq.size()) {
       sqrt_d_ = d_ineq.cwiseSqrt();
@@ -57,8 +69,41 @@ class DenseBackend : public detail::ProblemProducts<DenseQpProblem> {
     return true;
   }
 
-  // [H Aᵀ; A −δI][dx; dy] = [rx; ry]:  S dy = A H⁻¹ rx − ry,  dx = H⁻¹(rx − Aᵀdy)
+  // Solves [H Aᵀ; A 0][dx; dy] = [rx; ry] (H = P + GᵀD_G G + D_b) with the factorization of the
+  // regularized matrix, refined against the unregularized one while the residual keeps shrinking.
   void solve(VecRef rx, VecRef ry) {
+    rhs_x_ = rx;
+    rhs_y_ = ry;
+    const double rhs_norm = std::max(infNorm(rhs_x_), infNorm(rhs_y_));
+    solveFactored(rx, ry);
+    double previous = kInf;
+    for (int step = 0;; ++step) {
+      residual(rx, ry);
+      const double norm = std::max(infNorm(res_x_), infNorm(res_y_));
+      if (norm > kRefinementProgress * previous) {
+        rx -= corr_x_;
+        ry -= corr_y_;
+        break;
+      }
+      if (norm <= kRefinementTolerance * rhs_norm || step == kMaxRefinementSteps) break;
+      previous = norm;
+      corr_x_ = res_x_;
+      corr_y_ = res_y_;
+      solveFactored(corr_x_, corr_y_);
+      rx += corr_x_;
+      ry += corr_y_;
+    }
+  }
+
+ private:
+  static constexpr double kRefinementTolerance = 1e-13;
+  static constexpr int kMaxRefinementSteps = 5;
+  static constexpr double kRefinementProgress = 0.5;
+
+  static double infNorm(const VectorXd& v) { return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0; }
+
+  // [H Aᵀ; A −δI][dx; dy] = [rx; ry]:  S dy = A H⁻¹ rx − ry,  dx = H⁻¹(rx − Aᵀdy)
+  void solveFactored(VecRef rx, VecRef ry) {
     t_ = rx;
     h_.triangularView<Eigen::Lower>().solveInPlace(t_);
     if (s_.rows() > 0) {
@@ -73,9 +118,26 @@ class DenseBackend : public detail::ProblemProducts<DenseQpProblem> {
     rx = t_;
   }
 
- private:
+  // res = rhs − K [dx; dy] with the unregularized K
+  void residual(ConstVecRef dx, ConstVecRef dy) {
+    res_x_.noalias() = p_->P * dx;
+    if (d_ineq_.size()) {
+      gx_.noalias() = p_->G * dx;
+      gx_.array() *= d_ineq_.array();
+      res_x_.noalias() += p_->G.transpose() * gx_;
+    }
+    res_x_.array() += d_bound_.array() * dx.array();
+    if (dy.size()) res_x_.noalias() += p_->A.transpose() * dy;
+    res_x_ = rhs_x_ - res_x_;
+    if (dy.size()) {
+      res_y_.noalias() = p_->A * dx;
+      res_y_ = rhs_y_ - res_y_;
+    }
+  }
+
   MatrixXd h_, scaled_g_, v_, s_;
   VectorXd sqrt_d_, t_, w_;
+  VectorXd d_ineq_, d_bound_, rhs_x_, rhs_y_, res_x_, res_y_, corr_x_, corr_y_, gx_;
 };
 
 // The nonzero pattern of a dense problem as a SparseQpProblem whose values are gathered each solve.
@@ -178,6 +240,8 @@ struct DenseQpSolver::Impl {
   QpDimensions dims;
   DenseBackend backend;
   detail::InteriorPoint<DenseBackend> ipm;
+  detail::Equilibration<DenseQpProblem> equilibration;
+  DenseQpProblem scaled;  // the problem after equilibration
   QpResult result;
   // the sparse-LDLᵀ route (DenseFactorization::kSparseLdl, or kAuto on a sparse problem)
   bool use_sparse{false};
@@ -189,6 +253,8 @@ struct DenseQpSolver::Impl {
     dims = d;
     backend.resize(d);
     ipm.resize(d);
+    equilibration.resize(d);
+    scaled = DenseQpProblem(d);
     result.x.setZero(d.n);
     result.y_eq.setZero(d.n_eq);
     result.z_ineq.setZero(d.n_ineq);
@@ -251,9 +317,9 @@ QpStatus DenseQpSolver::solve(const DenseQpProblem& problem) {
       return r.status;
     }
   }
-  const detail::ProblemVectors pv{&problem.q, &problem.b,       &problem.l,
-                                  &problem.u, &problem.x_lower, &problem.x_upper};
-  s.ipm.run(s.backend, pv, s.settings, r);
+  s.equilibration.compute(problem, s.settings.equilibrate, s.settings.ruiz_passes, s.scaled);
+  s.backend.bind(s.scaled);
+  s.ipm.run(s.backend, s.scaled, s.equilibration.scaling(), s.settings, r);
   r.solve_time_s = elapsed();
   return r.status;
 }

@@ -9,7 +9,11 @@
 //   [A                 −δI] [Δy] = [r_y],   D = λ_u/s_u + λ_l/s_l,
 // which the Backend factorizes once per iteration and solves twice (predictor and corrector).
 //
-// Backend interface:
+// The solve runs on the equilibrated problem (scaling.hpp); the solved test uses the KKT measures of
+// kkt.hpp, which are those of the original problem, and the answer is reported in the original
+// variables.
+//
+// Backend interface (Backend::Problem is the problem type it multiplies with):
 //   void multiplyP(const VectorXd& x, VectorXd& out);   out = P x
 //   void multiplyA(x, out); multiplyAt(y, out); multiplyG(x, out); multiplyGt(z, out)
 //   bool factor(const VectorXd& d_ineq, const VectorXd& d_bound, double rho, double delta)
@@ -23,20 +27,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 
+#include "kkt.hpp"
+#include "matrix_entries.hpp"
+#include "scaling.hpp"
 #include "stride/qp/types.hpp"
 
 namespace stride::qp::detail {
-
-/// The problem's vectors, pointed to for one solve.
-struct ProblemVectors {
-  const Eigen::VectorXd* q{};
-  const Eigen::VectorXd* b{};
-  const Eigen::VectorXd* l{};
-  const Eigen::VectorXd* u{};
-  const Eigen::VectorXd* x_lower{};  // may be empty
-  const Eigen::VectorXd* x_upper{};  // may be empty
-};
 
 /// STRIDE_QP_TRACE=1 prints one line per iteration to stderr (read once per process).
 inline bool traceEnabled() {
@@ -47,6 +45,8 @@ inline bool traceEnabled() {
 template <class Backend>
 class InteriorPoint {
  public:
+  using Problem = typename Backend::Problem;
+
   void resize(const QpDimensions& dims) {
     dims_ = dims;
     const int n = dims.n, me = dims.n_eq, mi = dims.n_ineq, m = mi + n;
@@ -88,44 +88,50 @@ class InteriorPoint {
     prev_v_.setZero(n);
     v_.setZero(n);
     d_comp_lo_.setZero(m);
+    stationarity_.setZero(n);
+    warm_x_.setZero(n);
+    warm_y_.setZero(me);
+    warm_z_.setZero(m);
+    kkt_.resize(dims);
     have_previous_ = false;
   }
 
   const QpDimensions& dimensions() const { return dims_; }
 
-  /// Warm start from a primal point and net multipliers (empty: no dual guess).
+  /// Warm start from a primal point and net multipliers of the original problem (empty: no dual
+  /// guess). Kept in the original units: the next solve maps it into its own scaling.
   void setWarmStart(const Eigen::VectorXd& x, const Eigen::VectorXd& y, const Eigen::VectorXd& z,
                     const Eigen::VectorXd& zb) {
     const int n = dims_.n, mi = dims_.n_ineq;
     if (x.size() != n) return;
-    x_ = x;
+    warm_x_ = x;
     if (y.size() == dims_.n_eq)
-      y_ = y;
+      warm_y_ = y;
     else
-      y_.setZero();
+      warm_y_.setZero();
     for (int i = 0; i < mi + n; ++i) {
-      const double zi =
-          i < mi ? (z.size() == mi ? z[i] : 0.0) : (zb.size() == n ? zb[i - mi] : 0.0);
-      lam_up_[i] = std::max(zi, 0.0);
-      lam_lo_[i] = std::max(-zi, 0.0);
+      warm_z_[i] = i < mi ? (z.size() == mi ? z[i] : 0.0) : (zb.size() == n ? zb[i - mi] : 0.0);
     }
     have_previous_ = true;
-    warm_from_user_ = true;
   }
 
-  /// Runs the method; fills result (status, x, multipliers, residuals, iterations).
-  void run(Backend& backend, const ProblemVectors& pv, const QpSettings& settings,
+  /// Runs the method on the (scaled) problem the backend is bound to, `pv`, whose scaling from the
+  /// original problem is `scaling`; fills result (status, x, multipliers, residuals, iterations)
+  /// for the original problem.
+  void run(Backend& backend, const Problem& pv, const Scaling& scaling, const QpSettings& settings,
            QpResult& result) {
     const int n = dims_.n, mi = dims_.n_ineq, m = mi + n;
+    scaling_ = &scaling;
+    kkt_.prepare(pv, scaling);
     // sides of every row: G rows first, then the bounds on x
     for (int i = 0; i < m; ++i) {
       double lo, up;
       if (i < mi) {
-        lo = (*pv.l)[i];
-        up = (*pv.u)[i];
+        lo = pv.l[i];
+        up = pv.u[i];
       } else {
-        lo = pv.x_lower->size() ? (*pv.x_lower)[i - mi] : -kInf;
-        up = pv.x_upper->size() ? (*pv.x_upper)[i - mi] : kInf;
+        lo = pv.x_lower.size() ? pv.x_lower[i - mi] : -kInf;
+        up = pv.x_upper.size() ? pv.x_upper[i - mi] : kInf;
       }
       has_lo_[i] = std::isfinite(lo) ? 1.0 : 0.0;
       has_up_[i] = std::isfinite(up) ? 1.0 : 0.0;
@@ -133,16 +139,18 @@ class InteriorPoint {
       up_[i] = std::isfinite(up) ? up : 0.0;
     }
     num_sides_ = static_cast<int>(has_lo_.sum() + has_up_.sum());
+    // ρ and δ act on the equilibrated problem, whose KKT rows and columns have norms near 1
     const double rho = settings.primal_regularization;
     const double delta = settings.dual_regularization;
 
     const bool warm = settings.warm_start && have_previous_;
     if (!initialize(backend, pv, rho, delta, warm)) {
+      const double unknown = std::numeric_limits<double>::quiet_NaN();
+      measures_ = {unknown, unknown, unknown, unknown, unknown, unknown, unknown, unknown};
       finish(result, QpStatus::kNumericalError, 0,
              "factorization of the initial KKT system failed");
       return;
     }
-    warm_from_user_ = false;
 
     QpStatus status = QpStatus::kMaxIterations;
     const char* message = "iteration limit reached";
@@ -268,8 +276,8 @@ class InteriorPoint {
       }
       last_dx_scale_ = alpha;
     }
-    have_previous_ = true;
     finish(result, status, iter, message);
+    have_previous_ = true;
   }
 
  private:
@@ -279,9 +287,18 @@ class InteriorPoint {
   static constexpr double kStepFraction = 0.999;
   static constexpr double kTiny = 1e-300;
 
-  bool initialize(Backend& backend, const ProblemVectors& pv, double rho, double delta, bool warm) {
+  bool initialize(Backend& backend, const Problem& pv, double rho, double delta, bool warm) {
     const int n = dims_.n, mi = dims_.n_ineq, m = mi + n;
     if (warm) {
+      // the warm point in this solve's scaling: x̃ = x/d, ỹ = c y/e, z̃ = c z/f, z̃_b = c d z_b
+      const Scaling& sc = *scaling_;
+      x_ = warm_x_.cwiseQuotient(sc.d);
+      y_ = sc.c * warm_y_.cwiseQuotient(sc.e);
+      for (int i = 0; i < m; ++i) {
+        const double zi = i < mi ? sc.c * warm_z_[i] / sc.f[i] : sc.c * sc.d[i - mi] * warm_z_[i];
+        lam_up_[i] = std::max(zi, 0.0);
+        lam_lo_[i] = std::max(-zi, 0.0);
+      }
       // keep x, y and the multipliers; push slacks and multipliers into the interior
       backend.multiplyG(x_, cx_.head(mi));
       cx_.tail(n) = x_;
@@ -300,8 +317,8 @@ class InteriorPoint {
     if (!backend.factor(d_.head(mi), d_.tail(n), rho, delta)) return false;
     for (int i = 0; i < m; ++i) e_[i] = has_up_[i] * up_[i] + has_lo_[i] * lo_[i];
     backend.multiplyGt(e_.head(mi), rx_);
-    rx_ += e_.tail(n) - *pv.q;
-    ry_ = *pv.b;
+    rx_ += e_.tail(n) - pv.q;
+    ry_ = pv.b;
     backend.solve(rx_, ry_);
     x_ = rx_;
     y_ = ry_;
@@ -337,13 +354,13 @@ class InteriorPoint {
     for (int i = 0; i < m; ++i) {
       if (has_up_[i] != 0.0) {
         s_up_[i] = std::max(s_up_[i], 1e-2 * s_mean);
-        lam_up_[i] = 1.0;
+        lam_up_[i] = kInitialMultiplier;
       } else {
         s_up_[i] = lam_up_[i] = 0.0;
       }
       if (has_lo_[i] != 0.0) {
         s_lo_[i] = std::max(s_lo_[i], 1e-2 * s_mean);
-        lam_lo_[i] = 1.0;
+        lam_lo_[i] = kInitialMultiplier;
       } else {
         s_lo_[i] = lam_lo_[i] = 0.0;
       }
@@ -362,7 +379,7 @@ class InteriorPoint {
   // unit multipliers) scaled by how far the new problem is from the previous one. Each raised pair
   // is multiplied by one factor on both s_i and λ_i, which keeps λ_i/s_i, the scaling D of the KKT
   // system that carries the previous active set.
-  void recentreWarmStart(Backend& backend, const ProblemVectors& pv) {
+  void recentreWarmStart(Backend& backend, const Problem& pv) {
     const int m = dims_.n_ineq + dims_.n;
     if (num_sides_ == 0) return;
     computeResiduals(backend, pv);
@@ -384,8 +401,9 @@ class InteriorPoint {
     }
   }
 
-  // residuals of the current iterate and the honest KKT measures of types.hpp
-  void computeResiduals(Backend& backend, const ProblemVectors& pv) {
+  // residuals of the current iterate (scaled, for the Newton system) and the KKT measures of the
+  // original problem (kkt.hpp), on which the solved test is judged
+  void computeResiduals(Backend& backend, const Problem& pv) {
     const int n = dims_.n, mi = dims_.n_ineq, m = mi + n;
     backend.multiplyP(x_, px_);
     backend.multiplyA(x_, ax_);
@@ -395,50 +413,26 @@ class InteriorPoint {
     z_net_ = lam_up_ - lam_lo_;
     backend.multiplyGt(z_net_.head(mi), ctz_);
     v_ = aty_ + ctz_ + z_net_.tail(n);
-    r_dual_ = px_ + *pv.q + v_;
-    r_eq_ = ax_ - *pv.b;
-    double primal = r_eq_.size() ? r_eq_.lpNorm<Eigen::Infinity>() : 0.0;
-    double gap = 0.0;
+    r_dual_ = px_ + pv.q + v_;
+    r_eq_ = ax_ - pv.b;
     for (int i = 0; i < m; ++i) {
       r_up_[i] = has_up_[i] * (cx_[i] + s_up_[i] - up_[i]);
       r_lo_[i] = has_lo_[i] * (cx_[i] - s_lo_[i] - lo_[i]);
-      if (has_up_[i] != 0.0) primal = std::max(primal, cx_[i] - up_[i]);
-      if (has_lo_[i] != 0.0) primal = std::max(primal, lo_[i] - cx_[i]);
-      const double z = z_net_[i];
-      if (z > 0.0 && has_up_[i] != 0.0) gap += z * std::abs(up_[i] - cx_[i]);
-      if (z < 0.0 && has_lo_[i] != 0.0) gap += -z * std::abs(cx_[i] - lo_[i]);
     }
-    const auto inf_norm = [](const auto& v) {
-      return v.size() ? v.template lpNorm<Eigen::Infinity>() : 0.0;
-    };
-    r_dual_norm_ = inf_norm(r_dual_);
-    primal_norm_ = primal;
-    gap_ = gap;
-    objective_ = 0.5 * x_.dot(px_) + pv.q->dot(x_);
-    const double primal_scale =
-        1.0 + std::max({inf_norm(ax_), inf_norm(*pv.b), inf_norm(cx_.head(mi)), inf_norm(x_)});
-    const double dual_scale = 1.0 + std::max({inf_norm(px_), inf_norm(*pv.q), inf_norm(aty_),
-                                              inf_norm(ctz_), inf_norm(z_net_.tail(n))});
-    rel_primal_ = primal_norm_ / primal_scale;
-    rel_dual_ = r_dual_norm_ / dual_scale;
-    rel_gap_ = gap_ / (1.0 + std::abs(objective_));
-    // Complementarity row by row: each row's multiplier is zero relative to the largest
-    // multiplier, or the row is on its side relative to the primal scale. The gap alone, relative
-    // to 1 + |objective|, is not enough: the MPC's objective (≈ −1e5) is dominated by the dropped
-    // constant ½ x_refᵀ Q x_ref of its tracking terms, and at "rel. gap ≤ 1e-6" one of its rows was
-    // complementary only to 1.6e-3 and late-horizon forces were 0.9 N off (docs/qp.md).
-    // solved requires both measures ≤ gap_tolerance.
-    const double multiplier_scale = 1.0 + inf_norm(z_net_);
-    double complementarity = 0.0;
-    for (int i = 0; i < m; ++i) {
-      const double z = z_net_[i];
-      double distance = 0.0;
-      if (z > 0.0 && has_up_[i] != 0.0) distance = std::abs(up_[i] - cx_[i]);
-      if (z < 0.0 && has_lo_[i] != 0.0) distance = std::abs(cx_[i] - lo_[i]);
-      complementarity = std::max(complementarity,
-                                 std::min(std::abs(z) / multiplier_scale, distance / primal_scale));
-    }
-    rel_complementarity_ = complementarity;
+    // Complementarity is judged row by row as well as by the gap: the gap relative to the
+    // objective's terms can hide one badly complementary row (on the MPC, whose objective is
+    // dominated by the dropped constant ½ x_refᵀ Q x_ref of its tracking terms, one row was
+    // complementary only to 1.6e-3 and late-horizon forces were 0.9 N off; docs/qp.md).
+    measures_ = kkt_.evaluate(pv, *scaling_, x_, y_, z_net_.head(mi), z_net_.tail(n), px_, ax_,
+                              cx_.head(mi), aty_, ctz_, stationarity_);
+    r_dual_norm_ = measures_.dual;
+    primal_norm_ = measures_.primal;
+    gap_ = measures_.gap;
+    objective_ = measures_.objective;
+    rel_primal_ = measures_.rel_primal;
+    rel_dual_ = measures_.rel_dual;
+    rel_gap_ = measures_.rel_gap;
+    rel_complementarity_ = measures_.rel_rows;
   }
 
   // Newton direction for complementarity target `target` (σμ); with `corrector`, the predictor's
@@ -507,7 +501,7 @@ class InteriorPoint {
 
   // Farkas: Aᵀy + Cᵀ(λ_u − λ_l) = 0 with bᵀy + upᵀλ_u − loᵀλ_l < 0, tested on the current
   // multipliers scaled to unit ∞-norm
-  bool primalInfeasible(const ProblemVectors& pv, double tol) const {
+  bool primalInfeasible(const Problem& pv, double tol) const {
     const int n = dims_.n, mi = dims_.n_ineq;
     double scale = y_.size() ? y_.lpNorm<Eigen::Infinity>() : 0.0;
     scale = std::max(scale, lam_up_.size() ? lam_up_.lpNorm<Eigen::Infinity>() : 0.0);
@@ -518,7 +512,7 @@ class InteriorPoint {
     for (int j = 0; j < n; ++j) {
       residual = std::max(residual, std::abs(aty_[j] + ctz_[j] + z_net_[mi + j]));
     }
-    double support = pv.b->dot(y_);
+    double support = pv.b.dot(y_);
     for (int i = 0; i < mi + n; ++i) {
       support += has_up_[i] * up_[i] * lam_up_[i] - has_lo_[i] * lo_[i] * lam_lo_[i];
     }
@@ -529,14 +523,14 @@ class InteriorPoint {
   // on an infeasible problem they diverge along a certificate, while the cost term Px + q that
   // dominates the multipliers themselves cancels out of the difference
   template <class B>
-  bool primalInfeasibleByChange(B& backend, const ProblemVectors& pv, double tol) {
+  bool primalInfeasibleByChange(B& backend, const Problem& pv, double tol) {
     const int n = dims_.n, mi = dims_.n_ineq, m = mi + n;
     // quick screen on the full change (its Aᵀδy + Gᵀδz + δz_b is v − v_prev, no products)
     double scale = 0.0, support = 0.0;
     for (int i = 0; i < dims_.n_eq; ++i) {
       const double dy = y_[i] - prev_y_[i];
       scale = std::max(scale, std::abs(dy));
-      support += (*pv.b)[i] * dy;
+      support += pv.b[i] * dy;
     }
     for (int i = 0; i < m; ++i) {
       const double du = lam_up_[i] - prev_lam_up_[i], dl = lam_lo_[i] - prev_lam_lo_[i];
@@ -550,7 +544,7 @@ class InteriorPoint {
     // exact Farkas test on (δy, max(δλ, 0)), whose inequality part is non-negative as required
     ry_ = y_ - prev_y_;
     scale = ry_.size() ? ry_.lpNorm<Eigen::Infinity>() : 0.0;
-    support = pv.b->dot(ry_);
+    support = pv.b.dot(ry_);
     for (int i = 0; i < m; ++i) {
       const double du = has_up_[i] * std::max(lam_up_[i] - prev_lam_up_[i], 0.0);
       const double dl = has_lo_[i] * std::max(lam_lo_[i] - prev_lam_lo_[i], 0.0);
@@ -568,11 +562,11 @@ class InteriorPoint {
   // unbounded direction: the last step Δx with PΔx = 0, AΔx = 0, CΔx within the open sides, qᵀΔx <
   // 0
   template <class B>
-  bool dualInfeasible(B& backend, const ProblemVectors& pv, double tol) {
+  bool dualInfeasible(B& backend, const Problem& pv, double tol) {
     const int n = dims_.n, mi = dims_.n_ineq;
     const double scale = dx_.size() ? dx_.lpNorm<Eigen::Infinity>() : 0.0;
     if (!(scale > 0.0)) return false;
-    if (!(pv.q->dot(dx_) < -tol * scale * kCertificateMargin)) return false;
+    if (!(pv.q.dot(dx_) < -tol * scale * kCertificateMargin)) return false;
     backend.multiplyP(dx_, tmp_n_);
     if (tmp_n_.lpNorm<Eigen::Infinity>() > tol * scale) return false;
     if (dims_.n_eq > 0) {
@@ -588,26 +582,30 @@ class InteriorPoint {
     return true;
   }
 
+  // the answer in the original variables (scaling.hpp), which is also the next warm start
   void finish(QpResult& result, QpStatus status, int iterations, const char* message) {
     const int n = dims_.n, mi = dims_.n_ineq;
+    const Scaling& sc = *scaling_;
     result.status = status;
-    result.x = x_;
-    result.y_eq = y_;
+    result.x = sc.d.cwiseProduct(x_);
+    result.y_eq = sc.e.cwiseProduct(y_) / sc.c;
     z_net_ = lam_up_ - lam_lo_;
-    result.z_ineq = z_net_.head(mi);
-    result.z_bound = z_net_.tail(n);
-    result.objective = objective_;
-    result.primal_residual = primal_norm_;
-    result.dual_residual = r_dual_norm_;
-    result.complementarity_gap = gap_;
-    result.relative_primal_residual = rel_primal_;
-    result.relative_dual_residual = rel_dual_;
-    result.relative_gap = rel_gap_;
-    result.relative_row_complementarity = rel_complementarity_;
+    result.z_ineq = sc.f.cwiseProduct(z_net_.head(mi)) / sc.c;
+    result.z_bound = z_net_.tail(n).cwiseQuotient(sc.d) / sc.c;
+    copyMeasures(measures_, result);
     result.iterations = iterations;
     result.message.assign(message);
+    if (result.x.allFinite() && result.y_eq.allFinite() && z_net_.allFinite()) {
+      warm_x_ = result.x;
+      warm_y_ = result.y_eq;
+      warm_z_.head(mi) = result.z_ineq;
+      warm_z_.tail(n) = result.z_bound;
+    }
   }
 
+  // The multipliers of the cold start, in the units of the equilibrated problem (rows of unit norm,
+  // median curvature 1).
+  static constexpr double kInitialMultiplier = 1.0;
   static constexpr double kWarmFloor = 1e-4;
   static constexpr double kWarmCentring = 1e-3;  // κ of recentreWarmStart()
   // A warm start has stalled when the largest relative KKT measure has not halved over the last
@@ -620,8 +618,12 @@ class InteriorPoint {
   QpDimensions dims_{};
   int num_sides_{};
   bool have_previous_{false};
-  bool warm_from_user_{false};
   double last_dx_scale_{};
+  const Scaling* scaling_{};
+  KktEvaluator<Problem> kkt_;
+  KktMeasures measures_{};
+  Eigen::VectorXd stationarity_;
+  Eigen::VectorXd warm_x_, warm_y_, warm_z_;  // the warm point, original units
   Eigen::VectorXd x_, y_;
   Eigen::VectorXd lo_, up_, has_lo_, has_up_;  // (n_ineq + n) sides, 0 where absent
   Eigen::VectorXd s_lo_, s_up_, lam_lo_, lam_up_;

@@ -324,79 +324,6 @@ ValidationReport validate(const SparseQpProblem& p, bool check_convexity) {
   return {};
 }
 
-namespace detail {
-
-// the residual definitions documented in types.hpp, from precomputed products
-void fillKktResiduals(const Eigen::VectorXd& q, const Eigen::VectorXd& b, const Eigen::VectorXd& l,
-                      const Eigen::VectorXd& u, const Eigen::VectorXd& xl,
-                      const Eigen::VectorXd& xu, const Eigen::VectorXd& Px,
-                      const Eigen::VectorXd& Ax, const Eigen::VectorXd& Gx,
-                      const Eigen::VectorXd& Aty, const Eigen::VectorXd& Gtz,
-                      Eigen::VectorXd& stationarity, QpResult& r) {
-  const Eigen::VectorXd& x = r.x;
-  const auto inf_norm = [](const Eigen::VectorXd& v) {
-    return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0;
-  };
-  r.objective = 0.5 * x.dot(Px) + q.dot(x);
-
-  double primal = 0.0;
-  for (Eigen::Index i = 0; i < b.size(); ++i) primal = std::max(primal, std::abs(Ax[i] - b[i]));
-  double gap = 0.0;
-  double sign_violation = 0.0;
-  // one side pair (lo, up) with value v and net multiplier z
-  const auto side = [&](double v, double lo, double up, double z) {
-    primal = std::max(primal, std::max(lo - v, v - up));
-    if (z > 0.0) {
-      if (up == kInf) {
-        sign_violation = std::max(sign_violation, z);
-      } else {
-        gap += z * std::abs(up - v);
-      }
-    } else if (z < 0.0) {
-      if (lo == -kInf) {
-        sign_violation = std::max(sign_violation, -z);
-      } else {
-        gap += -z * std::abs(v - lo);
-      }
-    }
-  };
-  for (Eigen::Index i = 0; i < l.size(); ++i) side(Gx[i], l[i], u[i], r.z_ineq[i]);
-  for (Eigen::Index j = 0; j < x.size(); ++j) {
-    side(x[j], xl.size() ? xl[j] : -kInf, xu.size() ? xu[j] : kInf, r.z_bound[j]);
-  }
-  stationarity = Px;
-  stationarity += q;
-  stationarity += Aty;
-  stationarity += Gtz;
-  stationarity += r.z_bound;
-  r.primal_residual = primal;
-  r.dual_residual = std::max(inf_norm(stationarity), sign_violation);
-  r.complementarity_gap = gap;
-  const double primal_scale =
-      1.0 + std::max({inf_norm(Ax), inf_norm(b), inf_norm(Gx), inf_norm(x)});
-  const double dual_scale = 1.0 + std::max({inf_norm(Px), inf_norm(q), inf_norm(Aty), inf_norm(Gtz),
-                                            inf_norm(r.z_bound)});
-  r.relative_primal_residual = r.primal_residual / primal_scale;
-  r.relative_dual_residual = r.dual_residual / dual_scale;
-  r.relative_gap = r.complementarity_gap / (1.0 + std::abs(r.objective));
-  // row by row (types.hpp): the multiplier is negligible or the row is on its side
-  const double multiplier_scale = 1.0 + std::max(inf_norm(r.z_ineq), inf_norm(r.z_bound));
-  double rows = 0.0;
-  const auto row = [&](double v, double lo, double up, double z) {
-    double distance = 0.0;
-    if (z > 0.0 && up < kInf) distance = std::abs(up - v);
-    if (z < 0.0 && lo > -kInf) distance = std::abs(v - lo);
-    rows = std::max(rows, std::min(std::abs(z) / multiplier_scale, distance / primal_scale));
-  };
-  for (Eigen::Index i = 0; i < l.size(); ++i) row(Gx[i], l[i], u[i], r.z_ineq[i]);
-  for (Eigen::Index j = 0; j < x.size(); ++j) {
-    row(x[j], xl.size() ? xl[j] : -kInf, xu.size() ? xu[j] : kInf, r.z_bound[j]);
-  }
-  r.relative_row_complementarity = rows;
-}
-
-}  // namespace detail
-
 namespace {
 
 void defaultMultipliers(Eigen::Index n_eq, Eigen::Index n_ineq, Eigen::Index n, QpResult& r) {
@@ -405,26 +332,30 @@ void defaultMultipliers(Eigen::Index n_eq, Eigen::Index n_ineq, Eigen::Index n, 
   if (r.z_bound.size() != n) r.z_bound = Eigen::VectorXd::Zero(n);
 }
 
-}  // namespace
-
-void evaluateKkt(const DenseQpProblem& p, QpResult& r) {
+// the measures of kkt.hpp at the point of r, with no scaling
+template <class Problem>
+void evaluateAtPoint(const Problem& p, QpResult& r) {
   defaultMultipliers(p.b.size(), p.l.size(), p.q.size(), r);
-  Eigen::VectorXd stationarity(p.q.size());
-  detail::fillKktResiduals(p.q, p.b, p.l, p.u, p.x_lower, p.x_upper, p.P * r.x, p.A * r.x,
-                           p.G * r.x, p.A.transpose() * r.y_eq, p.G.transpose() * r.z_ineq,
-                           stationarity, r);
-}
-
-void evaluateKkt(const SparseQpProblem& p, QpResult& r) {
-  defaultMultipliers(p.b.size(), p.l.size(), p.q.size(), r);
+  const QpDimensions dims = p.dimensions();
+  detail::Scaling identity;
+  identity.setIdentity(dims);
+  detail::KktEvaluator<Problem> kkt;
+  kkt.resize(dims);
+  kkt.prepare(p, identity);
   const Eigen::VectorXd Px = p.P * r.x;
   const Eigen::VectorXd Ax = p.A * r.x;
   const Eigen::VectorXd Gx = p.G * r.x;
   const Eigen::VectorXd Aty = p.A.transpose() * r.y_eq;
   const Eigen::VectorXd Gtz = p.G.transpose() * r.z_ineq;
-  Eigen::VectorXd stationarity(p.q.size());
-  detail::fillKktResiduals(p.q, p.b, p.l, p.u, p.x_lower, p.x_upper, Px, Ax, Gx, Aty, Gtz,
-                           stationarity, r);
+  Eigen::VectorXd stationarity(dims.n);
+  detail::copyMeasures(
+      kkt.evaluate(p, identity, r.x, r.y_eq, r.z_ineq, r.z_bound, Px, Ax, Gx, Aty, Gtz, stationarity),
+      r);
 }
+
+}  // namespace
+
+void evaluateKkt(const DenseQpProblem& p, QpResult& r) { evaluateAtPoint(p, r); }
+void evaluateKkt(const SparseQpProblem& p, QpResult& r) { evaluateAtPoint(p, r); }
 
 }  // namespace stride::qp

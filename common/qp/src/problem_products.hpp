@@ -7,9 +7,10 @@
 
 namespace stride::qp::detail {
 
-template <class Problem>
+template <class ProblemType>
 class ProblemProducts {
  public:
+  using Problem = ProblemType;
   using VecRef = Eigen::Ref<Eigen::VectorXd>;
   using ConstVecRef = Eigen::Ref<const Eigen::VectorXd>;
 

@@ -14,6 +14,7 @@
 
 #include "interior_point.hpp"
 #include "problem_products.hpp"
+#include "scaling.hpp"
 #include "sparse_ldl.hpp"
 #include "stride/qp/solver.hpp"
 #include "validation.hpp"
@@ -56,7 +57,13 @@ enum class KktOrdering : std::uint8_t {
 constexpr KktOrdering kDefaultKktOrdering = KktOrdering::kAmd;
 
 const char* toString(KktOrdering ordering) {
-  return ordering == KktOrdering::kAmd ? "AMD" : "stage-wise";
+  switch (ordering) {
+    case KktOrdering::kAmd:
+      return "AMD";
+    case KktOrdering::kStageWise:
+      return "stage-wise";
+  }
+  return "unknown";
 }
 
 KktOrdering kktOrderingFromEnvironment() {
@@ -259,6 +266,7 @@ class SparseBackend : public detail::ProblemProducts<SparseQpProblem> {
     rhs_.assign(N, 0.0);
     sol_.assign(N, 0.0);
     res_.assign(N, 0.0);
+    corr_.assign(N, 0.0);
 
     // convexity check: LDLᵀ of P + εI on P's own (AMD-ordered) pattern
     setupConvexityCheck(p);
@@ -269,6 +277,10 @@ class SparseBackend : public detail::ProblemProducts<SparseQpProblem> {
            pattern_a_.matches(p.A) && pattern_g_.matches(p.G);
   }
 
+  // the problem whose P is checked (symmetry, convexity) before the solve
+  void bindForChecks(const SparseQpProblem& p) { p_ = &p; }
+
+  // the problem that is solved (the equilibrated copy)
   void bind(const SparseQpProblem& p) {
     p_ = &p;
     const double* g = p.G.valuePtr();
@@ -326,22 +338,37 @@ class SparseBackend : public detail::ProblemProducts<SparseQpProblem> {
     const double* av = p_->A.valuePtr();
     for (std::size_t k = 0; k < slot_a_.size(); ++k) values_[slot_a_[k]] += av[k];
     for (int i = 0; i < me_; ++i) values_[slot_diag_[n_ + i]] -= delta;
+    rho_ = rho;
+    delta_ = delta;
     return ldl_.factor(values_.data(), sign_.data(), kPivotFloor);
   }
 
+  // Solves K [Δx; Δy] = [rx; ry] for the unregularized K = [H, Aᵀ; A, 0] (H = P + CᵀDC): the
+  // factorization is of K + diag(ρI, −δI), and iterative refinement against K removes the effect
+  // of the regularization (and of any floored pivot) while it keeps shrinking the residual.
   void solve(VecRef rx, VecRef ry) {
     const int N = n_ + me_;
     for (int j = 0; j < n_; ++j) rhs_[new_index_[j]] = rx[j];
     for (int i = 0; i < me_; ++i) rhs_[new_index_[n_ + i]] = ry[i];
+    double rhs_norm = 0.0;
+    for (int k = 0; k < N; ++k) rhs_norm = std::max(rhs_norm, std::abs(rhs_[k]));
     sol_ = rhs_;
     ldl_.solveInPlace(sol_.data());
-    // iterative refinement against K when a pivot had to be regularized
-    const int steps = ldl_.regularizedPivots() > 0 ? kRefinementSteps : 0;
-    for (int step = 0; step < steps; ++step) {
-      ldl_.multiply(values_.data(), sol_.data(), res_.data());
-      for (int k = 0; k < N; ++k) res_[k] = rhs_[k] - res_[k];
-      ldl_.solveInPlace(res_.data());
-      for (int k = 0; k < N; ++k) sol_[k] += res_[k];
+    double previous = kInf;
+    for (int steps = 0;; ++steps) {
+      unregularizedResidual();
+      double norm = 0.0;
+      for (int k = 0; k < N; ++k) norm = std::max(norm, std::abs(res_[k]));
+      if (norm > kRefinementProgress * previous) {
+        // the last correction did not help: take it back and stop
+        for (int k = 0; k < N; ++k) sol_[k] -= corr_[k];
+        break;
+      }
+      if (norm <= kRefinementTolerance * rhs_norm || steps == kMaxRefinementSteps) break;
+      previous = norm;
+      corr_ = res_;
+      ldl_.solveInPlace(corr_.data());
+      for (int k = 0; k < N; ++k) sol_[k] += corr_[k];
     }
     for (int j = 0; j < n_; ++j) rx[j] = sol_[new_index_[j]];
     for (int i = 0; i < me_; ++i) ry[i] = sol_[new_index_[n_ + i]];
@@ -351,7 +378,20 @@ class SparseBackend : public detail::ProblemProducts<SparseQpProblem> {
 
  private:
   static constexpr double kPivotFloor = 1e-13;
-  static constexpr int kRefinementSteps = 1;
+  // refinement stops at a residual of kRefinementTolerance·‖rhs‖∞, after kMaxRefinementSteps, or
+  // when a step shrinks the residual by less than kRefinementProgress
+  static constexpr double kRefinementTolerance = 1e-13;
+  static constexpr int kMaxRefinementSteps = 5;
+  static constexpr double kRefinementProgress = 0.5;
+
+  // res = rhs − K sol with K the unregularized matrix (values_ hold K + diag(ρI, −δI))
+  void unregularizedResidual() {
+    const int N = n_ + me_;
+    ldl_.multiply(values_.data(), sol_.data(), res_.data());
+    for (int k = 0; k < N; ++k) {
+      res_[k] = rhs_[k] - res_[k] + (sign_[k] > 0.0 ? rho_ : -delta_) * sol_[k];
+    }
+  }
 
   void setupConvexityCheck(const SparseQpProblem& p) {
     // P's upper pattern plus the diagonal, AMD-ordered
@@ -426,7 +466,8 @@ class SparseBackend : public detail::ProblemProducts<SparseQpProblem> {
   std::vector<int> pair_slot_, pair_row_, pair_a_, pair_b_;
   std::vector<double> pair_coef_, values_;
   detail::SparseLdl ldl_;
-  std::vector<double> rhs_, sol_, res_;
+  std::vector<double> rhs_, sol_, res_, corr_;
+  double rho_{}, delta_{};
   // convexity and symmetry checks of P
   std::vector<int> p_slot_, p_transpose_, p_row_, p_col_, p_diag_slot_;
   std::vector<double> p_values_;
@@ -441,6 +482,8 @@ struct SparseQpSolver::Impl {
   bool is_setup{false};
   SparseBackend backend;
   detail::InteriorPoint<SparseBackend> ipm;
+  detail::Equilibration<SparseQpProblem> equilibration;
+  SparseQpProblem scaled;  // the problem after equilibration, on the analyzed pattern
   QpResult result;
 
   void setup(const SparseQpProblem& pattern) {
@@ -457,6 +500,8 @@ struct SparseQpSolver::Impl {
     dims = pattern.dimensions();
     backend.setup(pattern);
     ipm.resize(dims);
+    equilibration.resize(dims);
+    scaled = pattern;
     result.x.setZero(dims.n);
     result.y_eq.setZero(dims.n_eq);
     result.z_ineq.setZero(dims.n_ineq);
@@ -498,7 +543,7 @@ QpStatus SparseQpSolver::solve(const SparseQpProblem& problem) {
     return invalid("P, A and G must be compressed (call makeCompressed())");
   }
   if (!s.is_setup || !s.backend.matches(problem)) s.setup(problem);
-  s.backend.bind(problem);
+  s.backend.bindForChecks(problem);
   if (std::string error = s.backend.symmetryError(); !error.empty()) return invalid(error);
   if (s.settings.check_convexity) {
     const int pivot = s.backend.convexityFailure();
@@ -509,9 +554,9 @@ QpStatus SparseQpSolver::solve(const SparseQpProblem& problem) {
           std::to_string(pivot) + ")");
     }
   }
-  const detail::ProblemVectors pv{&problem.q, &problem.b,       &problem.l,
-                                  &problem.u, &problem.x_lower, &problem.x_upper};
-  s.ipm.run(s.backend, pv, s.settings, r);
+  s.equilibration.compute(problem, s.settings.equilibrate, s.settings.ruiz_passes, s.scaled);
+  s.backend.bind(s.scaled);
+  s.ipm.run(s.backend, s.scaled, s.equilibration.scaling(), s.settings, r);
   r.solve_time_s = elapsed();
   return r.status;
 }

@@ -1,6 +1,7 @@
 // stride-qp: replay QP problem files.
 //
 //   stride-qp solve FILE [--dense | --active-set] [--max-iter N] [--tol T] [--repeat R]
+//                        [--no-equilibration] [--ruiz PASSES]
 //
 // Prints status, objective, residuals, iterations and solve time, and compares with the answer
 // stored in the file if there is one. Exit code: 0 solved, 1 not solved, 2 bad usage or file.
@@ -19,12 +20,14 @@ int usage() {
   std::fprintf(
       stderr,
       "usage: stride-qp solve FILE [--dense | --active-set] [--max-iter N] [--tol T] "
-      "[--repeat R]\n"
+      "[--repeat R] [--no-equilibration] [--ruiz PASSES]\n"
       "  --dense       use the dense interior point (default: the sparse one)\n"
       "  --active-set  use the dense active-set solver (falls back to the interior point)\n"
       "  --max-iter N  iteration limit (default 60)\n"
       "  --tol T       primal, dual and gap tolerance (default 1e-6)\n"
-      "  --repeat R    solve R times and report the median time\n");
+      "  --repeat R    solve R times and report the median time\n"
+      "  --no-equilibration  solve the problem as given (default: rows and cost normalized)\n"
+      "  --ruiz PASSES  additional Ruiz passes of the KKT matrix (default 0)\n");
   return 2;
 }
 
@@ -60,6 +63,12 @@ int main(int argc, char** argv) {
         const char* v = value("--tol");
         if (v == nullptr) return 2;
         settings.primal_tolerance = settings.dual_tolerance = settings.gap_tolerance = std::stod(v);
+      } else if (arg == "--no-equilibration") {
+        settings.equilibrate = false;
+      } else if (arg == "--ruiz") {
+        const char* v = value("--ruiz");
+        if (v == nullptr) return 2;
+        settings.ruiz_passes = std::max(0, std::stoi(v));
       } else if (arg == "--repeat") {
         const char* v = value("--repeat");
         if (v == nullptr) return 2;

@@ -111,6 +111,14 @@ struct QpSettings {
   // equalities and a zero Hessian); the residuals are always those of the unregularized problem.
   double primal_regularization{1e-9};
   double dual_regularization{1e-9};
+  // Interior point and active set: solve the equilibrated problem (every row of A and G to unit
+  // ∞-norm, the median curvature of P to 1), so that no scaling of the rows or of the cost changes
+  // the iterates; false solves the problem as given. The tolerances are judged on the original
+  // problem either way.
+  bool equilibrate{true};
+  // Interior point: additional passes of Ruiz's equilibration of the KKT matrix, which also scales
+  // the variables (after the rows, before the cost). Measured to cost iterations on the MPC, so 0.
+  int ruiz_passes{0};
   // DenseQpSolver only. With the sparse LDLᵀ, the nonzero pattern of P, A, G is taken at the first
   // solve; a later nonzero outside it re-analyzes (allocates) once, then the pattern holds.
   DenseFactorization dense_factorization{DenseFactorization::kAuto};
