@@ -680,7 +680,6 @@ struct ActiveSetQpSolver::Impl {
     g_pattern.multiplyVector(r.x, gx);
     aty.noalias() = p.A.transpose() * r.y_eq;
     const detail::Scaling& sc = equilibration.scaling();
-    kkt.prepare(p, sc);
     detail::copyMeasures(
         kkt.evaluate(p, sc, r.x, r.y_eq, r.z_ineq, r.z_bound, px, ax, gx, aty, gtz, stationarity),
         r);

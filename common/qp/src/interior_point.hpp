@@ -122,7 +122,6 @@ class InteriorPoint {
            QpResult& result) {
     const int n = dims_.n, mi = dims_.n_ineq, m = mi + n;
     scaling_ = &scaling;
-    kkt_.prepare(pv, scaling);
     // sides of every row: G rows first, then the bounds on x
     for (int i = 0; i < m; ++i) {
       double lo, up;

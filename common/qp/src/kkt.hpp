@@ -60,21 +60,6 @@ class KktEvaluator {
     abs_ax_.setZero(dims.n_eq);
     abs_gx_.setZero(dims.n_ineq);
     row_dual_.setZero(dims.n_ineq);
-    eq_norm_.setZero(dims.n_eq);
-    ineq_norm_.setZero(dims.n_ineq);
-  }
-
-  /// The ∞-norms of the original rows of A and G (for the floors), from the scaled problem: call
-  /// once per solve, after the scaling.
-  void prepare(const Problem& p, const Scaling& s) {
-    eq_norm_.setZero();
-    ineq_norm_.setZero();
-    forEachEntry(p.A, [&](int i, int j, double v) {
-      eq_norm_[i] = std::max(eq_norm_[i], std::abs(v) / (s.e[i] * s.d[j]));
-    });
-    forEachEntry(p.G, [&](int i, int j, double v) {
-      ineq_norm_[i] = std::max(ineq_norm_[i], std::abs(v) / (s.f[i] * s.d[j]));
-    });
   }
 
   /// Measures of the point (x, y, z, z_b) of the (scaled) problem p, z and z_b the net multipliers
@@ -92,22 +77,9 @@ class KktEvaluator {
     for (Eigen::Index j = 0; j < n; ++j) x_norm = std::max(x_norm, std::abs(s.d[j] * x[j]));
 
     // |P||x|, |A||x|, |A|ᵀ|y|, |G||x|, |G|ᵀ|z|
-    abs_px_.setZero();
-    abs_aty_.setZero();
-    abs_gtz_.setZero();
-    abs_ax_.setZero();
-    abs_gx_.setZero();
-    forEachEntry(p.P, [&](int i, int j, double v) { abs_px_[i] += std::abs(v * x[j]); });
-    forEachEntry(p.A, [&](int i, int j, double v) {
-      const double a = std::abs(v);
-      abs_ax_[i] += a * std::abs(x[j]);
-      abs_aty_[j] += a * std::abs(y[i]);
-    });
-    forEachEntry(p.G, [&](int i, int j, double v) {
-      const double a = std::abs(v);
-      abs_gx_[i] += a * std::abs(x[j]);
-      abs_gtz_[j] += a * std::abs(z[i]);
-    });
+    absProduct(p.P, x, abs_px_);
+    absProducts(p.A, x, y, abs_ax_, abs_aty_);
+    absProducts(p.G, x, z, abs_gx_, abs_gtz_);
 
     // primal: each row against its own terms
     double primal = 0.0, rel_primal = 0.0;
@@ -115,7 +87,7 @@ class KktEvaluator {
       const double r = std::abs(ax[i] - p.b[i]);
       primal = std::max(primal, r / s.e[i]);
       const double scale =
-          abs_ax_[i] + std::abs(p.b[i]) + kNormwiseFloor * s.e[i] * eq_norm_[i] * x_norm;
+          abs_ax_[i] + std::abs(p.b[i]) + kNormwiseFloor * s.e[i] * s.a_norm[i] * x_norm;
       rel_primal = std::max(rel_primal, ratio(r, scale));
     }
     for (Eigen::Index i = 0; i < mi; ++i) {
@@ -158,10 +130,7 @@ class KktEvaluator {
     }
     // the weight of each multiplier of G in the stationarity of the variables its row touches:
     // max_j |G_ij| / (dual scale)_j, so that |z_i| · row_dual_i ≤ ε means "z_i could be zero"
-    row_dual_.setZero();
-    forEachEntry(p.G, [&](int i, int j, double v) {
-      row_dual_[i] = std::max(row_dual_[i], std::abs(v) * dual_weight_[j]);
-    });
+    rowWeightedAbsMax(p.G, dual_weight_, row_dual_);
 
     // complementarity, row by row: the row is on its multiplier's side (relative to the row's
     // terms) or its multiplier is negligible in stationarity (relative to the dual terms); a
@@ -217,7 +186,7 @@ class KktEvaluator {
   // the terms of row i of G with the side `side`: |G_i||x| + |side| + the floor
   double rowScale(Eigen::Index i, double side, double x_norm, const Scaling& s) const {
     const double bound = std::isfinite(side) ? std::abs(side) : 0.0;
-    return abs_gx_[i] + bound + kNormwiseFloor * s.f[i] * ineq_norm_[i] * x_norm;
+    return abs_gx_[i] + bound + kNormwiseFloor * s.f[i] * s.g_norm[i] * x_norm;
   }
   // the same for the bound row x_j (a row of the identity, scaled by 1/d_j)
   static double boundScale(Eigen::Index j, double side, double xj, double x_norm,
@@ -227,7 +196,6 @@ class KktEvaluator {
   }
 
   Eigen::VectorXd abs_px_, abs_aty_, abs_gtz_, dual_weight_, abs_ax_, abs_gx_, row_dual_;
-  Eigen::VectorXd eq_norm_, ineq_norm_;
 };
 
 }  // namespace stride::qp::detail

@@ -338,10 +338,9 @@ void evaluateAtPoint(const Problem& p, QpResult& r) {
   defaultMultipliers(p.b.size(), p.l.size(), p.q.size(), r);
   const QpDimensions dims = p.dimensions();
   detail::Scaling identity;
-  identity.setIdentity(dims);
+  identity.setIdentity(p);
   detail::KktEvaluator<Problem> kkt;
   kkt.resize(dims);
-  kkt.prepare(p, identity);
   const Eigen::VectorXd Px = p.P * r.x;
   const Eigen::VectorXd Ax = p.A * r.x;
   const Eigen::VectorXd Gx = p.G * r.x;

@@ -35,18 +35,30 @@
 
 namespace stride::qp::detail {
 
-/// The diagonal scalings of a problem (all ones and c = 1: the identity).
+/// The diagonal scalings of a problem (all ones and c = 1: the identity), and the ∞-norms of the
+/// original rows, which the KKT measures use for their floors.
 struct Scaling {
-  Eigen::VectorXd d;  // (n) variables: x = d ∘ x̃
-  Eigen::VectorXd e;  // (n_eq) rows of A
-  Eigen::VectorXd f;  // (n_ineq) rows of G
-  double c{1.0};      // the cost
+  Eigen::VectorXd d;       // (n) variables: x = d ∘ x̃
+  Eigen::VectorXd e;       // (n_eq) rows of A
+  Eigen::VectorXd f;       // (n_ineq) rows of G
+  double c{1.0};           // the cost
+  Eigen::VectorXd a_norm;  // (n_eq) ‖A_i‖∞ of the original problem
+  Eigen::VectorXd g_norm;  // (n_ineq) ‖G_i‖∞ of the original problem
 
-  void setIdentity(const QpDimensions& dims) {
+  void resize(const QpDimensions& dims) {
     d.setOnes(dims.n);
     e.setOnes(dims.n_eq);
     f.setOnes(dims.n_ineq);
     c = 1.0;
+    a_norm.setZero(dims.n_eq);
+    g_norm.setZero(dims.n_ineq);
+  }
+  /// The identity scaling of problem p (its row norms computed).
+  template <class Problem>
+  void setIdentity(const Problem& p) {
+    resize(p.dimensions());
+    rowAbsMax(p.A, a_norm);
+    rowAbsMax(p.G, g_norm);
   }
 };
 
@@ -56,7 +68,7 @@ template <class Problem>
 class Equilibration {
  public:
   void resize(const QpDimensions& dims) {
-    scaling_.setIdentity(dims);
+    scaling_.resize(dims);
     col_.setZero(dims.n);
     row_a_.setZero(dims.n_eq);
     row_g_.setZero(dims.n_ineq);
@@ -73,17 +85,23 @@ class Equilibration {
     d.setOnes();
     e.setOnes();
     f.setOnes();
+    rowAbsMax(p.A, scaling_.a_norm);
+    rowAbsMax(p.G, scaling_.g_norm);
     double c = 1.0;
+    const bool scale_variables = equilibrate && ruiz_passes > 0;
     if (equilibrate) {
       // 1. each constraint row to unit ∞-norm
-      rowNorms(p);
-      for (Eigen::Index i = 0; i < e.size(); ++i) e[i] = row_a_[i] > 0.0 ? 1.0 / row_a_[i] : 1.0;
-      for (Eigen::Index i = 0; i < f.size(); ++i) f[i] = row_g_[i] > 0.0 ? 1.0 / row_g_[i] : 1.0;
+      for (Eigen::Index i = 0; i < e.size(); ++i) {
+        e[i] = scaling_.a_norm[i] > 0.0 ? 1.0 / scaling_.a_norm[i] : 1.0;
+      }
+      for (Eigen::Index i = 0; i < f.size(); ++i) {
+        f[i] = scaling_.g_norm[i] > 0.0 ? 1.0 / scaling_.g_norm[i] : 1.0;
+      }
       // 2. Ruiz passes over the columns and rows of K (the cost is normalized after them)
       for (int pass = 0; pass < ruiz_passes; ++pass) {
         col_.setZero();
         forEachEntry(p.P, [&](int i, int j, double v) {
-          col_[j] = std::max(col_[j], c * d[i] * d[j] * std::abs(v));
+          col_[j] = std::max(col_[j], d[i] * d[j] * std::abs(v));
         });
         rowNorms(p);
         forEachEntry(p.A, [&](int i, int j, double v) {
@@ -98,8 +116,8 @@ class Equilibration {
       }
       // 3. the median curvature to 1
       Eigen::Index count = 0;
-      forEachEntry(p.P, [&](int i, int j, double v) {
-        if (i == j && v > 0.0) diagonal_[count++] = d[j] * d[j] * v;
+      forEachDiagonal(p.P, [&](Eigen::Index j, double v) {
+        if (v > 0.0) diagonal_[count++] = d[j] * d[j] * v;
       });
       double typical = 0.0;
       if (count > 0) {
@@ -113,10 +131,17 @@ class Equilibration {
       c = typical > 0.0 && std::isfinite(typical) ? 1.0 / typical : 1.0;
     }
     scaling_.c = c;
-    scaleEntries(p.P, scaled.P, [&](int i, int j) { return c * d[i] * d[j]; });
-    scaleEntries(p.A, scaled.A, [&](int i, int j) { return e[i] * d[j]; });
-    scaleEntries(p.G, scaled.G, [&](int i, int j) { return f[i] * d[j]; });
-    scaled.q = c * d.cwiseProduct(p.q);
+    const Eigen::VectorXd* columns = scale_variables ? &d : nullptr;
+    if (scale_variables)
+      scaleMatrix(p.P, d, columns, c, scaled.P);
+    else
+      scaleMatrix(p.P, c, scaled.P);
+    scaleMatrix(p.A, e, columns, 1.0, scaled.A);
+    scaleMatrix(p.G, f, columns, 1.0, scaled.G);
+    if (scale_variables)
+      scaled.q = c * d.cwiseProduct(p.q);
+    else
+      scaled.q = c * p.q;
     scaled.b = e.cwiseProduct(p.b);
     scaled.l = f.cwiseProduct(p.l);  // ±inf stay ±inf (f > 0)
     scaled.u = f.cwiseProduct(p.u);
@@ -154,6 +179,18 @@ class Equilibration {
   }
   static constexpr double kMinNorm = 1e-4;
   static constexpr double kMaxNorm = 1e4;
+
+  // f(j, P_jj) for the diagonal of P
+  template <class F>
+  static void forEachDiagonal(const Eigen::SparseMatrix<double>& m, F&& f) {
+    forEachEntry(m, [&](int i, int j, double v) {
+      if (i == j) f(j, v);
+    });
+  }
+  template <class F>
+  static void forEachDiagonal(const Eigen::MatrixXd& m, F&& f) {
+    for (Eigen::Index j = 0; j < m.rows(); ++j) f(j, m(j, j));
+  }
 
   Scaling scaling_;
   Eigen::VectorXd col_, row_a_, row_g_, diagonal_;

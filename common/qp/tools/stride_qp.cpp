@@ -1,7 +1,11 @@
 // stride-qp: replay QP problem files.
 //
 //   stride-qp solve FILE [--dense | --active-set] [--max-iter N] [--tol T] [--repeat R]
-//                        [--no-equilibration] [--ruiz PASSES]
+//                        [--no-equilibration] [--ruiz PASSES] [--write-answer]
+//
+// --write-answer replaces the answer stored in FILE by this solve's (only when it is solved), e.g.
+// to re-solve the committed problems after a solver change:
+//   stride-qp solve tests/data/qp_mpc_turn_tick50.json --tol 1e-9 --write-answer
 //
 // Prints status, objective, residuals, iterations and solve time, and compares with the answer
 // stored in the file if there is one. Exit code: 0 solved, 1 not solved, 2 bad usage or file.
@@ -20,14 +24,15 @@ int usage() {
   std::fprintf(
       stderr,
       "usage: stride-qp solve FILE [--dense | --active-set] [--max-iter N] [--tol T] "
-      "[--repeat R] [--no-equilibration] [--ruiz PASSES]\n"
+      "[--repeat R] [--no-equilibration] [--ruiz PASSES] [--write-answer]\n"
       "  --dense       use the dense interior point (default: the sparse one)\n"
       "  --active-set  use the dense active-set solver (falls back to the interior point)\n"
       "  --max-iter N  iteration limit (default 60)\n"
       "  --tol T       primal, dual and gap tolerance (default 1e-6)\n"
       "  --repeat R    solve R times and report the median time\n"
       "  --no-equilibration  solve the problem as given (default: rows and cost normalized)\n"
-      "  --ruiz PASSES  additional Ruiz passes of the KKT matrix (default 0)\n");
+      "  --ruiz PASSES  additional Ruiz passes of the KKT matrix (default 0)\n"
+      "  --write-answer  store this solve as the file's answer (when solved)\n");
   return 2;
 }
 
@@ -40,6 +45,7 @@ int main(int argc, char** argv) {
   QpSettings settings;
   bool dense = false;
   bool active_set = false;
+  bool write_answer = false;
   int repeat = 1;
   for (int i = 3; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -63,6 +69,8 @@ int main(int argc, char** argv) {
         const char* v = value("--tol");
         if (v == nullptr) return 2;
         settings.primal_tolerance = settings.dual_tolerance = settings.gap_tolerance = std::stod(v);
+      } else if (arg == "--write-answer") {
+        write_answer = true;
       } else if (arg == "--no-equilibration") {
         settings.equilibrate = false;
       } else if (arg == "--ruiz") {
@@ -157,6 +165,16 @@ int main(int argc, char** argv) {
     const double dx = (result.x - file.answer->x).lpNorm<Eigen::Infinity>();
     std::printf("stored       %s, objective %.12g, |x - x_stored|_inf = %.3e\n",
                 std::string(toString(file.answer->status)).c_str(), file.answer->objective, dx);
+  }
+  if (write_answer && result.status == QpStatus::kSolved) {
+    file.answer = result;
+    try {
+      writeProblemFile(path, file);
+    } catch (const ProblemFileError& e) {
+      std::fprintf(stderr, "stride-qp: %s\n", e.what());
+      return 2;
+    }
+    std::printf("written      answer stored in %s\n", path.c_str());
   }
   return result.status == QpStatus::kSolved ? 0 : 1;
 }

@@ -35,3 +35,4 @@ add_test(NAME test_qp_tool_bad_file COMMAND stride-qp solve ${STRIDE_SOURCE_DIR}
 set_tests_properties(test_qp_tool_bad_file PROPERTIES WILL_FAIL TRUE)
 stride_label_test(test_qp_tool_bad_file unit qp)
 stride_add_test(NAME test_qp_warm_start SOURCES test_qp_warm_start.cpp LIBS stride::qp KIND unit AREA qp)
+stride_add_test(NAME test_qp_scaling SOURCES test_qp_scaling.cpp LIBS stride::qp KIND unit AREA qp)

@@ -17,10 +17,6 @@ fs::path tempPath(const std::string& name) {
   return fs::temp_directory_path() / ("stride_qp_test_" + std::to_string(::getpid()) + "_" + name);
 }
 
-std::string dataFile(const std::string& name) {
-  return std::string(STRIDE_SOURCE_DIR) + "/tests/data/" + name;
-}
-
 void expectSameMatrix(const Eigen::SparseMatrix<double>& a, const Eigen::SparseMatrix<double>& b) {
   ASSERT_EQ(a.rows(), b.rows());
   ASSERT_EQ(a.cols(), b.cols());
@@ -70,22 +66,34 @@ TEST(QpProblemFile, NanSurvivesTheFileAndIsRejectedOnSolve) {
   EXPECT_NE(r.message.find("q[2]"), std::string::npos) << r.message;
 }
 
-TEST(QpProblemFile, CommittedBenchmarkProblemsSolveToTheirStoredAnswers) {
-  for (const char* name : {"qp_mpc_midstance.json", "qp_tsc_double_support.json"}) {
+// Every problem committed in tests/data carries an answer (re-solve one with `stride-qp solve FILE
+// --tol 1e-9 --write-answer`): the answer must be a KKT point of its problem, and today's solve
+// must find it. A stale answer (tests/data/qp_mpc_turn_tick50.json kept one from before the
+// row-wise complementarity test, 3.8e-3 off) fails here.
+TEST(QpProblemFile, EveryStoredAnswerMatchesTodaysSolve) {
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(STRIDE_SOURCE_DIR) / "tests/data")) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("qp_", 0) != 0 || entry.path().extension() != ".json") continue;
     SCOPED_TRACE(name);
-    const ProblemFile file = readProblemFile(dataFile(name));
+    ++files;
+    const ProblemFile file = readProblemFile(entry.path());
     ASSERT_TRUE(file.answer.has_value());
     EXPECT_EQ(file.answer->status, QpStatus::kSolved);
     ASSERT_TRUE(validate(file.problem));
-    const QpResult r = solveQp(file.problem);
-    ASSERT_EQ(r.status, QpStatus::kSolved) << r.message;
-    QpResult check = r;
-    evaluateKkt(file.problem, check);
-    EXPECT_LE(check.relative_primal_residual, 1e-6);
-    EXPECT_LE(check.relative_dual_residual, 1e-6);
-    EXPECT_LE(check.relative_gap, 1e-6);
-    EXPECT_NEAR(r.objective, file.answer->objective, 1e-6 * (1 + std::abs(r.objective)));
+    QpResult stored = *file.answer;
+    evaluateKkt(file.problem, stored);
+    EXPECT_LE(stored.relative_primal_residual, 1e-6);
+    EXPECT_LE(stored.relative_dual_residual, 1e-6);
+    EXPECT_LE(stored.relative_gap, 1e-6);
+    EXPECT_LE(stored.relative_row_complementarity, 1e-6);
+    const QpResult today = solveQp(file.problem);
+    ASSERT_EQ(today.status, QpStatus::kSolved) << today.message;
+    // measured: at most 6.0e-5 between a default solve and one at 1e-9
+    EXPECT_LE((today.x - file.answer->x).lpNorm<Eigen::Infinity>(), 1.2e-4);
+    EXPECT_NEAR(today.objective, file.answer->objective, 1e-6 * (1 + std::abs(today.objective)));
   }
+  EXPECT_EQ(files, 5);
 }
 
 // writes `text` to a file, reads it, and expects a ProblemFileError mentioning `needle`
