@@ -90,8 +90,8 @@ enum class DenseFactorization : std::uint8_t {
 /// Solver settings. The defaults give relative residuals ≤ 1e-6 (see QpResult for the definitions).
 struct QpSettings {
   int max_iterations{60};
-  double primal_tolerance{1e-6};  // relative primal residual at which a problem is solved
-  double dual_tolerance{1e-6};    // relative dual residual at which a problem is solved
+  double primal_tolerance{1e-6};  // relative (componentwise) primal residual of a solved problem
+  double dual_tolerance{1e-6};    // relative (componentwise) dual residual of a solved problem
   // relative complementarity at which a problem is solved: both the relative gap and the row
   // complementarity (see QpResult) must be below it
   double gap_tolerance{1e-6};
@@ -108,7 +108,9 @@ struct QpSettings {
   // done.
   bool check_convexity{true};
   // Primal and dual regularization of the KKT system (keeps it quasi-definite for redundant
-  // equalities and a zero Hessian); the residuals are always those of the unregularized problem.
+  // equalities and a zero Hessian), in the units of the equilibrated problem (rows of unit norm,
+  // median curvature 1). Each Newton direction is refined against the unregularized system; the
+  // residuals are always those of the unregularized problem.
   double primal_regularization{1e-9};
   double dual_regularization{1e-9};
   // Interior point and active set: solve the equilibrated problem (every row of A and G to unit
@@ -149,15 +151,21 @@ enum class QpAlgorithm : std::uint8_t {
 ///   primal_residual     = max(‖Ax − b‖∞, ‖dist(Gx, [l, u])‖∞, ‖dist(x, [x_lower, x_upper])‖∞)
 ///   dual_residual       = ‖Px + q + Aᵀy + Gᵀz + z_bound‖∞
 ///   complementarity_gap = Σ over active bound sides of |multiplier · slack|
-/// The relative residuals divide by 1 + the largest ∞-norm of the terms that make up each residual
-/// (e.g. ‖Ax‖, ‖b‖, ‖Gx‖, ‖x‖ for the primal one; ‖Px‖, ‖q‖, ‖Aᵀy‖, ‖Gᵀz‖ for the dual one; 1 +
-/// |objective| for the gap). The gap relative to the objective can hide one badly complementary row
-/// when the objective is large (the MPC's is ≈ −1e5, mostly a constant the QP drops), so each row
-/// must be complementary on its own as well:
-///   relative_row_complementarity = max over rows i (of G and the bounds) of
-///       min(|z_i| / (1 + ‖(z_ineq, z_bound)‖∞), distance_i / primal scale),
-/// distance_i being the distance of row i to the side its multiplier belongs to. kSolved requires
-/// relative_gap ≤ gap_tolerance and relative_row_complementarity ≤ gap_tolerance.
+/// (absolute, in the caller's units). The relative measures, on which kSolved is judged, divide
+/// each row's residual by the magnitudes of its own terms (componentwise), so that no positive
+/// scaling of the rows, the variables or the cost changes them:
+///   relative_primal_residual = max over rows i of |r_i| / (|a_i||x| + |b_i| + κ‖a_i‖∞‖x‖∞)
+///     (a_i a row of A, G or the identity, b_i its right-hand side or the bound it violates);
+///   relative_dual_residual = max over variables j of |(Px + q + Aᵀy + Gᵀz + z_bound)_j| /
+///     ((|P||x| + |q| + |A|ᵀ|y| + |G|ᵀ|z| + |z_bound|)_j + κ·(the largest of those terms));
+///   relative_row_complementarity = max over rows i of G and the bounds of
+///     min(distance_i / (|g_i||x| + |side_i| + κ‖g_i‖∞‖x‖∞), |z_i| · max_j |g_ij| / dual scale_j):
+///     each row is on the side its multiplier belongs to, relative to the row's own terms, or its
+///     multiplier is negligible in the stationarity of every variable it touches;
+///   relative_gap = gap / (½|x|ᵀ|P||x| + |q|ᵀ|x| + Σ |z_i|(|g_i||x| + |side_i|)).
+/// κ = 1e-4 is the absolute part: it keeps a measure finite where every term of a row vanishes.
+/// kSolved requires relative_primal ≤ primal_tolerance, relative_dual ≤ dual_tolerance, and
+/// relative_gap and relative_row_complementarity ≤ gap_tolerance.
 struct QpResult {
   QpStatus status{QpStatus::kInvalidInput};
   Eigen::VectorXd x;        // (n) the solution, or the last iterate when not solved
