@@ -1,0 +1,35 @@
+# stride::perception — the terrain estimator (elevation map, robust plane fits, the consumer-side
+# plane selection; no messages, no bus), the node (messages in and out) and stride-perception.
+if(NOT TARGET stride::model OR NOT TARGET stride::msg)
+  message(STATUS "services/perception: stride::model or stride::msg not available, skipped")
+  return()
+endif()
+
+add_library(stride_perception
+  src/elevation_map.cpp
+  src/surface_fit.cpp
+  src/terrain_estimator.cpp
+  src/terrain_planes.cpp
+  src/settings.cpp)
+add_library(stride::perception ALIAS stride_perception)
+target_include_directories(stride_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(stride_perception PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
+target_compile_definitions(stride_perception
+  PRIVATE STRIDE_PERCEPTION_CONFIG_DIR="${STRIDE_SOURCE_DIR}/deploy/config")
+
+# the node: messages in, messages out (plain logic, one gtest)
+add_library(stride_perception_node node/src/node.cpp node/src/messages.cpp)
+add_library(stride::perception_node ALIAS stride_perception_node)
+target_include_directories(stride_perception_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node/include)
+target_link_libraries(stride_perception_node PUBLIC stride::perception stride::model stride::msg)
+
+# the service: the node over stride::bus, and its thin main (the plant library only for the
+# --ground-truth terrain)
+if(TARGET stride::bus AND TARGET stride::plant)
+  add_library(stride_perception_app STATIC app/run.cpp)
+  add_library(stride::perception_app ALIAS stride_perception_app)
+  target_include_directories(stride_perception_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/app)
+  target_link_libraries(stride_perception_app PUBLIC stride::perception_node stride::bus)
+  add_executable(stride-perception app/main.cpp)
+  target_link_libraries(stride-perception PRIVATE stride::perception_app stride::plant)
+endif()

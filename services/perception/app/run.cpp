@@ -1,0 +1,82 @@
+#include "run.hpp"
+
+#include <chrono>
+#include <iostream>
+
+#include "stride/perception/node.hpp"
+
+namespace stride::perception {
+
+namespace {
+std::int64_t nowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+}  // namespace
+
+int runPerceptionService(const RunOptions& options, const model::RobotModel& robot,
+                         bus::Participant& participant) {
+  namespace topics = bus::topics;
+  PerceptionNode node(robot, options.settings);
+  node.setGroundTruth(options.ground_truth);
+  bus::Reader<msg::HeightScan> scan_in(participant, topics::kHeightScan);
+  bus::Reader<msg::RobotState> state_in(participant, topics::kRobotState);
+  bus::Reader<msg::LocomotionPlan> plan_in(participant, topics::kLocomotionPlan);
+  bus::Reader<msg::SimClock> clock_in(participant, topics::kSimClock);
+  bus::Writer<msg::TerrainEstimate> estimate_out(participant, topics::kTerrainEstimate);
+  bus::Writer<msg::ServiceHealth> health_out(participant, topics::kServiceHealth);
+
+  // large messages live here, not on the stack of every iteration
+  auto scan = std::make_unique<msg::HeightScan>();
+  auto plan = std::make_unique<msg::LocomotionPlan>();
+  msg::RobotState state;
+  msg::SimClock clock;
+
+  const std::int64_t start_ns = nowNs();
+  const auto health_period_ns = static_cast<std::int64_t>(options.settings.health.period_s * 1e9);
+  std::int64_t last_health_ns = 0;
+  std::uint64_t write_failures = 0;
+  NodeMode last_mode = node.mode();
+  auto publishHealth = [&](std::int64_t now) {
+    last_health_ns = now;
+    last_mode = node.mode();
+    const auto s = scan_in.status(), r = state_in.status(), p = plan_in.status(),
+               e = estimate_out.status();
+    node.setBusCounters(s.rejected_invalid + r.rejected_invalid + p.rejected_invalid,
+                        s.deadline_missed + r.deadline_missed + e.deadline_missed);
+    health_out.write(node.health());
+  };
+
+  while (!(options.stop && options.stop->load())) {
+    if (clock_in.takeLatest(clock)) node.setLockstep(clock.lockstep);
+    if (plan_in.takeLatest(*plan)) node.onPlan(*plan, nowNs());
+    if (state_in.takeLatest(state)) node.onRobotState(state, nowNs());
+    if (scan_in.waitFor(*scan, std::chrono::milliseconds(5))) {
+      // the plant writes a tick's state before its scan: take that state first
+      if (state_in.takeLatest(state)) node.onRobotState(state, nowNs());
+      if (const msg::TerrainEstimate* estimate = node.onHeightScan(*scan, nowNs()))
+        write_failures += estimate_out.write(*estimate) ? 0 : 1;
+    }
+    const std::int64_t now = nowNs();
+    node.checkStale(now);
+    if (now - last_health_ns >= health_period_ns || node.mode() != last_mode) {
+      if (!options.quiet && node.mode() != last_mode)
+        std::cerr << "stride-perception: " << toString(node.mode())
+                  << (node.reason()[0] ? std::string(": ") + node.reason() : std::string()) << "\n";
+      publishHealth(now);
+    }
+    if (options.duration_s > 0.0 && (now - start_ns) * 1e-9 >= options.duration_s) break;
+  }
+  if (!options.quiet) {
+    const auto h = node.health();
+    std::cerr << "stride-perception: stopped: " << h.messages_in << " in, " << h.messages_out
+              << " estimates, " << write_failures << " write failures, " << h.solver_failures
+              << " regions without a plane, " << h.fallbacks << " estimates on the nominal step, "
+              << h.rejected_invalid << " rejected, last update " << h.loop_time_us << " us, mode "
+              << toString(node.mode()) << "\n";
+  }
+  return 0;
+}
+
+}  // namespace stride::perception

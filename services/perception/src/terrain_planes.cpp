@@ -1,0 +1,114 @@
+#include "stride/perception/terrain_planes.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+namespace stride::perception {
+
+const char* toString(PlaneStatus status) {
+  switch (status) {
+    case PlaneStatus::kOk: return "ok";
+    case PlaneStatus::kStale: return "stale";
+    case PlaneStatus::kMissing: return "missing";
+    case PlaneStatus::kTooFar: return "too_far";
+    case PlaneStatus::kPoorFit: return "poor_fit";
+  }
+  return "?";
+}
+
+const char* toString(StepPlaneSource source) {
+  switch (source) {
+    case StepPlaneSource::kLanding: return "landing";
+    case StepPlaneSource::kStance: return "stance";
+    case StepPlaneSource::kKinematics: return "kinematics";
+  }
+  return "?";
+}
+
+PlaneChoice selectPlane(const TerrainSnapshot& snapshot, int foot, RegionRole role,
+                        const Eigen::Vector3d& foothold, std::int64_t now_ns,
+                        const PlaneSelectionSettings& s) {
+  PlaneChoice choice;
+  if (!snapshot.valid) return choice;
+  // the nearest entry of this foot and role (a plan may carry two landings of one foot)
+  int best = -1;
+  double best_d = 0.0;
+  for (int k = 0; k < snapshot.count && k < kMaxRegions; ++k) {
+    const PlaneEntry& e = snapshot.planes[static_cast<std::size_t>(k)];
+    if (e.region.foot != foot || e.region.role != role) continue;
+    const double d = (e.region.center - foothold.head<2>()).norm();
+    if (best < 0 || d < best_d) {
+      best = k;
+      best_d = d;
+    }
+  }
+  if (best < 0) return choice;
+  choice.entry = snapshot.planes[static_cast<std::size_t>(best)];
+  choice.age_s = static_cast<double>(now_ns - snapshot.scan_time_ns) * 1e-9;
+  const PlaneEntry& e = choice.entry;
+  if (choice.age_s > s.max_age_s || choice.age_s < -s.max_age_s) {
+    choice.status = PlaneStatus::kStale;
+  } else if (best_d > s.max_center_distance) {
+    choice.status = PlaneStatus::kTooFar;
+  } else if (!e.ground_truth &&
+             (e.support < s.min_support || e.fit_rms > s.max_fit_rms ||
+              e.normal_std > s.max_normal_std)) {
+    choice.status = PlaneStatus::kPoorFit;
+  } else if (!(e.plane.normal.allFinite() && e.plane.normal.z() > std::cos(s.max_tilt))) {
+    choice.status = PlaneStatus::kPoorFit;
+  } else {
+    choice.status = PlaneStatus::kOk;
+  }
+  return choice;
+}
+
+Plane planeUnderSole(const Eigen::Matrix3d& R_WF, const Eigen::Vector3d& p_WF, bool level) {
+  Plane p;
+  Eigen::Vector3d n = level ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d(R_WF.col(2));
+  if (!(n.z() > 0.1)) n = Eigen::Vector3d::UnitZ();  // a foot on its side is no ground
+  p.normal = n.normalized();
+  p.offset = p.normal.dot(p_WF);
+  return p;
+}
+
+StepPlane chooseStepPlane(const TerrainSnapshot& snapshot, int stance_foot, int swing_foot,
+                          const Eigen::Vector3d& foothold, const Eigen::Vector3d& stance_sole,
+                          std::int64_t now_ns, const PlaneSelectionSettings& settings,
+                          const Plane& fallback) {
+  StepPlane out;
+  const PlaneChoice landing =
+      selectPlane(snapshot, swing_foot, RegionRole::kLanding, foothold, now_ns, settings);
+  const PlaneChoice stance =
+      selectPlane(snapshot, stance_foot, RegionRole::kStance, stance_sole, now_ns, settings);
+  out.landing_status = landing.status;
+  out.stance_status = stance.status;
+  if (landing.status == PlaneStatus::kOk) {
+    out.plane = landing.entry.plane;
+    out.source = StepPlaneSource::kLanding;
+    out.age_s = landing.age_s;
+  } else if (stance.status == PlaneStatus::kOk) {
+    out.plane = stance.entry.plane;
+    out.source = StepPlaneSource::kStance;
+    out.age_s = stance.age_s;
+  } else {
+    out.plane = fallback;
+    out.source = StepPlaneSource::kKinematics;
+    out.age_s = snapshot.valid ? static_cast<double>(now_ns - snapshot.scan_time_ns) * 1e-9 : 0.0;
+  }
+  return out;
+}
+
+Eigen::Matrix3d terrainAlignedFrame(const Eigen::Vector3d& normal, double yaw) {
+  const Eigen::Vector3d z = normal.normalized();
+  const Eigen::Vector3d heading(std::cos(yaw), std::sin(yaw), 0.0);
+  Eigen::Vector3d x = heading - heading.dot(z) * z;
+  if (x.norm() < 1e-9) x = Eigen::Vector3d::UnitX() - z.x() * z;  // normal along the heading
+  x.normalize();
+  Eigen::Matrix3d R;
+  R.col(0) = x;
+  R.col(1) = z.cross(x);
+  R.col(2) = z;
+  return R;
+}
+
+}  // namespace stride::perception
