@@ -1,2 +1,2 @@
 # One folder of Google Benchmark binaries per area.
-stride_add_subdirectories(bus model qp plant wbc mpc)
+stride_add_subdirectories(bus model qp plant wbc mpc perception)

@@ -36,16 +36,17 @@ class Reader {
 
   YAML::Node find(const std::string& key) {
     used_.insert(key);
-    YAML::Node node = root_;
-    std::size_t start = 0;
-    while (true) {
-      const std::size_t dot = key.find('.', start);
-      const std::string part = key.substr(start, dot - start);
-      if (!node.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
-      node = node[part];
-      if (!node.IsDefined() || dot == std::string::npos) return node;
-      start = dot + 1;
-    }
+    return lookup(root_, key);
+  }
+
+  // dotted keys address nested maps; const access never inserts (and a YAML::Node assignment
+  // would write into the tree, hence the recursion)
+  static YAML::Node lookup(const YAML::Node& node, const std::string& key) {
+    if (!node.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+    const auto dot = key.find('.');
+    const YAML::Node child = node[key.substr(0, dot)];
+    if (dot == std::string::npos || !child.IsDefined()) return child;
+    return lookup(child, key.substr(dot + 1));
   }
 
   void number(const std::string& key, double& out, double lo, double hi) {
@@ -100,7 +101,7 @@ class Reader {
   const YAML::Node& root() const { return root_; }
 
  private:
-  YAML::Node root_;
+  const YAML::Node root_;
   std::string origin_;
   std::set<std::string> used_;
 };

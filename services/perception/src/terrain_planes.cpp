@@ -99,10 +99,11 @@ StepPlane chooseStepPlane(const TerrainSnapshot& snapshot, int stance_foot, int 
 }
 
 Eigen::Matrix3d terrainAlignedFrame(const Eigen::Vector3d& normal, double yaw) {
+  // x: the tangent of the plane that points along the heading seen from above,
+  // (cos ψ, sin ψ, s) with s such that x · n = 0 (n_z > 0 always admits one)
   const Eigen::Vector3d z = normal.normalized();
-  const Eigen::Vector3d heading(std::cos(yaw), std::sin(yaw), 0.0);
-  Eigen::Vector3d x = heading - heading.dot(z) * z;
-  if (x.norm() < 1e-9) x = Eigen::Vector3d::UnitX() - z.x() * z;  // normal along the heading
+  const double c = std::cos(yaw), sn = std::sin(yaw);
+  Eigen::Vector3d x(c, sn, -(z.x() * c + z.y() * sn) / z.z());
   x.normalize();
   Eigen::Matrix3d R;
   R.col(0) = x;

@@ -212,8 +212,9 @@ TEST(PerceptionAccuracy, DropoutLeavesUnknownCellsUnknown) {
     estimator.fillGrid(grid);
     for (int k = 0; k < grid.rows * grid.cols; ++k) {
       ASSERT_TRUE(std::isfinite(grid.height[static_cast<std::size_t>(k)]));
-      if (!grid.known[static_cast<std::size_t>(k)])
+      if (!grid.known[static_cast<std::size_t>(k)]) {
         ASSERT_EQ(grid.height[static_cast<std::size_t>(k)], 0.0F);
+      }
     }
     for (const Region& region :
          {Region{scanner.stanceFoot(), RegionRole::kStance, RegionSource::kKinematics,

@@ -110,8 +110,9 @@ StepPlane chooseStepPlane(const TerrainSnapshot& snapshot, int stance_foot, int 
                           std::int64_t now_ns, const PlaneSelectionSettings& settings,
                           const Plane& fallback);
 
-/// R_WF of a foot frame aligned with the terrain: z = normal, x = the heading (yaw) direction
-/// projected on the plane, y = z × x (the paper's {F} of eq. (13) on sloped ground).
+/// R_WF of a foot frame aligned with the terrain: z = normal (z > 0), x = the tangent of the plane
+/// that points along the heading yaw seen from above, y = z × x (the paper's {F} of eq. (13) on
+/// sloped ground; on level ground the yaw frame).
 Eigen::Matrix3d terrainAlignedFrame(const Eigen::Vector3d& normal, double yaw);
 
 }  // namespace stride::perception

@@ -1,0 +1,290 @@
+// The perception node (no bus): real plant messages in, TerrainEstimate and ServiceHealth out.
+// Regions from the feet, from a plan and from the nominal step; the modes and their recovery;
+// a restarted plant; bad input; the ground-truth mode; the message round trip.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "node_fixture.hpp"
+#include "stride/perception/messages.hpp"
+
+namespace {
+
+using namespace stride;
+using namespace stride::perception;
+using namespace stride::perception::testing;
+
+constexpr std::int64_t kMs = 1'000'000;
+
+double normalErrorDeg(const msg::TerrainPlane& p, const plant::Terrain& t) {
+  const Eigen::Vector3d n(p.normal[0], p.normal[1], p.normal[2]);
+  return std::acos(std::clamp(n.dot(t.normal(p.center[0], p.center[1])), -1.0, 1.0)) * 180.0 /
+         M_PI;
+}
+
+const msg::TerrainPlane* findPlane(const msg::TerrainEstimate& e, int foot,
+                                   msg::TerrainRegionRole role) {
+  for (std::uint32_t k = 0; k < e.plane_count; ++k)
+    if (static_cast<int>(e.planes[k].foot) == foot && e.planes[k].role == role) return &e.planes[k];
+  return nullptr;
+}
+
+TEST(PerceptionNode, StandingInATroughGivesStanceAndNominalLandingPlanes) {
+  StandingPlant stand(wave22(), 1.2);  // base over the trough at x0 + λ
+  PerceptionNode node(robotModel(), PerceptionSettings{});
+  std::int64_t now = 0;
+  const msg::TerrainEstimate* e = nullptr;
+  for (int k = 0; k < 25; ++k) {  // 1 s of sim time
+    stand.next();
+    now += 40 * kMs;
+    node.onRobotState(stand.state(), now);
+    e = node.onHeightScan(stand.scan(), now);
+    ASSERT_NE(e, nullptr);
+    ASSERT_TRUE(msg::isFinite(*e)) << msg::nonFiniteField(*e);
+  }
+  EXPECT_EQ(node.mode(), NodeMode::kOk) << node.reason();
+  EXPECT_EQ(e->header.sim_time_ns, stand.scan().header.sim_time_ns);
+  EXPECT_EQ(e->scan_seq, stand.scan().header.seq);
+  EXPECT_EQ(e->state_sim_time_ns, stand.state().header.sim_time_ns);
+  EXPECT_EQ(e->scans_fused, 25u);
+  EXPECT_FALSE(e->ground_truth);
+  EXPECT_EQ(std::string(e->header.source_id.view()), "perception");
+  ASSERT_EQ(e->plane_count, 4u);
+  const auto kStance = msg::TerrainRegionRole::TERRAIN_REGION_STANCE;
+  const auto kLanding = msg::TerrainRegionRole::TERRAIN_REGION_LANDING;
+  for (int foot = 0; foot < 2; ++foot) {
+    const msg::TerrainPlane* s = findPlane(*e, foot, kStance);
+    const msg::TerrainPlane* l = findPlane(*e, foot, kLanding);
+    ASSERT_TRUE(s && l) << "foot " << foot;
+    // the stance region is centred on the sole; the landing one ahead of the other sole
+    const Eigen::Vector3d sole = node.solePosition(foot), other = node.solePosition(1 - foot);
+    EXPECT_NEAR(s->center[0], sole.x(), 1e-9);
+    EXPECT_NEAR(s->center[1], sole.y(), 1e-9);
+    EXPECT_EQ(s->center_source, msg::TerrainRegionSource::TERRAIN_SOURCE_KINEMATICS);
+    EXPECT_NEAR(l->center[0], other.x() + 0.15, 0.01);
+    EXPECT_NEAR(l->center[1], other.y() + (foot == 1 ? 0.2 : -0.2), 0.01);
+    EXPECT_EQ(l->center_source, msg::TerrainRegionSource::TERRAIN_SOURCE_NOMINAL_STEP);
+    // against the analytic terrain (measured: stance ~0.3° / 0.3 mm, landing on the flank ~1°)
+    for (const msg::TerrainPlane* p : {s, l}) {
+      EXPECT_EQ(p->fit_model, msg::TerrainFitModel::TERRAIN_FIT_QUADRATIC);
+      EXPECT_LT(normalErrorDeg(*p, stand.terrain()), 3.0) << "foot " << foot << " role "
+                                                           << static_cast<int>(p->role);
+      EXPECT_NEAR(p->center[2], stand.terrain().height(p->center[0], p->center[1]), 0.005);
+      EXPECT_GT(p->support_count, 12u);
+      EXPECT_LT(p->fit_rms, 0.006);
+      EXPECT_GT(p->normal_std, 0.0);
+      EXPECT_LE(p->oldest_sample_ns, p->newest_sample_ns);
+      EXPECT_LE(p->newest_sample_ns, e->header.sim_time_ns);
+      EXPECT_NEAR(std::hypot(std::hypot(p->normal[0], p->normal[1]), p->normal[2]), 1.0, 1e-12);
+    }
+    // the landing region lies on the flank of the next ridge: clearly sloped
+    EXPECT_GT(std::acos(l->normal[2]) * 180.0 / M_PI, 10.0);
+  }
+  // the grid: known cells around the feet and ahead, unknown elsewhere (and zero there)
+  int known = 0;
+  for (std::size_t k = 0; k < e->grid_known.size(); ++k) {
+    if (e->grid_known[k]) {
+      ++known;
+    } else {
+      EXPECT_EQ(e->grid_height[k], 0.0F);
+    }
+  }
+  EXPECT_EQ(e->grid_rows, 32u);
+  EXPECT_NEAR(e->grid_resolution, 0.08, 1e-12);
+  EXPECT_GT(known, 40);
+  EXPECT_LT(known, 400);
+  const msg::ServiceHealth h = node.health();
+  EXPECT_EQ(h.mode, msg::HealthMode::HEALTH_OK);
+  EXPECT_EQ(h.messages_in, 50u);
+  EXPECT_EQ(h.messages_out, 25u);
+  EXPECT_EQ(h.solver_failures, 0u);
+  EXPECT_EQ(h.fallbacks, 25u);  // every estimate used the nominal step (no plan)
+  EXPECT_GT(h.loop_time_us, 0.0);
+}
+
+msg::LocomotionPlan planFor(const msg::RobotState& state, msg::ContactMode mode, int next_foot,
+                            Eigen::Vector2d next_xy) {
+  msg::LocomotionPlan p{};
+  p.header.sim_time_ns = state.header.sim_time_ns;
+  p.contact_mode = mode;
+  p.next_footstep_count = 1;
+  p.next_footsteps[0].foot = static_cast<std::uint32_t>(next_foot);
+  p.next_footsteps[0].position = {next_xy.x(), next_xy.y(), 0.0};
+  return p;
+}
+
+TEST(PerceptionNode, AFreshPlanPlacesTheLandingRegionAndAStaleOneDoesNot) {
+  StandingPlant stand(wave22(), 1.2);
+  PerceptionNode node(robotModel(), PerceptionSettings{});
+  stand.next();
+  node.onRobotState(stand.state(), 0);
+  const Eigen::Vector2d foothold(1.42, 0.11);
+  node.onPlan(planFor(stand.state(), msg::ContactMode::CONTACT_RIGHT_STANCE, 1, foothold), 0);
+  const msg::TerrainEstimate* e = node.onHeightScan(stand.scan(), 0);
+  ASSERT_NE(e, nullptr);
+  ASSERT_EQ(node.regionCount(), 2);  // right stance (the plan's mode), left landing
+  EXPECT_EQ(node.regions()[0].foot, 0);
+  EXPECT_EQ(node.regions()[0].role, RegionRole::kStance);
+  EXPECT_EQ(node.regions()[1].foot, 1);
+  EXPECT_EQ(node.regions()[1].role, RegionRole::kLanding);
+  EXPECT_EQ(node.regions()[1].source, RegionSource::kPlan);
+  EXPECT_NEAR((node.regions()[1].center - foothold).norm(), 0.0, 1e-12);
+  EXPECT_EQ(node.health().fallbacks, 0u);
+  // 0.3 s later the plan (landing.plan_timeout 0.25 s) is not used: both feet in contact stand,
+  // both land on the nominal step
+  for (int k = 0; k < 8; ++k) stand.next();
+  node.onRobotState(stand.state(), 0);
+  ASSERT_NE(node.onHeightScan(stand.scan(), 0), nullptr);
+  ASSERT_EQ(node.regionCount(), 4);
+  EXPECT_EQ(node.regions()[2].source, RegionSource::kNominalStep);
+  EXPECT_EQ(node.health().fallbacks, 1u);
+}
+
+TEST(PerceptionNode, ModesFollowTheInputsAndRecover) {
+  StandingPlant stand(wave22(), 1.2);
+  PerceptionNode node(robotModel(), PerceptionSettings{});  // scan_stale = state_stale = 0.25 s
+  EXPECT_EQ(node.mode(), NodeMode::kStarting);
+  EXPECT_EQ(node.health().mode, msg::HealthMode::HEALTH_DEGRADED);
+  EXPECT_STREQ(node.reason(), "no HeightScan yet");
+  stand.next();
+  std::int64_t now = 1000 * kMs;
+  ASSERT_NE(node.onHeightScan(stand.scan(), now), nullptr);
+  EXPECT_EQ(node.mode(), NodeMode::kNoState);
+  EXPECT_EQ(node.estimate().plane_count, 0u);  // no feet, no regions; the grid is there
+  node.onRobotState(stand.state(), now);
+  node.onHeightScan(stand.scan(), now);
+  EXPECT_EQ(node.mode(), NodeMode::kOk);
+  EXPECT_EQ(node.health().reason.view(), "");
+  // the scans stop (wall clock): degraded after scan_stale, with the age in the reason
+  node.onRobotState(stand.state(), now + 200 * kMs);
+  EXPECT_FALSE(node.checkStale(now + 200 * kMs));
+  EXPECT_TRUE(node.checkStale(now + 300 * kMs));
+  EXPECT_EQ(node.mode(), NodeMode::kScanStale);
+  EXPECT_EQ(node.health().mode, msg::HealthMode::HEALTH_DEGRADED);
+  EXPECT_STREQ(node.reason(), "HeightScan stale: none for 0.30 s");
+  // in lockstep a quiet wall clock is no fault
+  node.setLockstep(true);
+  EXPECT_TRUE(node.checkStale(now + 300 * kMs));
+  EXPECT_EQ(node.mode(), NodeMode::kOk);
+  node.setLockstep(false);
+  // scans return: OK
+  stand.next();
+  node.onRobotState(stand.state(), now + 400 * kMs);
+  node.onHeightScan(stand.scan(), now + 400 * kMs);
+  EXPECT_EQ(node.mode(), NodeMode::kOk);
+  // the robot state stops while the scans go on
+  stand.next();
+  node.onHeightScan(stand.scan(), now + 700 * kMs);
+  EXPECT_EQ(node.mode(), NodeMode::kStateStale);
+  EXPECT_STREQ(node.reason(), "RobotState stale: none for 0.30 s");
+  // the scan stream lags the state stream by more than scan_stale in sim time
+  msg::RobotState later = stand.state();
+  later.header.sim_time_ns += 400 * kMs;
+  node.onRobotState(later, now + 700 * kMs);
+  EXPECT_TRUE(node.checkStale(now + 700 * kMs));
+  EXPECT_EQ(node.mode(), NodeMode::kScanStale);
+  EXPECT_NE(std::string(node.reason()).find("of sim time behind RobotState"), std::string::npos);
+}
+
+TEST(PerceptionNode, ARestartedPlantClearsTheMap) {
+  StandingPlant stand(wave22(), 1.2);
+  PerceptionNode node(robotModel(), PerceptionSettings{});
+  for (int k = 0; k < 5; ++k) {
+    stand.next();
+    node.onRobotState(stand.state(), 0);
+    node.onHeightScan(stand.scan(), 0);
+  }
+  const int known = node.estimator().map().knownCount();
+  ASSERT_GT(known, 100);
+  // the same scan again, but from sim time zero: another run
+  msg::HeightScan& scan = stand.scan();
+  scan.header.sim_time_ns = 0;
+  for (std::uint32_t i = 0; i < scan.sample_count; ++i) scan.samples[i].valid = (i % 10 == 0);
+  node.onHeightScan(scan, 0);
+  EXPECT_LT(node.estimator().map().knownCount(), known / 5);
+}
+
+TEST(PerceptionNode, BadInputIsRejectedAndCounted) {
+  StandingPlant stand(wave22(), 1.2);
+  PerceptionNode node(robotModel(), PerceptionSettings{});
+  stand.next();
+  msg::HeightScan& scan = stand.scan();
+  scan.sample_count = 600;  // more than the message holds
+  EXPECT_EQ(node.onHeightScan(scan, 0), nullptr);
+  msg::RobotState bad = stand.state();
+  bad.base_orientation = {0.5, 0.0, 0.0, 0.0};  // not a unit quaternion
+  node.onRobotState(bad, 0);
+  EXPECT_EQ(node.health().rejected_invalid, 2u);
+  EXPECT_EQ(node.mode(), NodeMode::kStarting);
+}
+
+TEST(PerceptionNode, GroundTruthModeGivesTheAnalyticPlanes) {
+  StandingPlant stand(wave22(), 1.2);
+  const AnalyticTruth truth(stand.terrain());
+  PerceptionNode node(robotModel(), PerceptionSettings{});
+  node.setGroundTruth(&truth);
+  stand.next();
+  node.onRobotState(stand.state(), 0);
+  const msg::TerrainEstimate* e = node.onHeightScan(stand.scan(), 0);
+  ASSERT_NE(e, nullptr);
+  EXPECT_TRUE(e->ground_truth);
+  ASSERT_EQ(e->plane_count, 4u);
+  for (std::uint32_t k = 0; k < 4; ++k) {
+    const msg::TerrainPlane& p = e->planes[k];
+    EXPECT_EQ(p.fit_model, msg::TerrainFitModel::TERRAIN_FIT_GROUND_TRUTH);
+    EXPECT_LT(normalErrorDeg(p, stand.terrain()), 1e-6);
+    EXPECT_NEAR(p.center[2], stand.terrain().height(p.center[0], p.center[1]), 1e-12);
+  }
+  for (bool known : e->grid_known) EXPECT_TRUE(known);  // all inside the terrain's extent
+}
+
+TEST(PerceptionMessages, EstimateRoundTripsThroughTheNeutralSnapshot) {
+  StandingPlant stand(wave22(), 1.2);
+  PerceptionNode node(robotModel(), PerceptionSettings{});
+  stand.next();
+  node.onRobotState(stand.state(), 0);
+  const msg::TerrainEstimate e = *node.onHeightScan(stand.scan(), 0);
+  const TerrainSnapshot snap = readTerrainEstimate(e);
+  ASSERT_TRUE(snap.valid);
+  EXPECT_EQ(snap.scan_time_ns, e.header.sim_time_ns);
+  EXPECT_EQ(snap.state_time_ns, e.state_sim_time_ns);
+  ASSERT_EQ(snap.count, static_cast<int>(e.plane_count));
+  for (int k = 0; k < snap.count; ++k) {
+    const RegionPlane& p = node.planes()[static_cast<std::size_t>(k)];
+    const PlaneEntry& q = snap.planes[static_cast<std::size_t>(k)];
+    EXPECT_EQ(q.region.foot, p.region.foot);
+    EXPECT_EQ(q.region.role, p.region.role);
+    EXPECT_EQ(q.region.source, p.region.source);
+    EXPECT_EQ(q.region.center, p.region.center);
+    EXPECT_EQ(q.plane.normal, p.fit.normal);
+    EXPECT_EQ(q.plane.offset, p.fit.offset);
+    EXPECT_EQ(q.center.z(), p.fit.height);
+    EXPECT_EQ(q.support, p.fit.support);
+    EXPECT_EQ(q.outliers, p.fit.outliers);
+    EXPECT_EQ(q.fit_rms, p.fit.rms);
+    EXPECT_EQ(q.normal_std, p.fit.normal_std);
+    EXPECT_EQ(q.model, p.fit.model);
+    EXPECT_EQ(q.oldest_ns, p.fit.oldest_ns);
+    msg::TerrainPlane back{};
+    writeTerrainPlane(p, back);
+    EXPECT_EQ(back, e.planes[static_cast<std::size_t>(k)]);
+  }
+  // malformed planes are dropped, not trusted
+  msg::TerrainEstimate broken = e;
+  broken.planes[0].normal = {0.0, 0.0, -1.0};
+  broken.planes[1].foot = 7;
+  broken.planes[2].role = static_cast<msg::TerrainRegionRole>(9);
+  EXPECT_EQ(readTerrainEstimate(broken).count, static_cast<int>(e.plane_count) - 3);
+  // the scan view keeps every sample and its validity
+  std::array<ScanSample, kMaxScanSamples> buffer{};
+  const ScanView view = readHeightScan(stand.scan(), buffer);
+  ASSERT_EQ(view.count, static_cast<int>(stand.scan().sample_count));
+  for (int i = 0; i < view.count; ++i) {
+    EXPECT_EQ(view.samples[i].valid, stand.scan().samples[static_cast<std::size_t>(i)].valid);
+    EXPECT_EQ(view.samples[i].position.x(),
+              stand.scan().samples[static_cast<std::size_t>(i)].position[0]);
+  }
+}
+
+}  // namespace
