@@ -33,3 +33,12 @@ if(TARGET stride::bus AND TARGET stride::plant)
   add_executable(stride-perception app/main.cpp)
   target_link_libraries(stride-perception PRIVATE stride::perception_app stride::plant)
 endif()
+
+# developer tool: the estimator offline along a walking path over a scenario's terrain (CSV for
+# tools/plot_walk.py); tools/walk_scan.hpp is also the scan driver of the tests and the benchmark
+if(TARGET stride::plant)
+  add_executable(stride-perception-walk tools/perception_walk.cpp)
+  target_include_directories(stride-perception-walk PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tools)
+  target_link_libraries(stride-perception-walk PRIVATE stride::perception stride::plant)
+  target_compile_definitions(stride-perception-walk PRIVATE STRIDE_SOURCE_DIR="${STRIDE_SOURCE_DIR}")
+endif()

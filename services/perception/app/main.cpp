@@ -1,8 +1,10 @@
 // stride-perception: the terrain perception service. Subscribes HeightScan, RobotState,
 // LocomotionPlan and SimClock; publishes TerrainEstimate (one per scan) and ServiceHealth.
 //
-//   stride-perception [--dds fast|cyclone|inproc] [--domain N] [--config deploy/config/perception.yaml]
-//                     [--model URDF] [--duration SECONDS] [--scenario FILE] [--ground-truth] [--quiet]
+//   stride-perception [--dds fast|cyclone|inproc] [--domain N] [--config
+//   deploy/config/perception.yaml]
+//                     [--model URDF] [--duration SECONDS] [--scenario FILE] [--ground-truth]
+//                     [--quiet]
 //
 // --ground-truth (A/B experiments only): planes and grid come from the analytic terrain of the
 // scenario (--scenario, else $STRIDE_SCENARIO) instead of the elevation map; the estimate says
@@ -65,10 +67,11 @@ int main(int argc, char** argv) {
   try {
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
-      if (option(argc, argv, i, "config", config_path) || option(argc, argv, i, "model", model_path) ||
+      if (option(argc, argv, i, "config", config_path) ||
+          option(argc, argv, i, "model", model_path) ||
           option(argc, argv, i, "duration", duration) ||
-          option(argc, argv, i, "scenario", scenario_path) || option(argc, argv, i, "dds", ignored) ||
-          option(argc, argv, i, "domain", ignored))
+          option(argc, argv, i, "scenario", scenario_path) ||
+          option(argc, argv, i, "dds", ignored) || option(argc, argv, i, "domain", ignored))
         continue;
       if (a == "--ground-truth") {
         ground_truth = true;

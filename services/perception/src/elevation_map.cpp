@@ -13,8 +13,10 @@ namespace {
 }  // namespace
 
 void validate(const ElevationMapSettings& s) {
-  if (!(s.resolution >= 0.005 && s.resolution <= 0.5)) fail("resolution", s.resolution, "expected 0.005..0.5 m");
-  if (!(s.grid_factor >= 1 && s.grid_factor <= 16)) fail("grid_factor", s.grid_factor, "expected 1..16");
+  if (!(s.resolution >= 0.005 && s.resolution <= 0.5))
+    fail("resolution", s.resolution, "expected 0.005..0.5 m");
+  if (!(s.grid_factor >= 1 && s.grid_factor <= 16))
+    fail("grid_factor", s.grid_factor, "expected 1..16");
   if (!(s.size >= 8 && s.size <= 1024)) fail("size", s.size, "expected 8..1024 cells");
   if (s.size % s.grid_factor != 0) fail("size", s.size, "must be a multiple of map.grid_factor");
   if (s.size / s.grid_factor > 32)
@@ -24,7 +26,8 @@ void validate(const ElevationMapSettings& s) {
   if (!(s.sigma_process >= 0.0 && s.sigma_process < 1.0))
     fail("sigma_p", s.sigma_process, "expected 0 <= σ_p < 1 m/√s");
   if (!(s.gate > 0.0)) fail("gate", s.gate, "expected > 0");
-  if (!(s.reset_after >= 1 && s.reset_after <= 1000)) fail("reset_after", s.reset_after, "expected 1..1000");
+  if (!(s.reset_after >= 1 && s.reset_after <= 1000))
+    fail("reset_after", s.reset_after, "expected 1..1000");
 }
 
 ElevationMap::ElevationMap(const ElevationMapSettings& settings)

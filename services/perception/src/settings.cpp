@@ -18,7 +18,8 @@ class Reader {
  public:
   Reader(const YAML::Node& root, std::string origin) : root_(root), origin_(std::move(origin)) {}
 
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& key, const std::string& why) const {
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& key,
+                         const std::string& why) const {
     std::ostringstream os;
     os << origin_;
     if (n.IsDefined() && n.Mark().line >= 0) os << ":" << n.Mark().line + 1;
@@ -114,8 +115,8 @@ PerceptionSettings parsePerceptionSettings(const std::string& yaml_text,
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
-    throw SettingsError(source_name + ":" + std::to_string(e.mark.line + 1) + ": not YAML: " +
-                        e.msg);
+    throw SettingsError(source_name + ":" + std::to_string(e.mark.line + 1) +
+                        ": not YAML: " + e.msg);
   }
   PerceptionSettings s;
   if (root.IsNull()) return s;

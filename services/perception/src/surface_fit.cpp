@@ -16,9 +16,12 @@ using VecN = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 10, 1>;
 
 int basisCount(FitModel model) {
   switch (model) {
-    case FitModel::kPlane: return 3;
-    case FitModel::kQuadratic: return 6;
-    case FitModel::kCubic: return 10;
+    case FitModel::kPlane:
+      return 3;
+    case FitModel::kQuadratic:
+      return 6;
+    case FitModel::kCubic:
+      return 10;
   }
   return 3;
 }
@@ -51,9 +54,12 @@ void basis(double u, double v, int nb, VecN& phi) {
 
 const char* toString(FitModel model) {
   switch (model) {
-    case FitModel::kPlane: return "plane";
-    case FitModel::kQuadratic: return "quadratic";
-    case FitModel::kCubic: return "cubic";
+    case FitModel::kPlane:
+      return "plane";
+    case FitModel::kQuadratic:
+      return "quadratic";
+    case FitModel::kCubic:
+      return "cubic";
   }
   return "?";
 }
@@ -70,10 +76,12 @@ void validate(const SurfaceFitSettings& s) {
   if (!(s.kernel_sigma >= 0.0 && s.kernel_sigma <= 1.0))
     fail("kernel_sigma", s.kernel_sigma, "expected 0..1 m (0: uniform weights)");
   if (!(s.tukey_c >= 1.0 && s.tukey_c <= 20.0)) fail("tukey_c", s.tukey_c, "expected 1..20");
-  if (!(s.sigma_model >= 0.0 && s.sigma_model < 0.1)) fail("sigma_model", s.sigma_model, "expected 0..0.1 m");
+  if (!(s.sigma_model >= 0.0 && s.sigma_model < 0.1))
+    fail("sigma_model", s.sigma_model, "expected 0..0.1 m");
   if (!(s.misfit_at_radius >= 0.0 && s.misfit_at_radius < 0.1))
     fail("misfit_at_radius", s.misfit_at_radius, "expected 0..0.1 m");
-  if (!(s.iterations >= 1 && s.iterations <= 50)) fail("iterations", s.iterations, "expected 1..50");
+  if (!(s.iterations >= 1 && s.iterations <= 50))
+    fail("iterations", s.iterations, "expected 1..50");
   if (!(s.min_support_plane >= 3)) fail("min_support_plane", s.min_support_plane, "expected >= 3");
   if (!(s.min_support_curved >= 10 && s.min_support_curved >= s.min_support_plane))
     fail("min_support_curved", s.min_support_curved, "expected >= 10 and >= fit.min_support_plane");
@@ -128,7 +136,8 @@ SurfaceFit SurfaceFitter::fit(double cx, double cy, FitModel model) {
   for (int i = 0; i < n; ++i) {
     const SurfaceSample& p = samples_[static_cast<std::size_t>(i)];
     const double dx = p.x - cx, dy = p.y - cy, d2 = dx * dx + dy * dy;
-    kernel_(i) = s.kernel_sigma > 0.0 ? std::exp(-d2 / (2.0 * s.kernel_sigma * s.kernel_sigma)) : 1.0;
+    kernel_(i) =
+        s.kernel_sigma > 0.0 ? std::exp(-d2 / (2.0 * s.kernel_sigma * s.kernel_sigma)) : 1.0;
     sigma2_(i) = p.variance + s.sigma_model * s.sigma_model + misfitVariance(model, std::sqrt(d2));
     weight_(i) = kernel_(i) / sigma2_(i);
     inlier_[static_cast<std::size_t>(i)] = 1;
@@ -140,9 +149,12 @@ SurfaceFit SurfaceFitter::fit(double cx, double cy, FitModel model) {
   auto priorPrecision = [&](int j) {
     if (j == 0) return 0.0;
     double sd = 0.0;
-    if (j <= 2) sd = s.slope_prior * r;
-    else if (j <= 5) sd = s.curvature_prior * r * r;
-    else sd = s.cubic_prior * r * r * r;
+    if (j <= 2)
+      sd = s.slope_prior * r;
+    else if (j <= 5)
+      sd = s.curvature_prior * r * r;
+    else
+      sd = s.cubic_prior * r * r * r;
     return 1.0 / (sd * sd);
   };
 
@@ -231,7 +243,8 @@ SurfaceFit SurfaceFitter::fit(double cx, double cy, FitModel model) {
   // larger than the σ_i claim
   MatN B = MatN::Zero(nb, nb);
   double chi2 = 0.0, sum_r2 = 0.0;
-  std::int64_t oldest = std::numeric_limits<std::int64_t>::max(), newest = std::numeric_limits<std::int64_t>::min();
+  std::int64_t oldest = std::numeric_limits<std::int64_t>::max(),
+               newest = std::numeric_limits<std::int64_t>::min();
   for (int i = 0; i < n; ++i) {
     if (!inlier_[static_cast<std::size_t>(i)]) continue;
     const SurfaceSample& p = samples_[static_cast<std::size_t>(i)];

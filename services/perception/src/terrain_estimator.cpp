@@ -6,15 +6,16 @@
 
 namespace stride::perception {
 
-const char* toString(RegionRole role) {
-  return role == RegionRole::kStance ? "stance" : "landing";
-}
+const char* toString(RegionRole role) { return role == RegionRole::kStance ? "stance" : "landing"; }
 
 const char* toString(RegionSource source) {
   switch (source) {
-    case RegionSource::kKinematics: return "kinematics";
-    case RegionSource::kPlan: return "plan";
-    case RegionSource::kNominalStep: return "nominal_step";
+    case RegionSource::kKinematics:
+      return "kinematics";
+    case RegionSource::kPlan:
+      return "plan";
+    case RegionSource::kNominalStep:
+      return "nominal_step";
   }
   return "?";
 }
@@ -22,7 +23,8 @@ const char* toString(RegionSource source) {
 TerrainEstimator::TerrainEstimator(const EstimatorSettings& settings)
     : settings_(settings),
       map_(settings.map),
-      fitter_(settings.fit, SurfaceFitter::capacityFor(settings.fit.radius, settings.map.resolution)) {}
+      fitter_(settings.fit,
+              SurfaceFitter::capacityFor(settings.fit.radius, settings.map.resolution)) {}
 
 FuseStats TerrainEstimator::fuse(const ScanView& scan, const Eigen::Vector2d& map_center) {
   FuseStats stats;
@@ -37,11 +39,20 @@ FuseStats TerrainEstimator::fuse(const ScanView& scan, const Eigen::Vector2d& ma
     ++stats.valid;
     switch (map_.fuse(s.position.x(), s.position.y(), s.position.z(), scan.sim_time_ns)) {
       case FuseResult::kFused:
-      case FuseResult::kNew: ++stats.fused; break;
+      case FuseResult::kNew:
+        ++stats.fused;
+        break;
       case FuseResult::kGated:
-      case FuseResult::kReset: ++stats.gated; break;
-      case FuseResult::kOutside: ++stats.outside; break;
-      case FuseResult::kInvalid: ++stats.invalid; --stats.valid; break;
+      case FuseResult::kReset:
+        ++stats.gated;
+        break;
+      case FuseResult::kOutside:
+        ++stats.outside;
+        break;
+      case FuseResult::kInvalid:
+        ++stats.invalid;
+        --stats.valid;
+        break;
     }
   }
   return stats;

@@ -7,20 +7,28 @@ namespace stride::perception {
 
 const char* toString(PlaneStatus status) {
   switch (status) {
-    case PlaneStatus::kOk: return "ok";
-    case PlaneStatus::kStale: return "stale";
-    case PlaneStatus::kMissing: return "missing";
-    case PlaneStatus::kTooFar: return "too_far";
-    case PlaneStatus::kPoorFit: return "poor_fit";
+    case PlaneStatus::kOk:
+      return "ok";
+    case PlaneStatus::kStale:
+      return "stale";
+    case PlaneStatus::kMissing:
+      return "missing";
+    case PlaneStatus::kTooFar:
+      return "too_far";
+    case PlaneStatus::kPoorFit:
+      return "poor_fit";
   }
   return "?";
 }
 
 const char* toString(StepPlaneSource source) {
   switch (source) {
-    case StepPlaneSource::kLanding: return "landing";
-    case StepPlaneSource::kStance: return "stance";
-    case StepPlaneSource::kKinematics: return "kinematics";
+    case StepPlaneSource::kLanding:
+      return "landing";
+    case StepPlaneSource::kStance:
+      return "stance";
+    case StepPlaneSource::kKinematics:
+      return "kinematics";
   }
   return "?";
 }
@@ -50,9 +58,8 @@ PlaneChoice selectPlane(const TerrainSnapshot& snapshot, int foot, RegionRole ro
     choice.status = PlaneStatus::kStale;
   } else if (best_d > s.max_center_distance) {
     choice.status = PlaneStatus::kTooFar;
-  } else if (!e.ground_truth &&
-             (e.support < s.min_support || e.fit_rms > s.max_fit_rms ||
-              e.normal_std > s.max_normal_std)) {
+  } else if (!e.ground_truth && (e.support < s.min_support || e.fit_rms > s.max_fit_rms ||
+                                 e.normal_std > s.max_normal_std)) {
     choice.status = PlaneStatus::kPoorFit;
   } else if (!(e.plane.normal.allFinite() && e.plane.normal.z() > std::cos(s.max_tilt))) {
     choice.status = PlaneStatus::kPoorFit;

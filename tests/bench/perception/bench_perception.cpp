@@ -29,7 +29,7 @@
 #include "stride/bus/test_domains.hpp"
 #include "stride/perception/messages.hpp"
 #include "stride/perception/node.hpp"
-#include "walk_scan.hpp"
+#include "walk_scan.hpp"  // services/perception/tools
 
 extern char** environ;
 
@@ -37,7 +37,7 @@ namespace {
 
 using namespace stride;
 using namespace stride::perception;
-using namespace stride::perception::testing;
+using namespace stride::perception::walk;
 
 plant::TerrainSpec wave22() {
   plant::TerrainSpec s;
@@ -145,7 +145,8 @@ void BM_FitRegion(benchmark::State& state) {
   std::size_t k = 0;
   int support = 0;
   for (auto _ : state) {
-    const RegionPlane p = estimator.fitRegion(inside[k], walk.frames.back().view.sim_time_ns, model);
+    const RegionPlane p =
+        estimator.fitRegion(inside[k], walk.frames.back().view.sim_time_ns, model);
     support = p.fit.support;
     benchmark::DoNotOptimize(p);
     if (++k == inside.size()) k = 0;

@@ -2,6 +2,8 @@
 if(NOT TARGET stride::perception_node)
   return()
 endif()
+# the walking scan driver (tools/walk_scan.hpp) and the plant's message conversions
+include_directories(${STRIDE_SOURCE_DIR}/services/perception/tools)
 if(TARGET stride::plant)
   stride_add_test(NAME test_perception_accuracy SOURCES test_perception_accuracy.cpp
                   LIBS stride::perception stride::plant KIND unit AREA perception TIMEOUT 300)
@@ -36,4 +38,9 @@ if(TARGET stride-perception AND TARGET stride-plant)
                   LIBS stride::bus stride::model stride::plant KIND integration AREA perception
                   TIMEOUT 180)
   add_dependencies(test_perception_dds stride-perception stride-plant)
+endif()
+if(TARGET stride-perception)
+  stride_add_test(NAME test_perception_cli SOURCES test_perception_cli.cpp KIND unit AREA perception
+                  TIMEOUT 60)
+  add_dependencies(test_perception_cli stride-perception)
 endif()

@@ -11,9 +11,13 @@
 
 #include "stride/perception/terrain_estimator.hpp"
 #include "stride/plant/terrain.hpp"
-#include "walk_scan.hpp"
+#include "walk_scan.hpp"  // services/perception/tools
 
 namespace stride::perception::testing {
+
+using walk::robotModel;
+using walk::WalkingScanner;
+using walk::WalkSettings;
 
 struct Errors {
   std::vector<double> normal_deg, height_mm, rms_mm;

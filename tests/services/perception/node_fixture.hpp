@@ -8,9 +8,13 @@
 #include "stride/perception/node.hpp"
 #include "stride/plant/height_scanner.hpp"
 #include "stride/plant/plant.hpp"
-#include "walk_scan.hpp"
+#include "walk_scan.hpp"  // services/perception/tools
 
 namespace stride::perception::testing {
+
+using walk::robotModel;
+using walk::WalkingScanner;
+using walk::WalkSettings;
 
 inline plant::TerrainSpec wave22() {
   plant::TerrainSpec s;

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "accuracy.hpp"
+#include "stride/plant/scenario.hpp"
 
 namespace {
 
@@ -101,8 +102,9 @@ TEST(PerceptionAccuracy, Flat) {
 // footholds on the ramp itself (the kink at x = 1 m is no plane)
 TEST(PerceptionAccuracy, Slope10) {
   const Terrain terrain(slopeSpec(10.0));
-  const WalkResult r = walkAndScore(terrain, walkOver(0.0, 3.5), EstimatorSettings{},
-                                    FitModel::kQuadratic, [](const auto& c) { return c.x() > 1.1; });
+  const WalkResult r =
+      walkAndScore(terrain, walkOver(0.0, 3.5), EstimatorSettings{}, FitModel::kQuadratic,
+                   [](const auto& c) { return c.x() > 1.1; });
   report("slope 10", r);
   EXPECT_TRUE(r.finite);
   expectWithin(r.stance, {1.0, 1.0}, "10° slope, stance");    // measured 0.52°, 0.41 mm
@@ -111,8 +113,9 @@ TEST(PerceptionAccuracy, Slope10) {
 
 TEST(PerceptionAccuracy, Slope20) {
   const Terrain terrain(slopeSpec(20.0));
-  const WalkResult r = walkAndScore(terrain, walkOver(0.0, 3.5), EstimatorSettings{},
-                                    FitModel::kQuadratic, [](const auto& c) { return c.x() > 1.1; });
+  const WalkResult r =
+      walkAndScore(terrain, walkOver(0.0, 3.5), EstimatorSettings{}, FitModel::kQuadratic,
+                   [](const auto& c) { return c.x() > 1.1; });
   report("slope 20", r);
   EXPECT_TRUE(r.finite);
   expectWithin(r.stance, {1.0, 1.0}, "20° slope, stance");    // measured 0.48°, 0.41 mm
@@ -139,9 +142,9 @@ TEST(PerceptionAccuracy, WaveField22) {
 // (landing); bounded by the issue's figures only.
 TEST(PerceptionAccuracy, WaveField27) {
   const Terrain terrain(waveSpec(0.05, 0.6));
-  const WalkResult r = walkAndScore(terrain, walkOver(0.0, 3.5), EstimatorSettings{},
-                                    FitModel::kQuadratic,
-                                    [](const auto& c) { return c.x() > 0.6 && c.x() < 3.6; });
+  const WalkResult r =
+      walkAndScore(terrain, walkOver(0.0, 3.5), EstimatorSettings{}, FitModel::kQuadratic,
+                   [](const auto& c) { return c.x() > 0.6 && c.x() < 3.6; });
   report("wave27.6", r);
   EXPECT_TRUE(r.finite);
   expectWithin(r.stance, {2.0, 5.0}, "wave ±27.6°, stance");
@@ -230,6 +233,29 @@ TEST(PerceptionAccuracy, DropoutLeavesUnknownCellsUnknown) {
   }
   EXPECT_NEAR(static_cast<double>(dropped) / total, 0.2, 0.01);
   EXPECT_GT(planes, 2 * scans / 10 - 4);  // a plane for (nearly) every region
+}
+
+}  // namespace
+
+namespace {
+
+// The scenarios this issue ships for the walking tests say what they are.
+TEST(PerceptionScenarios, ShippedTerrainsHaveTheirSlopes) {
+  const std::string dir = std::string(STRIDE_SOURCE_DIR) + "/deploy/scenarios/";
+  const auto wave = stride::plant::loadScenario(dir + "wave_field_22.yaml");
+  EXPECT_EQ(wave.terrain.type, TerrainType::kWaveField);
+  EXPECT_NEAR(Terrain(wave.terrain).maxSlope() * 180.0 / M_PI, 22.0, 0.05);
+  const double wave_end =
+      wave.terrain.wave.start + wave.terrain.wave.ridges * wave.terrain.wave.wavelength;
+  EXPECT_GE(wave_end - wave.terrain.wave.start, 8.0);  // "no fall over at least 8 m"
+  EXPECT_GE(wave.terrain.x_max, wave_end + 1.0);
+  for (const auto& [name, deg] :
+       {std::pair{"slope_up_10.yaml", 10.0}, {"slope_down_10.yaml", -10.0}}) {
+    const auto s = stride::plant::loadScenario(dir + name);
+    EXPECT_EQ(s.terrain.type, TerrainType::kSlope) << name;
+    EXPECT_NEAR(s.terrain.slope.angle * 180.0 / M_PI, deg, 1e-9) << name;
+    EXPECT_DOUBLE_EQ(s.velocity_commands.back().vx, 0.3) << name;
+  }
 }
 
 }  // namespace

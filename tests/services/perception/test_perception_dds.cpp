@@ -8,8 +8,8 @@
 //   - a missing scan stream (the plant stopped with SIGSTOP) makes perception DEGRADED in
 //     ServiceHealth with a reason, and it returns to OK when the plant continues (SIGCONT).
 // Fast DDS and Cyclone DDS in both directions, on domains of the perception range (200-204).
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -180,10 +180,10 @@ void standAndListen(const std::string& plant_vendor, const std::string& percepti
   Child plant({bin + "stride-plant", "--scenario", scenario.string(), "--dds", plant_vendor,
                "--domain", std::to_string(domain), "--quiet"},
               folder / "plant.log");
-  Child perception({bin + "stride-perception", "--dds", perception_vendor, "--domain",
-                    std::to_string(domain), "--config", src + "/deploy/config/perception.yaml",
-                    "--duration", "120"},
-                   folder / "perception.log");
+  Child perception(
+      {bin + "stride-perception", "--dds", perception_vendor, "--domain", std::to_string(domain),
+       "--config", src + "/deploy/config/perception.yaml", "--duration", "120"},
+      folder / "perception.log");
   ASSERT_GT(plant.pid(), 0);
   ASSERT_GT(perception.pid(), 0);
   auto count = [&] {
@@ -198,8 +198,9 @@ void standAndListen(const std::string& plant_vendor, const std::string& percepti
 
   // discovery, the plant's start and a first map: 10 estimates
   ASSERT_TRUE(waitFor([&] { return count() >= 10; }, 30s))
-      << "estimates: " << count() << "\nplant:\n" << slurp(folder / "plant.log")
-      << "\nperception:\n" << slurp(folder / "perception.log");
+      << "estimates: " << count() << "\nplant:\n"
+      << slurp(folder / "plant.log") << "\nperception:\n"
+      << slurp(folder / "perception.log");
 
   // a window of 3 s: rate, deadline, planes against the terrain
   const std::uint64_t missed_before = estimate_in.status().deadline_missed;
@@ -227,11 +228,12 @@ void standAndListen(const std::string& plant_vendor, const std::string& percepti
   ASSERT_GT(latency_ms.size(), window.size() / 2);
   std::sort(latency_ms.begin(), latency_ms.end());
   const double median_latency = latency_ms[latency_ms.size() / 2], max_latency = latency_ms.back();
-  std::printf("[dds %s] %zu estimates in 3 s, largest gap %.0f ms; scan -> estimate latency median "
-              "%.2f ms, max %.2f ms\n",
-              tag.c_str(), window.size(), 1e3 * max_gap_s, median_latency, max_latency);
+  std::printf(
+      "[dds %s] %zu estimates in 3 s, largest gap %.0f ms; scan -> estimate latency median "
+      "%.2f ms, max %.2f ms\n",
+      tag.c_str(), window.size(), 1e3 * max_gap_s, median_latency, max_latency);
   EXPECT_LT(median_latency, 40.0);  // one scan period: beyond it the service falls behind
-  EXPECT_LT(max_latency, 500.0);   // the topic's deadline
+  EXPECT_LT(max_latency, 500.0);    // the topic's deadline
 
   // the planes, against the analytic terrain and the soles of the standing robot
   stride::plant::TerrainSpec spec;
@@ -303,9 +305,10 @@ void standAndListen(const std::string& plant_vendor, const std::string& percepti
       << "perception did not recover: " << lastHealth().reason.view();
   const double to_ok = std::chrono::duration<double>(Clock::now() - resumed_at).count();
   EXPECT_TRUE(waitFor([&] { return count() > before_resume + 5; }, 3s)) << "estimates resume";
-  std::printf("[dds %s] DEGRADED %.2f s after the scans stopped (\"%s\"), OK %.2f s after they "
-              "returned\n",
-              tag.c_str(), to_degraded, reason.c_str(), to_ok);
+  std::printf(
+      "[dds %s] DEGRADED %.2f s after the scans stopped (\"%s\"), OK %.2f s after they "
+      "returned\n",
+      tag.c_str(), to_degraded, reason.c_str(), to_ok);
 
   stop_commands = true;
   commands.join();

@@ -67,7 +67,8 @@ TEST(SurfaceFit, RejectsGrossOutliers) {
   const Eigen::Vector2d c(0.0, 0.0);
   const double slope = std::tan(15.0 * M_PI / 180.0);
   std::mt19937 rng(11);
-  addLattice(fitter, c, s.radius, 0.02, 2.5e-5, [&](double x, double) { return slope * x; }, &rng);
+  addLattice(
+      fitter, c, s.radius, 0.02, 2.5e-5, [&](double x, double) { return slope * x; }, &rng);
   // five cells 8–12 cm off the surface (a wrong return, a leg in the beam)
   for (int k = 0; k < 5; ++k) fitter.add({0.02 * k - 0.04, 0.03, 0.08 + 0.01 * k, 2.5e-5, 0});
   const SurfaceFit robust = fitter.fit(0.0, 0.0);
@@ -83,7 +84,8 @@ TEST(SurfaceFit, RejectsGrossOutliers) {
   plain.sigma_model = 0.05;
   SurfaceFitter naive(plain, fitter.count());
   std::mt19937 rng2(11);
-  addLattice(naive, c, s.radius, 0.02, 2.5e-5, [&](double x, double) { return slope * x; }, &rng2);
+  addLattice(
+      naive, c, s.radius, 0.02, 2.5e-5, [&](double x, double) { return slope * x; }, &rng2);
   for (int k = 0; k < 5; ++k) naive.add({0.02 * k - 0.04, 0.03, 0.08 + 0.01 * k, 2.5e-5, 0});
   const SurfaceFit f = naive.fit(0.0, 0.0);
   EXPECT_GT(std::abs(f.height), 3.0 * std::abs(robust.height) + 0.003);
@@ -128,8 +130,8 @@ TEST(SurfaceFit, NormalStdMatchesTheScatterOverNoiseDraws) {
   const int draws = 300;
   for (int d = 0; d < draws; ++d) {
     fitter.clear();
-    addLattice(fitter, {0.0, 0.0}, s.radius, 0.04, var, [&](double x, double) { return slope * x; },
-               &rng);
+    addLattice(
+        fitter, {0.0, 0.0}, s.radius, 0.04, var, [&](double x, double) { return slope * x; }, &rng);
     const SurfaceFit f = fitter.fit(0.0, 0.0);
     ASSERT_TRUE(f.valid);
     const double e = angleDeg(f.normal, n_true) * M_PI / 180.0;
@@ -178,9 +180,10 @@ TEST(SurfaceFit, PlainPlaneIsBiasedOnTheWaveAndTheQuadraticTangentIsNot) {
   const double quad_trough = fitAt(x_trough, false).height - z(x_trough, 0);
   std::printf("[fit] steepest slope: plain plane %.1f %% of the truth, quadratic tangent %.1f %%\n",
               100 * plane_ratio, 100 * quad_ratio);
-  std::printf("[fit] height bias: plain plane crest %+.1f mm trough %+.1f mm; quadratic %+.2f / "
-              "%+.2f mm\n",
-              1e3 * plane_crest, 1e3 * plane_trough, 1e3 * quad_crest, 1e3 * quad_trough);
+  std::printf(
+      "[fit] height bias: plain plane crest %+.1f mm trough %+.1f mm; quadratic %+.2f / "
+      "%+.2f mm\n",
+      1e3 * plane_crest, 1e3 * plane_trough, 1e3 * quad_crest, 1e3 * quad_trough);
   // measured: the plain plane 82.7 % (−17 %), ±10.8 mm; the quadratic tangent 95.4 %, ±0.04 mm
   EXPECT_LT(plane_ratio, 0.85);
   EXPECT_GT(quad_ratio, 0.93);

@@ -19,8 +19,7 @@ constexpr std::int64_t kMs = 1'000'000;
 
 double normalErrorDeg(const msg::TerrainPlane& p, const plant::Terrain& t) {
   const Eigen::Vector3d n(p.normal[0], p.normal[1], p.normal[2]);
-  return std::acos(std::clamp(n.dot(t.normal(p.center[0], p.center[1])), -1.0, 1.0)) * 180.0 /
-         M_PI;
+  return std::acos(std::clamp(n.dot(t.normal(p.center[0], p.center[1])), -1.0, 1.0)) * 180.0 / M_PI;
 }
 
 const msg::TerrainPlane* findPlane(const msg::TerrainEstimate& e, int foot,
@@ -68,8 +67,8 @@ TEST(PerceptionNode, StandingInATroughGivesStanceAndNominalLandingPlanes) {
     // against the analytic terrain (measured: stance ~0.3° / 0.3 mm, landing on the flank ~1°)
     for (const msg::TerrainPlane* p : {s, l}) {
       EXPECT_EQ(p->fit_model, msg::TerrainFitModel::TERRAIN_FIT_QUADRATIC);
-      EXPECT_LT(normalErrorDeg(*p, stand.terrain()), 3.0) << "foot " << foot << " role "
-                                                           << static_cast<int>(p->role);
+      EXPECT_LT(normalErrorDeg(*p, stand.terrain()), 3.0)
+          << "foot " << foot << " role " << static_cast<int>(p->role);
       EXPECT_NEAR(p->center[2], stand.terrain().height(p->center[0], p->center[1]), 0.005);
       EXPECT_GT(p->support_count, 12u);
       EXPECT_LT(p->fit_rms, 0.006);

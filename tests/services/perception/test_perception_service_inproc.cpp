@@ -70,7 +70,8 @@ TEST(PerceptionServiceInproc, EstimatesPerScanDegradedWithoutScansAndRecovers) {
     state_out.write(stand.state());
     std::this_thread::sleep_for(10ms);
   }
-  const double to_degraded = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double to_degraded =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const msg::ServiceHealth degraded = lastHealth();
   EXPECT_EQ(degraded.mode, msg::HealthMode::HEALTH_DEGRADED);
   EXPECT_NE(std::string(degraded.reason.view()).find("HeightScan stale"), std::string::npos)

@@ -50,14 +50,16 @@ void expectError(const std::string& text, const std::string& expected) {
 
 TEST(PerceptionSettings, MalformedFilesNameFileLineKeyAndValue) {
   expectError("map:\n  sigma_m: abc\n", "bad.yaml:2: map.sigma_m = 'abc': not a number");
-  expectError("map:\n  resolution: 0.0001\n", "bad.yaml:2: map.resolution = '0.0001': out of range");
+  expectError("map:\n  resolution: 0.0001\n",
+              "bad.yaml:2: map.resolution = '0.0001': out of range");
   expectError("map:\n  size: 100.5\n", "bad.yaml:2: map.size = '100.5': expected an integer");
   expectError("map:\n  size: 102\n", "bad.yaml:2: map.size = '102': must be a multiple of");
   expectError("fit:\n  model: spline\n", "bad.yaml:2: fit.model = 'spline': expected plane");
   expectError("fit:\n  radius: [1, 2]\n", "bad.yaml:2: fit.radius = '[1, 2]': expected a number");
   expectError("fit:\n  min_support_curved: 10\n  min_support_plane: 20\n",
               "fit.min_support_curved = '10'");
-  expectError("landing:\n  step_lenght: 0.2\n", "bad.yaml:2: landing.step_lenght = '0.2': unknown key");
+  expectError("landing:\n  step_lenght: 0.2\n",
+              "bad.yaml:2: landing.step_lenght = '0.2': unknown key");
   expectError("helth:\n  period: 1\n", "bad.yaml:2: helth");
   expectError("map: [1, 2\n", "bad.yaml:");
   expectError("- 1\n- 2\n", "bad.yaml: expected a map");

@@ -12,9 +12,12 @@ msg::TerrainRegionRole toMsg(RegionRole role) {
 
 msg::TerrainRegionSource toMsg(RegionSource source) {
   switch (source) {
-    case RegionSource::kKinematics: return msg::TerrainRegionSource::TERRAIN_SOURCE_KINEMATICS;
-    case RegionSource::kPlan: return msg::TerrainRegionSource::TERRAIN_SOURCE_PLAN;
-    case RegionSource::kNominalStep: return msg::TerrainRegionSource::TERRAIN_SOURCE_NOMINAL_STEP;
+    case RegionSource::kKinematics:
+      return msg::TerrainRegionSource::TERRAIN_SOURCE_KINEMATICS;
+    case RegionSource::kPlan:
+      return msg::TerrainRegionSource::TERRAIN_SOURCE_PLAN;
+    case RegionSource::kNominalStep:
+      return msg::TerrainRegionSource::TERRAIN_SOURCE_NOMINAL_STEP;
   }
   return msg::TerrainRegionSource::TERRAIN_SOURCE_KINEMATICS;
 }
@@ -22,23 +25,29 @@ msg::TerrainRegionSource toMsg(RegionSource source) {
 msg::TerrainFitModel toMsg(FitModel model, bool ground_truth) {
   if (ground_truth) return msg::TerrainFitModel::TERRAIN_FIT_GROUND_TRUTH;
   switch (model) {
-    case FitModel::kPlane: return msg::TerrainFitModel::TERRAIN_FIT_PLANE;
-    case FitModel::kQuadratic: return msg::TerrainFitModel::TERRAIN_FIT_QUADRATIC;
-    case FitModel::kCubic: return msg::TerrainFitModel::TERRAIN_FIT_CUBIC;
+    case FitModel::kPlane:
+      return msg::TerrainFitModel::TERRAIN_FIT_PLANE;
+    case FitModel::kQuadratic:
+      return msg::TerrainFitModel::TERRAIN_FIT_QUADRATIC;
+    case FitModel::kCubic:
+      return msg::TerrainFitModel::TERRAIN_FIT_CUBIC;
   }
   return msg::TerrainFitModel::TERRAIN_FIT_PLANE;
 }
 
 RegionRole fromMsg(msg::TerrainRegionRole role) {
   return role == msg::TerrainRegionRole::TERRAIN_REGION_STANCE ? RegionRole::kStance
-                                                                : RegionRole::kLanding;
+                                                               : RegionRole::kLanding;
 }
 
 RegionSource fromMsg(msg::TerrainRegionSource source) {
   switch (source) {
-    case msg::TerrainRegionSource::TERRAIN_SOURCE_KINEMATICS: return RegionSource::kKinematics;
-    case msg::TerrainRegionSource::TERRAIN_SOURCE_PLAN: return RegionSource::kPlan;
-    case msg::TerrainRegionSource::TERRAIN_SOURCE_NOMINAL_STEP: return RegionSource::kNominalStep;
+    case msg::TerrainRegionSource::TERRAIN_SOURCE_KINEMATICS:
+      return RegionSource::kKinematics;
+    case msg::TerrainRegionSource::TERRAIN_SOURCE_PLAN:
+      return RegionSource::kPlan;
+    case msg::TerrainRegionSource::TERRAIN_SOURCE_NOMINAL_STEP:
+      return RegionSource::kNominalStep;
   }
   return RegionSource::kKinematics;
 }
@@ -120,7 +129,7 @@ TerrainSnapshot readTerrainEstimate(const msg::TerrainEstimate& in) {
     e.ground_truth = p.fit_model == msg::TerrainFitModel::TERRAIN_FIT_GROUND_TRUTH;
     e.model = p.fit_model == msg::TerrainFitModel::TERRAIN_FIT_CUBIC       ? FitModel::kCubic
               : p.fit_model == msg::TerrainFitModel::TERRAIN_FIT_QUADRATIC ? FitModel::kQuadratic
-                                                                          : FitModel::kPlane;
+                                                                           : FitModel::kPlane;
     e.oldest_ns = p.oldest_sample_ns;
     e.newest_ns = p.newest_sample_ns;
   }

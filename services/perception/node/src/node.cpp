@@ -17,11 +17,16 @@ double seconds(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
 
 const char* toString(NodeMode mode) {
   switch (mode) {
-    case NodeMode::kStarting: return "starting";
-    case NodeMode::kOk: return "ok";
-    case NodeMode::kNoState: return "no_state";
-    case NodeMode::kScanStale: return "scan_stale";
-    case NodeMode::kStateStale: return "state_stale";
+    case NodeMode::kStarting:
+      return "starting";
+    case NodeMode::kOk:
+      return "ok";
+    case NodeMode::kNoState:
+      return "no_state";
+    case NodeMode::kScanStale:
+      return "scan_stale";
+    case NodeMode::kStateStale:
+      return "state_stale";
   }
   return "?";
 }
@@ -112,10 +117,18 @@ void PerceptionNode::placeRegions() {
   std::array<bool, 2> stance{state_.foot_contact[0], state_.foot_contact[1]};
   if (plan_fresh) {
     switch (plan_.contact_mode) {
-      case msg::ContactMode::CONTACT_DOUBLE_SUPPORT: stance = {true, true}; break;
-      case msg::ContactMode::CONTACT_RIGHT_STANCE: stance = {true, false}; break;
-      case msg::ContactMode::CONTACT_LEFT_STANCE: stance = {false, true}; break;
-      case msg::ContactMode::CONTACT_FLIGHT: stance = {false, false}; break;
+      case msg::ContactMode::CONTACT_DOUBLE_SUPPORT:
+        stance = {true, true};
+        break;
+      case msg::ContactMode::CONTACT_RIGHT_STANCE:
+        stance = {true, false};
+        break;
+      case msg::ContactMode::CONTACT_LEFT_STANCE:
+        stance = {false, true};
+        break;
+      case msg::ContactMode::CONTACT_FLIGHT:
+        stance = {false, false};
+        break;
     }
   }
   if (!stance[0] && !stance[1]) stance = {true, true};  // flight: the ground under both feet
@@ -140,7 +153,8 @@ void PerceptionNode::placeRegions() {
     const bool steps = !stance[static_cast<std::size_t>(f)] || (stance[0] && stance[1]);
     if (!steps) continue;
     const double side = f == kLeft ? 1.0 : -1.0;  // +y is the robot's left
-    const Eigen::Vector2d offset(settings_.landing.step_length, side * settings_.landing.step_width);
+    const Eigen::Vector2d offset(settings_.landing.step_length,
+                                 side * settings_.landing.step_width);
     regions_[static_cast<std::size_t>(region_count_++)] = {
         f, RegionRole::kLanding, RegionSource::kNominalStep,
         sole_p_[static_cast<std::size_t>(other)].head<2>() + R_yaw * offset};
@@ -216,8 +230,7 @@ bool PerceptionNode::checkStale(std::int64_t now_ns) {
   const NodeMode before = mode_;
   const double scan_age_wall = seconds(now_ns - scan_wall_ns_);
   const double state_age_wall = seconds(now_ns - state_wall_ns_);
-  const double scan_lag_sim =
-      have_state_ ? seconds(state_.header.sim_time_ns - scan_sim_ns_) : 0.0;
+  const double scan_lag_sim = have_state_ ? seconds(state_.header.sim_time_ns - scan_sim_ns_) : 0.0;
   const HealthSettings& h = settings_.health;
   if (!have_scan_) {
     setMode(NodeMode::kStarting, "no HeightScan yet");

@@ -29,13 +29,13 @@
 namespace stride::perception {
 
 struct ElevationMapSettings {
-  double resolution{0.02};         // m, side of a cell
-  int size{128};                   // cells per side (a multiple of grid_factor)
-  int grid_factor{4};              // cells per side of one coarse grid cell (size/grid_factor ≤ 32)
-  double sigma_measurement{0.005}; // σ_m, m: height noise of one sample
-  double sigma_process{0.002};     // σ_p, m/√s: variance growth of a cell per second
-  double gate{4.0};                // Mahalanobis gate of a sample against its cell
-  int reset_after{3};              // consecutive gated samples that reset a cell
+  double resolution{0.02};  // m, side of a cell
+  int size{128};            // cells per side (a multiple of grid_factor)
+  int grid_factor{4};       // cells per side of one coarse grid cell (size/grid_factor ≤ 32)
+  double sigma_measurement{0.005};  // σ_m, m: height noise of one sample
+  double sigma_process{0.002};      // σ_p, m/√s: variance growth of a cell per second
+  double gate{4.0};                 // Mahalanobis gate of a sample against its cell
+  int reset_after{3};               // consecutive gated samples that reset a cell
 };
 
 /// Throws std::invalid_argument naming the field and value.
@@ -126,8 +126,8 @@ class ElevationMap {
   ElevationMapSettings settings_;
   int n_{0};
   int ix0_{0}, iy0_{0};
-  double var_m_{0.0};    // σ_m²
-  double q_per_ns_{0.0}; // σ_p² per ns
+  double var_m_{0.0};           // σ_m²
+  double q_per_ns_{0.0};        // σ_p² per ns
   std::vector<MapCell> cells_;  // (size × size), ring-indexed by world cell index
   MapCounters counters_{};
 };

@@ -18,11 +18,11 @@
 //   minimize Σ_i w_i (z_i − θᵀφ_i)² + Σ_j θ_j² / s_j²,   w_i = k_i ρ_i / σ_i²
 // with σ_i² = the cell's variance + sigma_model² + (misfit_at_radius (d_i / r)^(degree+1))² (the
 // last term: the model's truncation error grows with the distance from the foothold),
-// k_i = exp(−d_i² / 2 kernel_sigma²) and ρ_i the Tukey biweight of the residual: robust iteratively reweighted least squares (Huber,
-// "Robust Statistics", ch. 7). The Tukey bound is tukey_c · max(σ_i, 1.4826 MAD) in the first
-// iteration and shrinks to tukey_c · σ_i, so the fit first finds the dominant surface near the
-// foothold and then rejects what does not lie on it (the next block of a rough patch, a wrong
-// cell). Samples with ρ_i = 0 at the end are outliers.
+// k_i = exp(−d_i² / 2 kernel_sigma²) and ρ_i the Tukey biweight of the residual: robust iteratively
+// reweighted least squares (Huber, "Robust Statistics", ch. 7). The Tukey bound is tukey_c ·
+// max(σ_i, 1.4826 MAD) in the first iteration and shrinks to tukey_c · σ_i, so the fit first finds
+// the dominant surface near the foothold and then rejects what does not lie on it (the next block
+// of a rough patch, a wrong cell). Samples with ρ_i = 0 at the end are outliers.
 //
 // Falls back to the plane model when fewer than min_support_curved samples remain, and reports no
 // plane below min_support_plane. Nothing allocates after construction.
@@ -42,18 +42,18 @@ FitModel fitModelFromString(const std::string& name);
 
 struct SurfaceFitSettings {
   FitModel model{FitModel::kQuadratic};
-  double radius{0.10};          // m, region radius (samples within it are used)
-  double kernel_sigma{0.05};    // m, Gaussian distance weight; 0: uniform
-  double tukey_c{4.5};          // inlier bound in units of σ_i
-  double sigma_model{0.001};    // m, added to each sample's σ: surface the model cannot follow
+  double radius{0.10};             // m, region radius (samples within it are used)
+  double kernel_sigma{0.05};       // m, Gaussian distance weight; 0: uniform
+  double tukey_c{4.5};             // inlier bound in units of σ_i
+  double sigma_model{0.001};       // m, added to each sample's σ: surface the model cannot follow
   double misfit_at_radius{0.004};  // m, and this much more at the region's edge, growing as
                                    // (d / r)^(degree + 1): the model's truncation error
-  int iterations{10};           // robust reweighting passes (at most)
-  int min_support_curved{12};   // fewer inliers: plane model
-  int min_support_plane{4};     // fewer inliers: no plane
-  double slope_prior{2.0};      // prior std of the gradient (dimensionless)
-  double curvature_prior{20.0}; // prior std of the second-derivative coefficients, 1/m
-  double cubic_prior{200.0};    // prior std of the third-derivative coefficients, 1/m²
+  int iterations{10};              // robust reweighting passes (at most)
+  int min_support_curved{12};      // fewer inliers: plane model
+  int min_support_plane{4};        // fewer inliers: no plane
+  double slope_prior{2.0};         // prior std of the gradient (dimensionless)
+  double curvature_prior{20.0};    // prior std of the second-derivative coefficients, 1/m
+  double cubic_prior{200.0};       // prior std of the third-derivative coefficients, 1/m²
 };
 
 /// Throws std::invalid_argument naming the field and value.
@@ -68,15 +68,15 @@ struct SurfaceSample {
 
 struct SurfaceFit {
   bool valid{false};
-  FitModel model{FitModel::kPlane};       // the model that produced it (after any fallback)
+  FitModel model{FitModel::kPlane};  // the model that produced it (after any fallback)
   Eigen::Vector3d normal{Eigen::Vector3d::UnitZ()};  // A_P, unit, z > 0
-  double offset{0.0};                     // b_P
-  double height{0.0};                     // z_0, the surface at the foothold
+  double offset{0.0};                                // b_P
+  double height{0.0};                                // z_0, the surface at the foothold
   Eigen::Vector2d gradient{Eigen::Vector2d::Zero()};
-  double rms{0.0};                        // RMS residual over the inliers, m
-  int support{0};                         // inliers
-  int outliers{0};                        // samples rejected
-  double normal_std{0.0};                 // rad, 1σ of the normal's direction
+  double rms{0.0};                          // RMS residual over the inliers, m
+  int support{0};                           // inliers
+  int outliers{0};                          // samples rejected
+  double normal_std{0.0};                   // rad, 1σ of the normal's direction
   std::int64_t oldest_ns{0}, newest_ns{0};  // stamps of the inliers
 };
 

@@ -12,9 +12,9 @@
 
 namespace stride::perception {
 
-inline constexpr int kMaxRegions = 4;         // TerrainEstimate.planes
-inline constexpr int kMaxScanSamples = 512;   // HeightScan.samples
-inline constexpr int kMaxGridSide = 32;       // TerrainEstimate grid rows and cols
+inline constexpr int kMaxRegions = 4;        // TerrainEstimate.planes
+inline constexpr int kMaxScanSamples = 512;  // HeightScan.samples
+inline constexpr int kMaxGridSide = 32;      // TerrainEstimate grid rows and cols
 
 /// What a region is for (IDL TerrainRegionRole).
 enum class RegionRole : std::uint8_t { kStance, kLanding };
@@ -44,11 +44,11 @@ struct ScanView {
 };
 
 struct FuseStats {
-  int valid{0};     // valid samples in the scan
-  int fused{0};     // fused into a known cell or made a cell known
-  int gated{0};     // not fused (Mahalanobis gate), incl. cell resets
-  int outside{0};   // outside the map window
-  int invalid{0};   // flagged invalid (dropout) or not finite
+  int valid{0};    // valid samples in the scan
+  int fused{0};    // fused into a known cell or made a cell known
+  int gated{0};    // not fused (Mahalanobis gate), incl. cell resets
+  int outside{0};  // outside the map window
+  int invalid{0};  // flagged invalid (dropout) or not finite
 };
 
 /// A plane for one region. fit.valid is false when the region had too little data.

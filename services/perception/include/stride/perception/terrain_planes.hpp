@@ -45,29 +45,29 @@ struct PlaneEntry {
 
 /// One TerrainEstimate in neutral form.
 struct TerrainSnapshot {
-  bool valid{false};             // false: never received (or rejected)
-  std::int64_t scan_time_ns{0};  // sim time of the newest scan in it (its header.sim_time_ns)
-  std::int64_t state_time_ns{0}; // sim time of the RobotState that placed its regions
+  bool valid{false};              // false: never received (or rejected)
+  std::int64_t scan_time_ns{0};   // sim time of the newest scan in it (its header.sim_time_ns)
+  std::int64_t state_time_ns{0};  // sim time of the RobotState that placed its regions
   bool ground_truth{false};
   int count{0};
   std::array<PlaneEntry, kMaxRegions> planes{};
 };
 
 struct PlaneSelectionSettings {
-  double max_age_s{0.3};            // older estimates (now − scan time, sim) are stale
-  double max_center_distance{0.08}; // m: the region must be centred this close to the foothold
-  int min_support{6};               // inliers
-  double max_fit_rms{0.015};        // m
-  double max_normal_std{0.15};      // rad
-  double max_tilt{0.7};             // rad from vertical (a plane steeper than this is not ground)
+  double max_age_s{0.3};             // older estimates (now − scan time, sim) are stale
+  double max_center_distance{0.08};  // m: the region must be centred this close to the foothold
+  int min_support{6};                // inliers
+  double max_fit_rms{0.015};         // m
+  double max_normal_std{0.15};       // rad
+  double max_tilt{0.7};              // rad from vertical (a plane steeper than this is not ground)
 };
 
 enum class PlaneStatus : std::uint8_t {
-  kOk,        // fresh, near, well supported
-  kStale,     // the estimate is older than max_age_s (or from the future: a restarted plant)
-  kMissing,   // no plane for this foot and role in the estimate (or no estimate)
-  kTooFar,    // the region is centred farther than max_center_distance from the foothold
-  kPoorFit    // too few inliers, too large an RMS or normal uncertainty, or too steep
+  kOk,       // fresh, near, well supported
+  kStale,    // the estimate is older than max_age_s (or from the future: a restarted plant)
+  kMissing,  // no plane for this foot and role in the estimate (or no estimate)
+  kTooFar,   // the region is centred farther than max_center_distance from the foothold
+  kPoorFit   // too few inliers, too large an RMS or normal uncertainty, or too steep
 };
 const char* toString(PlaneStatus status);
 
@@ -88,9 +88,9 @@ PlaneChoice selectPlane(const TerrainSnapshot& snapshot, int foot, RegionRole ro
 Plane planeUnderSole(const Eigen::Matrix3d& R_WF, const Eigen::Vector3d& p_WF, bool level);
 
 enum class StepPlaneSource : std::uint8_t {
-  kLanding,     // the landing region of the swing foot (what eq. (terrain_plane) wants)
-  kStance,      // the region under the stance foot (the paper's tangent plane of the contact)
-  kKinematics   // fallback: the plane given by the caller (e.g. planeUnderSole at touchdown)
+  kLanding,    // the landing region of the swing foot (what eq. (terrain_plane) wants)
+  kStance,     // the region under the stance foot (the paper's tangent plane of the contact)
+  kKinematics  // fallback: the plane given by the caller (e.g. planeUnderSole at touchdown)
 };
 const char* toString(StepPlaneSource source);
 

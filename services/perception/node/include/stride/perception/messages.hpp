@@ -17,8 +17,7 @@ RegionRole fromMsg(msg::TerrainRegionRole role);
 RegionSource fromMsg(msg::TerrainRegionSource source);
 
 /// The scan's samples into `buffer` (at most kMaxScanSamples) and a view on them.
-ScanView readHeightScan(const msg::HeightScan& in,
-                        std::array<ScanSample, kMaxScanSamples>& buffer);
+ScanView readHeightScan(const msg::HeightScan& in, std::array<ScanSample, kMaxScanSamples>& buffer);
 
 /// One fitted region into a TerrainPlane (the fit must be valid).
 void writeTerrainPlane(const RegionPlane& plane, msg::TerrainPlane& out);

@@ -74,7 +74,9 @@ class PerceptionNode {
   const std::array<RegionPlane, kMaxRegions>& planes() const { return planes_; }
   const FuseStats& lastFuse() const { return last_fuse_; }
   /// Sole frame placement of a foot from the last RobotState (valid after one state).
-  const Eigen::Vector3d& solePosition(int foot) const { return sole_p_[static_cast<std::size_t>(foot)]; }
+  const Eigen::Vector3d& solePosition(int foot) const {
+    return sole_p_[static_cast<std::size_t>(foot)];
+  }
   double lastUpdateUs() const { return loop_time_us_; }
 
  private:

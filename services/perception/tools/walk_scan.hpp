@@ -6,6 +6,7 @@
 // kinematics), so the foot grids of the scan are where a walking robot's would be: a stance
 // foot's grid stands still, the swing foot's sweeps forward, the grid ahead of the torso moves
 // with the base. The scanner is the plant's own HeightScanner with its seeded noise and dropout.
+// Used by stride-perception-walk, the accuracy tests and bench_perception.
 #pragma once
 
 #include <Eigen/Core>
@@ -18,7 +19,7 @@
 #include "stride/plant/height_scanner.hpp"
 #include "stride/plant/plant.hpp"
 
-namespace stride::perception::testing {
+namespace stride::perception::walk {
 
 inline const model::RobotModel& robotModel() {
   static const model::RobotModel robot = model::loadRobotModel(model::defaultModelPath());
@@ -160,4 +161,4 @@ class WalkingScanner {
   ScanView view_{};
 };
 
-}  // namespace stride::perception::testing
+}  // namespace stride::perception::walk
