@@ -27,6 +27,8 @@ source "$here/lib/profiles.sh"
 source "$here/lib/netns.sh"
 # shellcheck source=deploy/lib/supervise.sh
 source "$here/lib/supervise.sh"
+# shellcheck source=deploy/lib/security.sh
+source "$here/lib/security.sh"
 
 usage() {
   cat <<'EOF'
@@ -43,6 +45,10 @@ Usage: deploy/launch.sh --services NAME[,NAME...] [options] [-- ARG...]
   --place SPEC        hosts per service, e.g. "plant=a,wbc=a,mpc=b" (implies --hosts)
   --peers LIST        real multi-host run: comma-separated addresses of all hosts (this one
   --address ADDR        included) and this host's address; generates unicast-only profiles
+  --secure            DDS Security: authentication, signed permissions, encryption (a test CA
+                      in LOGS/security unless --security-dir); on by default with --peers
+  --security-dir DIR  identities made by deploy/security/setup.sh (implies --secure)
+  --insecure          an open domain (for --peers, and to ignore $STRIDE_SECURITY_DIR)
   --arg NAME=ARG      one extra argument for service NAME (repeat for more)
   --bin DIR           folder of the service binaries (default: $STRIDE_BIN_DIR or build/bin)
   --duration SECONDS  stop everything after this long (default: run until Ctrl-C)
@@ -121,7 +127,11 @@ while [[ $# -gt 0 ]]; do
       ;;
     -h | --help) usage; exit 0 ;;
     --) shift; common_args=("$@"); break ;;
-    *) stride_die "unknown option '$1' (see --help)" ;;
+    *)
+      stride_security_option "$@"
+      ((STRIDE_SECURITY_SHIFT > 0)) || stride_die "unknown option '$1' (see --help)"
+      shift "$STRIDE_SECURITY_SHIFT"
+      ;;
   esac
 done
 
@@ -239,6 +249,10 @@ if [[ -n "$peers_csv" || -n "$own_address" ]]; then
   stride_check_ipv4 "$own_address"
 fi
 
+declare -a service_vendors=()
+for svc in "${services[@]}"; do service_vendors+=("$svc=${vendor_of[$svc]}"); done
+stride_security_validate "$([[ -n "$peers_csv" ]] && echo 1 || echo 0)" "$bin_dir" "${service_vendors[@]}"
+
 if [[ -z "$log_dir" ]]; then
   log_dir="$root/logs/launch-$(date +%Y%m%d-%H%M%S)-$$"
 fi
@@ -335,6 +349,7 @@ compose() {
   env_list=("STRIDE_DDS=$vendor" "STRIDE_DOMAIN=$domain" "STRIDE_SERVICE=$svc" "STRIDE_LOG_DIR=$log_dir")
   [[ -n "$scenario" ]] && env_list+=("STRIDE_SCENARIO=$scenario")
   [[ -n "$faults_text" ]] && env_list+=("STRIDE_LINK_FAULTS=${faults_text%$'\n'}")
+  mapfile -t -O "${#env_list[@]}" env_list < <(stride_security_env "$svc")
   if ((use_hosts)); then
     env_list+=("STRIDE_HOST=${host_of[$svc]}")
     mapfile -t -O "${#env_list[@]}" env_list < <(stride_host_env "$log_dir/hosts/${host_of[$svc]}")
@@ -344,6 +359,7 @@ compose() {
   return 0
 }
 
+stride_security_prepare "$log_dir" "$bin_dir" "$dry_run" "${service_vendors[@]}"
 if ((dry_run)); then
   for svc in "${services[@]}"; do
     compose "$svc"
@@ -355,6 +371,7 @@ if ((dry_run)); then
 fi
 
 note "log folder $log_dir"
+note "$(stride_security_note)"
 if ((use_hosts)); then
   prefix="stride-$$-"
   if ! stride_hosts_create "$prefix" "${host_names[@]}" 2>>"$log_dir/launch.log"; then

@@ -86,20 +86,52 @@ const char* policyName(std::uint32_t raw_id) {
   }
 }
 
+// DDS Security with the builtin plugins of Cyclone DDS (libdds_security_auth, _ac, _crypto), set as
+// participant QoS properties (the names of dds/security/dds_security_api_defs.h), so that each
+// participant of a process can have its own identity. The libraries are given by full path: Debian
+// installs them outside the loader's search path (STRIDE_CYCLONE_SECURITY_DIR, found by CMake).
+void addSecurityProperties(const SecurityFiles& files, dds_qos_t* qos) {
+  const std::string dir = STRIDE_CYCLONE_SECURITY_DIR;
+  auto set = [&](const char* name, const std::string& value) {
+    dds_qset_prop(qos, name, value.c_str());
+  };
+  set("dds.sec.auth.library.path", dir + "/libdds_security_auth.so");
+  set("dds.sec.auth.library.init", "init_authentication");
+  set("dds.sec.auth.library.finalize", "finalize_authentication");
+  set("dds.sec.access.library.path", dir + "/libdds_security_ac.so");
+  set("dds.sec.access.library.init", "init_access_control");
+  set("dds.sec.access.library.finalize", "finalize_access_control");
+  set("dds.sec.crypto.library.path", dir + "/libdds_security_crypto.so");
+  set("dds.sec.crypto.library.init", "init_crypto");
+  set("dds.sec.crypto.library.finalize", "finalize_crypto");
+  set("dds.sec.auth.identity_ca", fileUri(files.identity_ca));
+  set("dds.sec.auth.identity_certificate", fileUri(files.identity_certificate));
+  set("dds.sec.auth.private_key", fileUri(files.private_key));
+  set("dds.sec.access.permissions_ca", fileUri(files.permissions_ca));
+  set("dds.sec.access.governance", fileUri(files.governance));
+  set("dds.sec.access.permissions", fileUri(files.permissions));
+}
+
 class CycloneContext {
  public:
   CycloneContext(const ParticipantOptions& options, const std::optional<std::string>& profile)
-      : domain_id_(options.domain_id) {
+      : domain_id_(options.domain_id), security_(options.security) {
     acquireDomain(domain_id_, profile ? &*profile : nullptr);
     dds_qos_t* qos = dds_create_qos();
     dds_qset_entity_name(qos, options.name.c_str());
+    if (security_) addSecurityProperties(*security_, qos);
     participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain_id_), qos, nullptr);
     dds_delete_qos(qos);
     if (participant_ < 0) {
       releaseDomain(domain_id_);
       throw BusError("stride::bus: Cyclone DDS could not create a participant on domain " +
                      std::to_string(domain_id_) + " (" + rcText(participant_) +
-                     (profile ? ", profile '" + *profile + "')" : ", $CYCLONEDDS_URI)"));
+                     (profile ? ", profile '" + *profile + "'" : ", $CYCLONEDDS_URI") +
+                     (security_ ? ", DDS Security identity '" + security_->identity + "' (" +
+                                      security_->identity_certificate +
+                                      "; Cyclone DDS logged why above)"
+                                : std::string()) +
+                     ")");
     }
   }
   ~CycloneContext() {
@@ -122,13 +154,15 @@ class CycloneContext {
         dds_create_topic(participant_, descriptor, name.c_str(), nullptr, nullptr);
     if (topic < 0) {
       throw BusError("stride::bus: Cyclone DDS could not create topic '" + name + "' of type " +
-                     std::string(spec.type_name) + " (" + rcText(topic) + ")");
+                     std::string(spec.type_name) + " (" + rcText(topic) + ")" +
+                     permissionHint(security_, "publishing or subscribing to"));
     }
     topics_[name] = TopicEntry{topic, spec.type_id};
     return topic;
   }
 
   dds_entity_t participant() const { return participant_; }
+  const std::optional<SecurityFiles>& security() const { return security_; }
 
   // Reads the builtin publication/subscription topics; endpoints of this participant are left out.
   std::vector<DiscoveredEndpoint> discoveredEndpoints() {
@@ -166,6 +200,7 @@ class CycloneContext {
     msg::TypeId type_id{};
   };
   int domain_id_;
+  std::optional<SecurityFiles> security_;
   dds_entity_t participant_{};
   std::mutex mutex_;
   std::map<std::string, TopicEntry> topics_;  // deleted with the participant
@@ -191,7 +226,8 @@ class CycloneWriter final : public WriterBackend {
     dds_delete_qos(qos);
     if (writer_ < 0) {
       throw BusError("stride::bus: Cyclone DDS could not create a writer on '" +
-                     std::string(config_.topic.name) + "' (" + rcText(writer_) + ")");
+                     std::string(config_.topic.name) + "' (" + rcText(writer_) + ")" +
+                     permissionHint(context_->security(), "publishing"));
     }
   }
   ~CycloneWriter() override { dds_delete(writer_); }  // waits for listener calls to finish
@@ -245,7 +281,8 @@ class CycloneReader final : public ReaderBackend {
     dds_delete_qos(qos);
     if (reader_ < 0) {
       throw BusError("stride::bus: Cyclone DDS could not create a reader on '" +
-                     std::string(config_.topic.name) + "' (" + rcText(reader_) + ")");
+                     std::string(config_.topic.name) + "' (" + rcText(reader_) + ")" +
+                     permissionHint(context_->security(), "subscribing to"));
     }
   }
   ~CycloneReader() override {
@@ -294,7 +331,9 @@ class CycloneParticipant final : public Participant {
  public:
   CycloneParticipant(const ParticipantOptions& options, const std::optional<std::string>& profile)
       : Participant(Vendor::kCyclone, options.domain_id, options.name),
-        context_(std::make_shared<CycloneContext>(options, profile)) {}
+        context_(std::make_shared<CycloneContext>(options, profile)) {
+    if (options.security) setSecurityIdentity(options.security->identity);
+  }
 
   std::unique_ptr<WriterBackend> createWriter(const EndpointConfig& config) override {
     switch (config.topic.type_id) {
@@ -342,8 +381,11 @@ std::unique_ptr<Participant> makeCycloneParticipant(const ParticipantOptions& op
   const bool use_uri = options.profile_file.empty() &&
                        (stride_env == nullptr || *stride_env == '\0') && uri != nullptr &&
                        *uri != '\0';
+  // a secure participant's default profile sends user data by unicast (see the file's comment)
   if (!use_uri)
-    profile = resolveProfile(options, "STRIDE_CYCLONEDDS_PROFILE", "cyclonedds_loopback.xml");
+    profile = resolveProfile(options, "STRIDE_CYCLONEDDS_PROFILE",
+                             options.security ? "cyclonedds_loopback_secure.xml"
+                                              : "cyclonedds_loopback.xml");
   return std::make_unique<CycloneParticipant>(options, profile);
 }
 

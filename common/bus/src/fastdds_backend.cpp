@@ -93,6 +93,23 @@ const char* policyName(dds::QosPolicyId_t id) {
   }
 }
 
+// DDS Security with the builtin plugins (Fast DDS docs, "Security"): PKI-DH authentication,
+// Access-Permissions access control and AES-GCM-GMAC cryptography, configured as participant
+// properties.
+void addSecurityProperties(const SecurityFiles& files, dds::DomainParticipantQos& qos) {
+  auto& props = qos.properties().properties();
+  auto add = [&](const char* name, const std::string& value) { props.emplace_back(name, value); };
+  add("dds.sec.auth.plugin", "builtin.PKI-DH");
+  add("dds.sec.auth.builtin.PKI-DH.identity_ca", fileUri(files.identity_ca));
+  add("dds.sec.auth.builtin.PKI-DH.identity_certificate", fileUri(files.identity_certificate));
+  add("dds.sec.auth.builtin.PKI-DH.private_key", fileUri(files.private_key));
+  add("dds.sec.access.plugin", "builtin.Access-Permissions");
+  add("dds.sec.access.builtin.Access-Permissions.permissions_ca", fileUri(files.permissions_ca));
+  add("dds.sec.access.builtin.Access-Permissions.governance", fileUri(files.governance));
+  add("dds.sec.access.builtin.Access-Permissions.permissions", fileUri(files.permissions));
+  add("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
 // Remembers the remote readers and writers discovery reports (for stride-topic list).
 class DiscoveryListener final : public dds::DomainParticipantListener {
  public:
@@ -138,7 +155,8 @@ class DiscoveryListener final : public dds::DomainParticipantListener {
 // so it outlives them whatever order the caller destroys things in.
 class FastContext {
  public:
-  FastContext(const ParticipantOptions& options, const std::string& profile) {
+  FastContext(const ParticipantOptions& options, const std::string& profile)
+      : security_(options.security) {
     // Fast DDS keeps profiles process-wide, so check that this very file defines ours
     if (readProfileFile(profile).find(std::string("profile_name=\"") + kParticipantProfile +
                                       "\"") == std::string::npos) {
@@ -154,6 +172,7 @@ class FastContext {
                      "' has no participant profile '" + kParticipantProfile + "'");
     }
     qos.name(options.name);
+    if (options.security) addSecurityProperties(*options.security, qos);
     {
       // create it disabled and enable it once the publisher and subscriber exist; the factory's
       // setting is restored so that the bus leaves no trace in process-wide state
@@ -170,7 +189,8 @@ class FastContext {
     }
     if (participant_ == nullptr) {
       throw BusError("stride::bus: Fast DDS could not create a participant on domain " +
-                     std::to_string(options.domain_id) + " with profile '" + profile + "'");
+                     std::to_string(options.domain_id) + " with profile '" + profile + "'" +
+                     securityNote());
     }
     publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
@@ -179,7 +199,7 @@ class FastContext {
     }
     if (participant_->enable() != ReturnCode_t::RETCODE_OK) {
       throw BusError("stride::bus: Fast DDS could not enable its participant on domain " +
-                     std::to_string(options.domain_id));
+                     std::to_string(options.domain_id) + securityNote());
     }
   }
 
@@ -239,6 +259,13 @@ class FastContext {
   dds::Publisher* publisher() { return publisher_; }
   std::vector<DiscoveredEndpoint> discoveredEndpoints() { return discovery_.endpoints(); }
   dds::Subscriber* subscriber() { return subscriber_; }
+  const std::optional<SecurityFiles>& security() const { return security_; }
+  // "; DDS Security identity 'plant' (...)", or "" on an open domain
+  std::string securityNote() const {
+    if (!security_) return {};
+    return "; DDS Security identity '" + security_->identity + "' (" +
+           security_->identity_certificate + "; Fast DDS logged why above)";
+  }
 
  private:
   struct TopicEntry {
@@ -246,6 +273,7 @@ class FastContext {
     msg::TypeId type_id{};
     int users{0};
   };
+  std::optional<SecurityFiles> security_;
   std::mutex mutex_;
   DiscoveryListener discovery_;  // outlives participant_ (deleted in the destructor body)
   dds::DomainParticipant* participant_{};
@@ -272,7 +300,8 @@ class FastWriter final : public WriterBackend, private dds::DataWriterListener {
     if (writer_ == nullptr) {
       context_->releaseTopic(std::string(config_.topic.name));
       throw BusError("stride::bus: Fast DDS could not create a writer on '" +
-                     std::string(config_.topic.name) + "'");
+                     std::string(config_.topic.name) + "'" +
+                     permissionHint(context_->security(), "publishing"));
     }
   }
 
@@ -327,7 +356,8 @@ class FastReader final : public ReaderBackend, private dds::DataReaderListener {
     if (reader_ == nullptr) {
       context_->releaseTopic(std::string(config_.topic.name));
       throw BusError("stride::bus: Fast DDS could not create a reader on '" +
-                     std::string(config_.topic.name) + "'");
+                     std::string(config_.topic.name) + "'" +
+                     permissionHint(context_->security(), "subscribing to"));
     }
   }
 
@@ -385,7 +415,9 @@ class FastParticipant final : public Participant {
  public:
   FastParticipant(const ParticipantOptions& options, const std::string& profile)
       : Participant(Vendor::kFast, options.domain_id, options.name),
-        context_(std::make_shared<FastContext>(options, profile)) {}
+        context_(std::make_shared<FastContext>(options, profile)) {
+    if (options.security) setSecurityIdentity(options.security->identity);
+  }
 
   std::unique_ptr<WriterBackend> createWriter(const EndpointConfig& config) override {
     switch (config.topic.type_id) {
@@ -436,7 +468,7 @@ std::unique_ptr<Participant> makeFastParticipant(const ParticipantOptions& optio
   }
   const std::string profile =
       resolveProfile(resolved, "STRIDE_FASTDDS_PROFILE", "fastdds_loopback.xml");
-  return std::make_unique<FastParticipant>(options, profile);
+  return std::make_unique<FastParticipant>(resolved, profile);
 }
 
 }  // namespace stride::bus::detail

@@ -55,13 +55,31 @@ std::unique_ptr<Participant> makeParticipant(const ParticipantOptions& options) 
     throw BusError("stride::bus: domain id " + std::to_string(options.domain_id) +
                    " is out of range [0, " + std::to_string(kMaxDomainId) + "]");
   }
+  if (options.vendor == Vendor::kInproc) {
+    // no wire, nothing to protect; the environment's identity is for the DDS vendors
+    if (options.security) {
+      throw BusError("stride::bus: security: the in-process vendor has no DDS Security (identity '" +
+                     options.security->identity + "'); use fast or cyclone");
+    }
+    return detail::makeInprocParticipant(options);
+  }
+  ParticipantOptions resolved = options;
+  if (!resolved.security) resolved.security = securityFromEnvironment();
+  if (resolved.security) {
+    if (options.domain_id > kMaxSecureDomainId) {
+      throw BusError("stride::bus: security: domain id " + std::to_string(options.domain_id) +
+                     " is above " + std::to_string(kMaxSecureDomainId) +
+                     ", the highest a secure domain can have (Cyclone DDS's access control)");
+    }
+    checkSecurityFiles(*resolved.security);
+  }
   switch (options.vendor) {
     case Vendor::kInproc:
-      return detail::makeInprocParticipant(options);
+      break;
     case Vendor::kFast:
-      return detail::makeFastParticipant(options);
+      return detail::makeFastParticipant(resolved);
     case Vendor::kCyclone:
-      return detail::makeCycloneParticipant(options);
+      return detail::makeCycloneParticipant(resolved);
   }
   throw BusError("stride::bus: unknown vendor value " +
                  std::to_string(static_cast<int>(options.vendor)));

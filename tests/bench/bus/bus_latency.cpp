@@ -3,6 +3,12 @@
 //
 //   stride-bench-bus-latency [--count N] [--rate HZ] [--pairs fast:fast,fast:cyclone,...]
 //                            [--messages robot_state,locomotion_plan] [--domain D] [--json FILE]
+//                            [--security-dir DIR [--security off,on]]
+//
+// With --security-dir (identities of deploy/security/setup.sh --policy bench: bench-ping and
+// bench-pong), every pair is measured open and with DDS Security (PKI-DH, signed permissions, the
+// bench topics encrypted with AES-GCM as the streams they stand for), one after the other.
+// $STRIDE_SECURITY_DIR is ignored: the open runs are open.
 //
 // The ping process writes a sample, the pong process (this binary, forked and exec'd with
 // --role pong) answers each one at once; ping sends the next only after the answer, paced at
@@ -77,9 +83,19 @@ T payload() {
 }
 
 // ---- pong ------------------------------------------------------------------------------------
+// The identity of one side in --security-dir, or none (an open domain).
+std::optional<bus::SecurityFiles> identity(const std::string& security_dir, const char* name) {
+  if (security_dir.empty()) return std::nullopt;
+  return bus::securityFilesIn(security_dir, name);
+}
+
 template <class T>
-int runPong(bus::Vendor vendor, int domain, const Channel<T>& channel) {
-  auto p = bus::makeParticipant({.vendor = vendor, .domain_id = domain, .name = "bench-pong"});
+int runPong(bus::Vendor vendor, int domain, const Channel<T>& channel,
+            const std::string& security_dir) {
+  auto p = bus::makeParticipant({.vendor = vendor,
+                                 .domain_id = domain,
+                                 .name = "bench-pong",
+                                 .security = identity(security_dir, "bench-pong")});
   bus::Writer<T> out(*p, channel.pong);
   std::mutex write_mutex;  // before the reader: its callback may run until it is gone
   bus::Reader<T> in(*p, channel.ping);
@@ -104,8 +120,11 @@ int runPong(bus::Vendor vendor, int domain, const Channel<T>& channel) {
 // ---- ping ------------------------------------------------------------------------------------
 struct Result {
   std::string message, ping_vendor, pong_vendor;
+  bool secure{false};
   int sent{0}, lost{0};
   double p50_us{}, p99_us{}, max_us{}, back_p50_us{}, back_p99_us{}, rtt_half_p50_us{};
+  double discovery_ms{};  // from the ping's participant start to both matches (with security:
+                          // authentication, permissions and key exchange included)
 };
 
 double percentile(std::vector<double> v, double q) {
@@ -117,12 +136,16 @@ double percentile(std::vector<double> v, double q) {
 
 template <class T>
 bool runPing(bus::Vendor vendor, int domain, const Channel<T>& channel, int count, double rate_hz,
-             Result& result) {
-  auto p = bus::makeParticipant({.vendor = vendor, .domain_id = domain, .name = "bench-ping"});
+             const std::string& security_dir, Result& result) {
+  auto p = bus::makeParticipant({.vendor = vendor,
+                                 .domain_id = domain,
+                                 .name = "bench-ping",
+                                 .security = identity(security_dir, "bench-ping")});
   bus::Writer<T> out(*p, channel.ping);
   bus::Reader<T> in(*p, channel.pong);
   // discovery both ways
-  const auto discovery_end = Clock::now() + 10s;
+  const auto discovery_start = Clock::now();
+  const auto discovery_end = discovery_start + 10s;
   while ((out.status().matched < 1 || in.status().matched < 1) && Clock::now() < discovery_end) {
     std::this_thread::sleep_for(5ms);
   }
@@ -130,6 +153,8 @@ bool runPing(bus::Vendor vendor, int domain, const Channel<T>& channel, int coun
     std::fprintf(stderr, "bench: pong not discovered within 10 s\n");
     return false;
   }
+  result.discovery_ms =
+      std::chrono::duration<double, std::milli>(Clock::now() - discovery_start).count();
   const T sample = payload<T>();
   const auto period =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate_hz));
@@ -196,19 +221,25 @@ std::vector<std::string> splitCsv(const std::string& text) {
   std::fprintf(stderr,
                "stride-bench-bus-latency: %s\nusage: stride-bench-bus-latency [--count N] "
                "[--rate HZ] [--pairs fast:cyclone,...] [--messages robot_state,locomotion_plan] "
-               "[--domain D] [--json FILE]\n",
+               "[--domain D] [--json FILE] [--security-dir DIR [--security off,on]]\n",
                why.c_str());
   std::exit(2);
 }
 
 // Forks and execs this binary as the pong side; returns its pid.
 pid_t startPong(const char* self, const std::string& vendor, int domain,
-                const std::string& message) {
+                const std::string& message, const std::string& security_dir) {
   const pid_t pid = fork();
   if (pid == 0) {
     const std::string domain_text = std::to_string(domain);
-    execl(self, self, "--role", "pong", "--dds", vendor.c_str(), "--domain", domain_text.c_str(),
-          "--messages", message.c_str(), static_cast<char*>(nullptr));
+    if (security_dir.empty()) {
+      execl(self, self, "--role", "pong", "--dds", vendor.c_str(), "--domain", domain_text.c_str(),
+            "--messages", message.c_str(), static_cast<char*>(nullptr));
+    } else {
+      execl(self, self, "--role", "pong", "--dds", vendor.c_str(), "--domain", domain_text.c_str(),
+            "--messages", message.c_str(), "--security-dir", security_dir.c_str(),
+            "--security", "on", static_cast<char*>(nullptr));
+    }
     _exit(127);
   }
   return pid;
@@ -219,6 +250,7 @@ pid_t startPong(const char* self, const std::string& vendor, int domain,
 int main(int argc, char** argv) {
   std::string role = "ping", pairs_text = "fast:fast,fast:cyclone,cyclone:fast,cyclone:cyclone";
   std::string messages_text = "robot_state,locomotion_plan", json_file, dds = "fast";
+  std::string security_dir, security_text;
   int count = 5000, domain = 0;
   double rate_hz = 1000.0;
   bool domain_given = false;
@@ -238,6 +270,10 @@ int main(int argc, char** argv) {
       messages_text = value();
     else if (arg == "--json")
       json_file = value();
+    else if (arg == "--security-dir")
+      security_dir = value();
+    else if (arg == "--security")
+      security_text = value();
     else if (arg == "--count")
       count = std::atoi(value().c_str());
     else if (arg == "--rate")
@@ -250,22 +286,38 @@ int main(int argc, char** argv) {
   }
   if (count <= 0) usage("--count must be positive");
   if (!(rate_hz > 0)) usage("--rate must be positive");
+  // the open runs must be open whatever the environment says
+  unsetenv("STRIDE_SECURITY_DIR");
+  if (security_text.empty()) security_text = security_dir.empty() ? "off" : "off,on";
+  std::vector<bool> security_modes;
+  for (const auto& mode : splitCsv(security_text)) {
+    if (mode != "off" && mode != "on") usage("--security '" + mode + "': expected off, on or off,on");
+    security_modes.push_back(mode == "on");
+  }
+  if (security_modes.empty()) usage("--security: no mode given");
+  if (security_dir.empty() &&
+      std::find(security_modes.begin(), security_modes.end(), true) != security_modes.end()) {
+    usage("--security on needs --security-dir DIR (deploy/security/setup.sh --policy bench)");
+  }
   // the benchmarks' range of stride/bus/test_domains.hpp, away from every test's domain; by pid so
   // that two benchmark runs at once do not meet
   if (!domain_given) {
     constexpr auto kRange = bus::test_domains::kBench;
-    domain = kRange.first + static_cast<int>(getpid() % (kRange.last - kRange.first + 1));
+    // a secure domain goes up to kMaxSecureDomainId only
+    const int last = security_dir.empty() ? kRange.last : bus::kMaxSecureDomainId;
+    domain = kRange.first + static_cast<int>(getpid() % (last - kRange.first + 1));
   }
   try {
     if (role == "pong") {
       const bus::Vendor vendor = bus::parseVendor(dds);
-      return messages_text == "locomotion_plan" ? runPong(vendor, domain, kPlan)
-                                                : runPong(vendor, domain, kState);
+      const std::string dir = security_modes.back() ? security_dir : std::string();
+      return messages_text == "locomotion_plan" ? runPong(vendor, domain, kPlan, dir)
+                                                : runPong(vendor, domain, kState, dir);
     }
     std::vector<Result> results;
-    std::printf("%-16s %-8s %-8s %6s %5s %9s %9s %9s %11s %11s %11s\n", "message", "ping", "pong",
-                "sent", "lost", "p50[us]", "p99[us]", "max[us]", "back p50", "back p99",
-                "rtt/2 p50");
+    std::printf("%-16s %-8s %-8s %-8s %6s %5s %9s %9s %9s %11s %11s %11s %13s\n", "message", "ping",
+                "pong", "security", "sent", "lost", "p50[us]", "p99[us]", "max[us]", "back p50",
+                "back p99", "rtt/2 p50", "discovery[ms]");
     for (const auto& message : splitCsv(messages_text)) {
       if (message != "robot_state" && message != "locomotion_plan") {
         usage("unknown message '" + message + "'");
@@ -276,22 +328,28 @@ int main(int argc, char** argv) {
         const std::string ping_vendor = pair.substr(0, colon), pong_vendor = pair.substr(colon + 1);
         const bus::Vendor ping = bus::parseVendor(ping_vendor);
         bus::parseVendor(pong_vendor);
-        const pid_t pong = startPong(argv[0], pong_vendor, domain, message);
-        Result r{message, ping_vendor, pong_vendor};
-        const bool ok = message == "robot_state" ? runPing(ping, domain, kState, count, rate_hz, r)
-                                                 : runPing(ping, domain, kPlan, count, rate_hz, r);
-        kill(pong, SIGTERM);
-        waitpid(pong, nullptr, 0);
-        if (!ok) {
-          std::fprintf(stderr, "bench: %s %s -> %s failed\n", message.c_str(), ping_vendor.c_str(),
-                       pong_vendor.c_str());
-          return 1;
+        for (const bool secure : security_modes) {
+          const std::string dir = secure ? security_dir : std::string();
+          const pid_t pong = startPong(argv[0], pong_vendor, domain, message, dir);
+          Result r{message, ping_vendor, pong_vendor, secure};
+          const bool ok =
+              message == "robot_state"
+                  ? runPing(ping, domain, kState, count, rate_hz, dir, r)
+                  : runPing(ping, domain, kPlan, count, rate_hz, dir, r);
+          kill(pong, SIGTERM);
+          waitpid(pong, nullptr, 0);
+          if (!ok) {
+            std::fprintf(stderr, "bench: %s %s -> %s (security %s) failed\n", message.c_str(),
+                         ping_vendor.c_str(), pong_vendor.c_str(), secure ? "on" : "off");
+            return 1;
+          }
+          std::printf("%-16s %-8s %-8s %-8s %6d %5d %9.1f %9.1f %9.1f %11.1f %11.1f %11.1f %13.1f\n",
+                      message.c_str(), ping_vendor.c_str(), pong_vendor.c_str(),
+                      secure ? "on" : "off", r.sent, r.lost, r.p50_us, r.p99_us, r.max_us,
+                      r.back_p50_us, r.back_p99_us, r.rtt_half_p50_us, r.discovery_ms);
+          std::fflush(stdout);
+          results.push_back(r);
         }
-        std::printf("%-16s %-8s %-8s %6d %5d %9.1f %9.1f %9.1f %11.1f %11.1f %11.1f\n",
-                    message.c_str(), ping_vendor.c_str(), pong_vendor.c_str(), r.sent, r.lost,
-                    r.p50_us, r.p99_us, r.max_us, r.back_p50_us, r.back_p99_us, r.rtt_half_p50_us);
-        std::fflush(stdout);
-        results.push_back(r);
       }
     }
     if (!json_file.empty()) {
@@ -300,11 +358,13 @@ int main(int argc, char** argv) {
       for (std::size_t i = 0; i < results.size(); ++i) {
         const auto& r = results[i];
         out << "  {\"message\": \"" << r.message << "\", \"ping\": \"" << r.ping_vendor
-            << "\", \"pong\": \"" << r.pong_vendor << "\", \"sent\": " << r.sent
+            << "\", \"pong\": \"" << r.pong_vendor
+            << "\", \"security\": " << (r.secure ? "true" : "false") << ", \"sent\": " << r.sent
             << ", \"lost\": " << r.lost << ", \"one_way_p50_us\": " << r.p50_us
             << ", \"one_way_p99_us\": " << r.p99_us << ", \"one_way_max_us\": " << r.max_us
             << ", \"back_p50_us\": " << r.back_p50_us << ", \"back_p99_us\": " << r.back_p99_us
-            << ", \"rtt_half_p50_us\": " << r.rtt_half_p50_us << ", \"rate_hz\": " << rate_hz << "}"
+            << ", \"rtt_half_p50_us\": " << r.rtt_half_p50_us
+            << ", \"discovery_ms\": " << r.discovery_ms << ", \"rate_hz\": " << rate_hz << "}"
             << (i + 1 < results.size() ? "," : "") << "\n";
       }
       out << "]\n";

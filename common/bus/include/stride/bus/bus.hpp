@@ -29,6 +29,7 @@
 #include <string_view>
 #include <vector>
 
+#include "stride/bus/security.hpp"
 #include "stride/bus/topics.hpp"
 #include "stride/msg/messages.hpp"
 
@@ -70,6 +71,10 @@ struct ParticipantOptions {
   // $CYCLONEDDS_URI (Cyclone only), else deploy/profiles/*_loopback.xml (no packet leaves the
   // host).
   std::string profile_file{};
+  // DDS Security (stride/bus/security.hpp): the identity's files. Empty: $STRIDE_SECURITY_DIR with
+  // the identity $STRIDE_SECURITY_IDENTITY, else $STRIDE_SERVICE; an open domain when that
+  // variable is unset. Fast DDS and Cyclone DDS only (the in-process bus has no wire).
+  std::optional<SecurityFiles> security{};
 };
 
 // Per-endpoint overrides of the topic table's QoS. Only tests use them (e.g. an incompatible
@@ -220,6 +225,9 @@ class Participant {
   Vendor vendor() const { return vendor_; }
   int domainId() const { return domain_id_; }
   const std::string& name() const { return name_; }
+  // The DDS Security identity this participant authenticated with ("plant"); empty on an open
+  // domain.
+  const std::string& securityIdentity() const { return security_identity_; }
 
   // The readers and writers of other participants on this domain that discovery has reported so
   // far, whatever their topic or type (also ones outside the table). Not for the hot path.
@@ -234,15 +242,18 @@ class Participant {
  protected:
   Participant(Vendor vendor, int domain_id, std::string name)
       : vendor_(vendor), domain_id_(domain_id), name_(std::move(name)) {}
+  void setSecurityIdentity(std::string identity) { security_identity_ = std::move(identity); }
 
  private:
   Vendor vendor_;
   int domain_id_;
   std::string name_;
+  std::string security_identity_;
 };
 
 // Opens a participant; throws BusError for a domain id outside [0, kMaxDomainId], an unreadable or
-// invalid profile file, or a vendor that fails to start.
+// invalid profile file, missing or invalid security files (checkSecurityFiles), or a vendor that
+// fails to start.
 std::unique_ptr<Participant> makeParticipant(const ParticipantOptions& options);
 
 // Publishes T on one topic. Destroying the Writer deletes the DDS writer (remote readers unmatch).
