@@ -20,6 +20,7 @@ packages=(
   nftables   # test_peers_firewall: the firewall rules of docs/deploy.md, checked in namespaces
   # the sanitizer and fuzzing job (deploy/ci/sanitizers.sh): clang 14 with libFuzzer and the sanitizer runtimes
   clang libclang-rt-14-dev
+  openssl libssl-dev tcpdump
 )
 # node and npm bundle the viewer's page (viewer/web); Debian's nodejs when none is on the PATH
 if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then

@@ -15,7 +15,7 @@ setup="$src/deploy/security/setup.sh"
 failures=0
 checks=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-ok() { checks=$((checks + 1)); }
+ok() { checks=$((checks + 1)); [[ -z "${1:-}" ]] || echo "  ok: $*"; }
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 s="$work/sec"
@@ -155,10 +155,23 @@ cp "$work/other/plant/cert.pem" "$b/mpc/cert.pem"
 expect_fail "the identity certificate '$b/mpc/cert.pem' of identity 'mpc' is not valid under the identity CA" "STRIDE_SECURITY_DIR=$b" STRIDE_SERVICE=mpc -- "$bin/stride-mpc" --dds fast --domain "$domain" --duration 0.1
 
 # the launcher refuses a service with no identity folder before anything starts
-out="$("$src/deploy/launch.sh" --services plant,demo-talker --bin "$bin" --security-dir "$work/other" --domain "$domain" --dry-run 2>&1)"
+out="$("$src/deploy/launch.sh" --services plant,wbc --bin "$bin" --security-dir "$work/other" --domain "$domain" --dry-run 2>&1)"
 rc=$?
-[[ $rc == 2 ]] && grep -q "service 'demo-talker' has no identity in '$work/other'" <<<"$out" && ok ||
-  fail "launch.sh --security-dir without the demo-talker identity: rc $rc: $out"
+[[ $rc == 2 ]] && grep -q "service 'wbc' has no identity in '$work/other'" <<<"$out" && ok ||
+  fail "launch.sh --security-dir without the wbc identity: rc $rc: $out"
+# a mixed placement whose identities would let Fast DDS start the handshake is refused with the fix
+# (the default subjects: plant's GUID is below wbc's); identities issued for it pass
+out="$("$src/deploy/launch.sh" --services plant,wbc --dds plant=fast,wbc=cyclone --bin "$bin" --security-dir "$s" --domain "$domain" --dry-run 2>&1)"
+rc=$?
+[[ $rc == 2 ]] && grep -q "plant (fast) would start the DDS Security handshake with wbc (cyclone).*--vendors" <<<"$out" && ok ||
+  fail "launch.sh did not refuse a Fast-starts placement: rc $rc: $out"
+"$setup" --out "$work/placed" --bin "$bin" --quiet --identities plant,wbc --vendors plant=fast,wbc=cyclone
+out="$("$src/deploy/launch.sh" --services plant,wbc --dds plant=fast,wbc=cyclone --bin "$bin" --security-dir "$work/placed" --domain "$domain" --dry-run 2>&1)"
+[[ $? == 0 ]] && ok || fail "launch.sh refused identities issued with --vendors: $out"
+p_plant="$("$bin/stride-security-policy" guid-prefix "$work/placed/plant/cert.pem" | cut -c1-2)"
+p_wbc="$("$bin/stride-security-policy" guid-prefix "$work/placed/wbc/cert.pem" | cut -c1-2)"
+((16#$p_plant >= 16#c0 && 16#$p_wbc < 16#c0)) && ok "--vendors: GUID prefixes plant (fast) 0x$p_plant, wbc (cyclone) 0x$p_wbc" ||
+  fail "--vendors: plant 0x$p_plant, wbc 0x$p_wbc"
 out="$("$src/deploy/launch.sh" --services plant --bin "$bin" --peers 198.18.0.10,198.18.0.11 --address 198.18.0.10 --dry-run 2>&1)"
 rc=$?
 [[ $rc == 2 ]] && grep -q "secure by default" <<<"$out" && ok || fail "launch.sh --peers without --security-dir: rc $rc: $out"
