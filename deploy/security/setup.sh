@@ -34,8 +34,9 @@ STRIDE_LOG_TAG="security-setup"
 # shellcheck source=deploy/lib/common.sh
 source "$root/deploy/lib/common.sh"
 
+# the header comment above is the help text
 usage() {
-  sed -n '2,19p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+  awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "${BASH_SOURCE[0]}"
 }
 
 out="${STRIDE_SECURITY_DIR:-$root/build/security}"
