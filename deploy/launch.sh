@@ -46,9 +46,9 @@ Usage: deploy/launch.sh --services NAME[,NAME...] [options] [-- ARG...]
   --peers LIST        real multi-host run: comma-separated addresses of all hosts (this one
   --address ADDR        included) and this host's address; generates unicast-only profiles
   --secure            DDS Security: authentication, signed permissions, encryption (a test CA
-                      in LOGS/security unless --security-dir); on by default with --peers
+                      in LOGS/security unless --security-dir; with --peers, give --security-dir)
   --security-dir DIR  identities made by deploy/security/setup.sh (implies --secure)
-  --insecure          an open domain (for --peers, and to ignore $STRIDE_SECURITY_DIR)
+  --insecure          an open domain even with $STRIDE_SECURITY_DIR set (and no --peers warning)
   --arg NAME=ARG      one extra argument for service NAME (repeat for more)
   --bin DIR           folder of the service binaries (default: $STRIDE_BIN_DIR or build/bin)
   --duration SECONDS  stop everything after this long (default: run until Ctrl-C)

@@ -5,13 +5,12 @@
 #                        permissions) and encryption (AES-GCM-GMAC) for every service
 #   --security-dir DIR   the material deploy/security/setup.sh wrote (implies --secure); without
 #                        it, --secure makes a fresh test CA and identities in LOGS/security
-#   --insecure           an open domain: for --peers runs (secure by default) and to ignore
-#                        $STRIDE_SECURITY_DIR
+#   --insecure           an open domain even with $STRIDE_SECURITY_DIR set; silences the warning
+#                        of an open --peers run
 #
-# A real multi-machine run (--peers) is secure by default and needs --security-dir (or
-# $STRIDE_SECURITY_DIR): every machine must hold identities of one CA, made once and copied, not
-# a CA per launcher. Emulated hosts (--hosts) and loopback runs never leave this machine and are
-# secure only with --secure.
+# A real multi-machine run (--peers) with --secure needs --security-dir (or $STRIDE_SECURITY_DIR):
+# every machine must hold identities of one CA, made once and copied, not a CA per launcher. An
+# open --peers run is allowed (the firewall recipe of docs/deploy.md uses one) but warns.
 #
 #   stride_security_option ARGS...     one security option: STRIDE_SECURITY_SHIFT words taken
 #   stride_security_validate PEERS BINDIR SERVICE=VENDOR...   decides and checks; dies with a reason
@@ -61,11 +60,16 @@ stride_security_validate() {
   fi
   # $STRIDE_SECURITY_DIR in the environment makes every stride process secure (stride::bus reads
   # it), so the launcher treats it as --security-dir
-  [[ "$peers" == 1 || -n "$STRIDE_SECURITY_DIR_GIVEN" ]] && STRIDE_SECURE=1
-  ((STRIDE_SECURE)) || return 0
+  [[ -n "$STRIDE_SECURITY_DIR_GIVEN" ]] && STRIDE_SECURE=1
+  if ((!STRIDE_SECURE)); then
+    if [[ "$peers" == 1 ]]; then
+      stride_log "warning: --peers on an open DDS domain: any machine on the network can publish JointCommand and LocomotionPlan; use --security-dir DIR (docs/security.md) or --insecure to say it is meant"
+    fi
+    return 0
+  fi
   if [[ -z "$STRIDE_SECURITY_DIR_GIVEN" ]]; then
     if [[ "$peers" == 1 ]]; then
-      stride_die "--peers is secure by default and needs the identities of one CA on every machine: make them once with deploy/security/setup.sh --out DIR, copy DIR to each machine and pass --security-dir DIR (or --insecure to run an open domain)"
+      stride_die "--secure with --peers needs the identities of one CA on every machine: make them once with deploy/security/setup.sh --out DIR, copy DIR to each machine and pass --security-dir DIR"
     fi
     STRIDE_SECURITY_AUTO=1
     return 0

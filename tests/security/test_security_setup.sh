@@ -172,11 +172,14 @@ p_plant="$("$bin/stride-security-policy" guid-prefix "$work/placed/plant/cert.pe
 p_wbc="$("$bin/stride-security-policy" guid-prefix "$work/placed/wbc/cert.pem" | cut -c1-2)"
 ((16#$p_plant >= 16#c0 && 16#$p_wbc < 16#c0)) && ok "--vendors: GUID prefixes plant (fast) 0x$p_plant, wbc (cyclone) 0x$p_wbc" ||
   fail "--vendors: plant 0x$p_plant, wbc 0x$p_wbc"
-out="$("$src/deploy/launch.sh" --services plant --bin "$bin" --peers 198.18.0.10,198.18.0.11 --address 198.18.0.10 --dry-run 2>&1)"
+out="$("$src/deploy/launch.sh" --services plant --bin "$bin" --peers 198.18.0.10,198.18.0.11 --address 198.18.0.10 --secure --dry-run 2>&1)"
 rc=$?
-[[ $rc == 2 ]] && grep -q "secure by default" <<<"$out" && ok || fail "launch.sh --peers without --security-dir: rc $rc: $out"
-out="$("$src/deploy/launch.sh" --services plant --bin "$bin" --peers 198.18.0.10,198.18.0.11 --address 198.18.0.10 --insecure --dry-run 2>&1)"
-[[ $? == 0 && "$out" != *STRIDE_SECURITY_DIR* ]] && ok || fail "launch.sh --peers --insecure: $out"
+[[ $rc == 2 ]] && grep -q "secure with --peers needs the identities of one CA" <<<"$out" && ok || fail "launch.sh --peers --secure without --security-dir: rc $rc: $out"
+out="$("$src/deploy/launch.sh" --services plant --bin "$bin" --peers 198.18.0.10,198.18.0.11 --address 198.18.0.10 --dry-run 2>&1)"
+[[ $? == 0 && "$out" == *"warning: --peers on an open DDS domain"* && "$out" != *STRIDE_SECURITY_DIR* ]] && ok ||
+  fail "launch.sh --peers open: $out"
+out="$(STRIDE_SECURITY_DIR="$s" "$src/deploy/launch.sh" --services plant --bin "$bin" --peers 198.18.0.10,198.18.0.11 --address 198.18.0.10 --insecure --dry-run 2>&1)"
+[[ $? == 0 && "$out" != *STRIDE_SECURITY_DIR* && "$out" != *warning* ]] && ok || fail "launch.sh --peers --insecure: $out"
 out="$("$src/deploy/launch.sh" --services plant,wbc --bin "$bin" --secure --logs "$work/logs" --dry-run 2>&1)"
 [[ $? == 0 && "$out" == *"STRIDE_SECURITY_DIR=$work/logs/security"*"STRIDE_SECURITY_IDENTITY=wbc"* ]] && ok ||
   fail "launch.sh --secure --dry-run: $out"
