@@ -3,7 +3,8 @@
 #   sec_setup DIR IDENTITIES         deploy/security/setup.sh into DIR
 #   sec_launch_bg NAME ARGS...       deploy/launch.sh in the background; pid in SEC_LAUNCH_PID
 #   sec_stop_launch                  SIGTERM to that launcher, then wait for it
-#   sec_health DIR DOMAIN VENDOR S   ServiceHealth samples (JSON lines) a monitor sees in S s
+#   sec_health DIR DOMAIN VENDOR S [N]  ServiceHealth samples (JSON lines) a monitor sees in S s
+#                                    (or until N samples)
 #   sec_field FILE SERVICE FIELD     FIELD of the newest ServiceHealth of SERVICE in FILE
 
 sec_failures=0
@@ -36,14 +37,13 @@ sec_stop_launch() {
 
 # ServiceHealth as the monitor identity (read-only) sees it, for S seconds.
 sec_health() {
-  local dir="$1" domain="$2" vendor="$3" seconds="$4"
+  local dir="$1" domain="$2" vendor="$3" seconds="$4" count="${5:-100000}"
+  local -a run=(timeout 60 "$SEC_BIN/stride-topic" echo stride/service_health --dds "$vendor"
+    --domain "$domain" --duration "$seconds" --count "$count")
   if [[ -n "$dir" ]]; then
-    STRIDE_SECURITY_DIR="$dir" STRIDE_SECURITY_IDENTITY=monitor \
-      timeout 30 "$SEC_BIN/stride-topic" echo stride/service_health --dds "$vendor" \
-      --domain "$domain" --duration "$seconds" 2>/dev/null
+    STRIDE_SECURITY_DIR="$dir" STRIDE_SECURITY_IDENTITY=monitor "${run[@]}" 2>/dev/null
   else
-    env -u STRIDE_SECURITY_DIR timeout 30 "$SEC_BIN/stride-topic" echo stride/service_health \
-      --dds "$vendor" --domain "$domain" --duration "$seconds" 2>/dev/null
+    env -u STRIDE_SECURITY_DIR "${run[@]}" 2>/dev/null
   fi
 }
 

@@ -87,8 +87,10 @@ stack() {
     --duration 120 "$@"
   local dir=""
   [[ "${1:-}" == --security-dir ]] && dir="$2"
-  for _ in $(seq 30); do
-    sec_health "$dir" "$domain" fast 1 >"$SEC_WORK/$name.health0"
+  # up to 20 s each (a secure monitor's discovery takes seconds on a loaded machine); it returns
+  # once 10 samples (the plant's at 2 Hz, the wbc's at 1 Hz, and their transient-local history) came
+  for _ in 1 2 3; do
+    sec_health "$dir" "$domain" fast 20 10 >"$SEC_WORK/$name.health0"
     if [[ -n "$(sec_field "$SEC_WORK/$name.health0" plant messages_in)" &&
       -n "$(sec_field "$SEC_WORK/$name.health0" wbc messages_in)" ]]; then
       return 0
@@ -111,8 +113,8 @@ if stack secure "$secure_domain" --security-dir "$s"; then
   rogue forged-fast fast "$secure_domain" "$f" perception
   rogue forged-cyclone cyclone "$secure_domain" "$f" perception
   for pid in "${rogue_pids[@]}"; do wait "$pid"; done
-  sleep 1 # a plant health period (2 Hz) after the last rogue sample; the wbc's is 1 s
-  sec_health "$s" "$secure_domain" fast 2.5 >"$SEC_WORK/secure.health"
+  # the newest health of each, seen by a monitor that joins now: its discovery plus two wbc periods
+  sec_health "$s" "$secure_domain" fast 5 >"$SEC_WORK/secure.health"
   sec_stop_launch
   for name in none-fast none-cyclone otherca-fast otherca-cyclone forged-fast forged-cyclone; do
     wc="$(rogue_field "$name" written_joint_command)" wp="$(rogue_field "$name" written_locomotion_plan)"
@@ -157,8 +159,7 @@ if stack open "$open_domain"; then
   rogue open-fast fast "$open_domain"
   rogue open-cyclone cyclone "$open_domain"
   for pid in "${rogue_pids[@]}"; do wait "$pid"; done
-  sleep 1
-  sec_health "" "$open_domain" fast 2.5 >"$SEC_WORK/open.health"
+  sec_health "" "$open_domain" fast 5 >"$SEC_WORK/open.health"
   sec_stop_launch
   for name in open-fast open-cyclone; do
     echo "  rogue $name (open domain): wrote $(rogue_field "$name" written), matched $(rogue_field "$name" matched_max) stride readers"
