@@ -381,11 +381,8 @@ std::unique_ptr<Participant> makeCycloneParticipant(const ParticipantOptions& op
   const bool use_uri = options.profile_file.empty() &&
                        (stride_env == nullptr || *stride_env == '\0') && uri != nullptr &&
                        *uri != '\0';
-  // a secure participant's default profile sends user data by unicast (see the file's comment)
   if (!use_uri)
-    profile = resolveProfile(options, "STRIDE_CYCLONEDDS_PROFILE",
-                             options.security ? "cyclonedds_loopback_secure.xml"
-                                              : "cyclonedds_loopback.xml");
+    profile = resolveProfile(options, "STRIDE_CYCLONEDDS_PROFILE", "cyclonedds_loopback.xml");
   return std::make_unique<CycloneParticipant>(options, profile);
 }
 
