@@ -31,6 +31,8 @@ source "$here/lib/netns.sh"
 source "$here/lib/supervise.sh"
 # shellcheck source=deploy/lib/shm.sh
 source "$here/lib/shm.sh"
+# shellcheck source=deploy/lib/security.sh
+source "$here/lib/security.sh"
 
 usage() {
   cat <<'EOF'
@@ -49,6 +51,10 @@ Usage: deploy/launch.sh --services NAME[,NAME...] [options] [-- ARG...]
   --address ADDR        included) and this host's address; generates unicast-only profiles
   --shm WHICH         shared memory between this host's services: off, fast, cyclone or both
                       (default: $STRIDE_SHM or off); cyclone starts an iceoryx RouDi if none runs
+  --secure            DDS Security: authentication, signed permissions, encryption (a test CA
+                      in LOGS/security unless --security-dir; with --peers, give --security-dir)
+  --security-dir DIR  identities made by deploy/security/setup.sh (implies --secure)
+  --insecure          an open domain even with $STRIDE_SECURITY_DIR set (and no --peers warning)
   --arg NAME=ARG      one extra argument for service NAME (repeat for more)
   --bin DIR           folder of the service binaries (default: $STRIDE_BIN_DIR or build/bin)
   --duration SECONDS  stop everything after this long (default: run until Ctrl-C)
@@ -130,7 +136,11 @@ while [[ $# -gt 0 ]]; do
       ;;
     -h | --help) usage; exit 0 ;;
     --) shift; common_args=("$@"); break ;;
-    *) stride_die "unknown option '$1' (see --help)" ;;
+    *)
+      stride_security_option "$@"
+      ((STRIDE_SECURITY_SHIFT > 0)) || stride_die "unknown option '$1' (see --help)"
+      shift "$STRIDE_SECURITY_SHIFT"
+      ;;
   esac
 done
 
@@ -258,6 +268,9 @@ need_roudi=0
 if ((STRIDE_SHM_CYCLONE)); then
   for svc in "${services[@]}"; do [[ "${vendor_of[$svc]}" == cyclone ]] && need_roudi=1; done
 fi
+declare -a service_vendors=()
+for svc in "${services[@]}"; do service_vendors+=("$svc=${vendor_of[$svc]}"); done
+stride_security_validate "$([[ -n "$peers_csv" ]] && echo 1 || echo 0)" "$bin_dir" "${service_vendors[@]}"
 
 if [[ -z "$log_dir" ]]; then
   log_dir="$root/logs/launch-$(date +%Y%m%d-%H%M%S)-$$"
@@ -377,6 +390,7 @@ compose() {
   env_list=("STRIDE_DDS=$vendor" "STRIDE_DOMAIN=$domain" "STRIDE_SERVICE=$svc" "STRIDE_LOG_DIR=$log_dir")
   [[ -n "$scenario" ]] && env_list+=("STRIDE_SCENARIO=$scenario")
   [[ -n "$faults_text" ]] && env_list+=("STRIDE_LINK_FAULTS=${faults_text%$'\n'}")
+  mapfile -t -O "${#env_list[@]}" env_list < <(stride_security_env "$svc")
   if ((use_hosts)); then
     env_list+=("STRIDE_HOST=${host_of[$svc]}")
     mapfile -t -O "${#env_list[@]}" env_list < <(stride_host_env "$log_dir/hosts/${host_of[$svc]}")
@@ -388,6 +402,7 @@ compose() {
   return 0
 }
 
+stride_security_prepare "$log_dir" "$bin_dir" "$dry_run" "${service_vendors[@]}"
 if ((dry_run)); then
   ((need_roudi)) && printf 'roudi: %s -c %s -l info -m off (unless one runs already)\n' \
     "$STRIDE_ROUDI_BIN" "$STRIDE_ROUDI_CONFIG"
@@ -401,6 +416,7 @@ if ((dry_run)); then
 fi
 
 note "log folder $log_dir"
+note "$(stride_security_note)"
 if ((use_hosts)); then
   prefix="stride-$$-"
   if ! stride_hosts_create "$prefix" "${host_names[@]}" 2>>"$log_dir/launch.log"; then

@@ -2,5 +2,5 @@
 add_subdirectory(support)
 stride_add_subdirectories(
   common/math common/model common/qp common/bus common/app common/interface conformance
-  plant services/perception services/mpc services/wbc services/planners viewer experiments
+  plant services/perception services/mpc services/wbc services/planners viewer security experiments
   integration reliability fuzz bench)

@@ -5,7 +5,7 @@
 //   stride-bench-bus-latency [--count N] [--rate HZ] [--pairs fast:fast,fast:cyclone,...]
 //                            [--messages robot_state,locomotion_plan] [--shm off|on|both]
 //                            [--deadline table|vendor|none] [--repeat R] [--domain D]
-//                            [--json FILE]
+//                            [--json FILE] [--security-dir DIR [--security off,on]]
 //
 // --shm on runs both sides with deploy/profiles/{fastdds,cyclonedds}_shm.xml (Fast DDS's SHM
 // transport, Cyclone's iceoryx; an iceoryx RouDi must be running for Cyclone, see
@@ -15,6 +15,11 @@
 // how it was before); none drops it. Every row runs in a fresh ping process (Fast DDS
 // keeps its XML profiles per process), is repeated --repeat times, and the load averages before
 // and after it are printed with it: the machine may be shared.
+//
+// With --security-dir (identities of deploy/security/setup.sh --policy bench: bench-ping and
+// bench-pong), every pair is measured open and with DDS Security (PKI-DH, signed permissions, the
+// bench topics encrypted with AES-GCM as the streams they stand for), one after the other.
+// $STRIDE_SECURITY_DIR is ignored: the open runs are open.
 //
 // The ping process writes a sample, the pong process (this binary, forked and exec'd with
 // --role pong) answers each one at once; ping sends the next only after the answer, paced at
@@ -38,6 +43,7 @@
 #include <cstring>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -138,9 +144,19 @@ T payload() {
 }
 
 // ---- pong ------------------------------------------------------------------------------------
+// The identity of one side in --security-dir, or none (an open domain).
+std::optional<bus::SecurityFiles> identity(const std::string& security_dir, const char* name) {
+  if (security_dir.empty()) return std::nullopt;
+  return bus::securityFilesIn(security_dir, name);
+}
+
 template <class T>
-int runPong(bus::Vendor vendor, int domain, const Channel<T>& channel) {
-  auto p = bus::makeParticipant({.vendor = vendor, .domain_id = domain, .name = "bench-pong"});
+int runPong(bus::Vendor vendor, int domain, const Channel<T>& channel,
+            const std::string& security_dir) {
+  auto p = bus::makeParticipant({.vendor = vendor,
+                                 .domain_id = domain,
+                                 .name = "bench-pong",
+                                 .security = identity(security_dir, "bench-pong")});
   bus::Writer<T> out(*p, channel.pong);
   std::mutex write_mutex;  // before the reader: its callback may run until it is gone
   bus::Reader<T> in(*p, channel.ping);
@@ -172,6 +188,8 @@ struct Result {
   // sides; tells whether the data went through shared memory, when nothing else runs in the
   // namespace) and voluntary context switches of the ping process (all its threads)
   double udp_per_exchange{}, ping_switches_per_exchange{};
+  double discovery_ms{};  // from the ping's participant start to both matches (with security:
+                          // authentication, permissions and key exchange included)
 };
 
 // Udp OutDatagrams of this network namespace (/proc/net/snmp), or -1.
@@ -208,12 +226,16 @@ double percentile(std::vector<double> v, double q) {
 
 template <class T>
 bool runPing(bus::Vendor vendor, int domain, const Channel<T>& channel, int count, double rate_hz,
-             Result& result) {
-  auto p = bus::makeParticipant({.vendor = vendor, .domain_id = domain, .name = "bench-ping"});
+             const std::string& security_dir, Result& result) {
+  const auto discovery_start = Clock::now();
+  auto p = bus::makeParticipant({.vendor = vendor,
+                                 .domain_id = domain,
+                                 .name = "bench-ping",
+                                 .security = identity(security_dir, "bench-ping")});
   bus::Writer<T> out(*p, channel.ping);
   bus::Reader<T> in(*p, channel.pong);
   // discovery both ways
-  const auto discovery_end = Clock::now() + 10s;
+  const auto discovery_end = discovery_start + 10s;
   while ((out.status().matched < 1 || in.status().matched < 1) && Clock::now() < discovery_end) {
     std::this_thread::sleep_for(5ms);
   }
@@ -221,6 +243,8 @@ bool runPing(bus::Vendor vendor, int domain, const Channel<T>& channel, int coun
     std::fprintf(stderr, "bench: pong not discovered within 10 s\n");
     return false;
   }
+  result.discovery_ms =
+      std::chrono::duration<double, std::milli>(Clock::now() - discovery_start).count();
   const T sample = payload<T>();
   const auto period =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate_hz));
@@ -297,7 +321,7 @@ std::vector<std::string> splitCsv(const std::string& text) {
                "stride-bench-bus-latency: %s\nusage: stride-bench-bus-latency [--count N] "
                "[--rate HZ] [--pairs fast:cyclone,...] [--messages robot_state,locomotion_plan] "
                "[--shm off|on|both] [--deadline table|vendor|none] [--repeat R] [--domain D] "
-               "[--json FILE]\n",
+               "[--json FILE] [--security-dir DIR [--security off,on]]\n",
                why.c_str());
   std::exit(2);
 }
@@ -318,13 +342,19 @@ void selectProfiles(bool shm) {
 
 // Forks and execs this binary as the pong side; returns its pid.
 pid_t startPong(const char* self, const std::string& vendor, int domain, const std::string& message,
-                DeadlineMode deadline) {
+                DeadlineMode deadline, const std::string& security_dir) {
   const pid_t pid = fork();
   if (pid == 0) {
     const std::string domain_text = std::to_string(domain);
-    execl(self, self, "--role", "pong", "--dds", vendor.c_str(), "--domain", domain_text.c_str(),
-          "--messages", message.c_str(), "--deadline", toString(deadline),
-          static_cast<char*>(nullptr));
+    if (security_dir.empty()) {
+      execl(self, self, "--role", "pong", "--dds", vendor.c_str(), "--domain", domain_text.c_str(),
+            "--messages", message.c_str(), "--deadline", toString(deadline),
+            static_cast<char*>(nullptr));
+    } else {
+      execl(self, self, "--role", "pong", "--dds", vendor.c_str(), "--domain", domain_text.c_str(),
+            "--messages", message.c_str(), "--deadline", toString(deadline), "--security-dir",
+            security_dir.c_str(), "--security", "on", static_cast<char*>(nullptr));
+    }
     _exit(127);
   }
   return pid;
@@ -333,6 +363,7 @@ pid_t startPong(const char* self, const std::string& vendor, int domain, const s
 struct Row {
   std::string message, ping_vendor, pong_vendor;
   bool shm{false};
+  bool secure{false};
   int repeat{0};
   double load_before{}, load_after{};
   Result r;
@@ -347,7 +378,7 @@ double loadAverage1() {
 // pong; the parent gets the numbers through a pipe.
 Result runRow(const char* self, const std::string& message, const std::string& ping_vendor,
               const std::string& pong_vendor, bool shm, DeadlineMode deadline, int domain, int count,
-              double rate_hz) {
+              double rate_hz, const std::string& security_dir) {
   int fds[2];
   if (pipe(fds) != 0) return {};
   const pid_t child = fork();
@@ -358,12 +389,12 @@ Result runRow(const char* self, const std::string& message, const std::string& p
     try {
       selectProfiles(shm);
       const bus::Vendor ping = bus::parseVendor(ping_vendor);
-      pong = startPong(self, pong_vendor, domain, message, deadline);
+      pong = startPong(self, pong_vendor, domain, message, deadline, security_dir);
       bool ok = false;
       if (message == "robot_state") {
-        ok = runPing(ping, domain, stateChannel(deadline), count, rate_hz, r);
+        ok = runPing(ping, domain, stateChannel(deadline), count, rate_hz, security_dir, r);
       } else {
-        ok = runPing(ping, domain, planChannel(deadline), count, rate_hz, r);
+        ok = runPing(ping, domain, planChannel(deadline), count, rate_hz, security_dir, r);
       }
       r.ok = ok ? 1 : 0;
     } catch (const bus::BusError& e) {
@@ -391,6 +422,7 @@ int main(int argc, char** argv) {
   std::string role = "ping", pairs_text = "fast:fast,fast:cyclone,cyclone:fast,cyclone:cyclone";
   std::string messages_text = "robot_state,locomotion_plan", json_file, dds = "fast";
   std::string shm_text = "off", deadline_text = "table";
+  std::string security_dir, security_text;
   int count = 5000, domain = 0, repeat = 1;
   double rate_hz = 1000.0;
   bool domain_given = false;
@@ -420,6 +452,10 @@ int main(int argc, char** argv) {
       shm_text = value();
     else if (arg == "--deadline")
       deadline_text = value();
+    else if (arg == "--security-dir")
+      security_dir = value();
+    else if (arg == "--security")
+      security_text = value();
     else if (arg == "--domain") {
       domain = std::atoi(value().c_str());
       domain_given = true;
@@ -438,25 +474,42 @@ int main(int argc, char** argv) {
   const DeadlineMode deadline = deadline_text == "none"     ? DeadlineMode::kNone
                                 : deadline_text == "vendor" ? DeadlineMode::kVendor
                                                             : DeadlineMode::kTable;
+  // the open runs must be open whatever the environment says
+  unsetenv("STRIDE_SECURITY_DIR");
+  if (security_text.empty()) security_text = security_dir.empty() ? "off" : "off,on";
+  std::vector<bool> security_modes;
+  for (const auto& mode : splitCsv(security_text)) {
+    if (mode != "off" && mode != "on") usage("--security '" + mode + "': expected off, on or off,on");
+    security_modes.push_back(mode == "on");
+  }
+  if (security_modes.empty()) usage("--security: no mode given");
+  if (security_dir.empty() &&
+      std::find(security_modes.begin(), security_modes.end(), true) != security_modes.end()) {
+    usage("--security on needs --security-dir DIR (deploy/security/setup.sh --policy bench)");
+  }
   // the benchmarks' range of stride/bus/test_domains.hpp, away from every test's domain; by pid so
   // that two benchmark runs at once do not meet
   if (!domain_given) {
     constexpr auto kRange = bus::test_domains::kBench;
-    domain = kRange.first + static_cast<int>(getpid() % (kRange.last - kRange.first + 1));
+    // a secure domain goes up to kMaxSecureDomainId only
+    const int last = security_dir.empty() ? kRange.last : bus::kMaxSecureDomainId;
+    domain = kRange.first + static_cast<int>(getpid() % (last - kRange.first + 1));
   }
   try {
     if (role == "pong") {
       const bus::Vendor vendor = bus::parseVendor(dds);
-      if (messages_text == "locomotion_plan") return runPong(vendor, domain, planChannel(deadline));
-      return runPong(vendor, domain, stateChannel(deadline));
+      const std::string dir = security_modes.back() ? security_dir : std::string();
+      if (messages_text == "locomotion_plan")
+        return runPong(vendor, domain, planChannel(deadline), dir);
+      return runPong(vendor, domain, stateChannel(deadline), dir);
     }
     std::vector<bool> shm_modes;
     if (shm_text != "on") shm_modes.push_back(false);
     if (shm_text != "off") shm_modes.push_back(true);
     std::vector<Row> rows;
-    std::printf("%-16s %-8s %-8s %-4s %6s %5s %9s %9s %9s %9s %9s %7s %7s %11s\n", "message",
-                "ping", "pong", "shm", "sent", "lost", "p50[us]", "p99[us]", "max[us]", "back p50",
-                "back p99", "udp/x", "csw/x", "load");
+    std::printf("%-16s %-8s %-8s %-4s %-8s %6s %5s %9s %9s %9s %9s %9s %7s %7s %13s %11s\n",
+                "message", "ping", "pong", "shm", "security", "sent", "lost", "p50[us]", "p99[us]",
+                "max[us]", "back p50", "back p99", "udp/x", "csw/x", "discovery[ms]", "load");
     for (const auto& message : splitCsv(messages_text)) {
       if (message != "robot_state" && message != "locomotion_plan") {
         usage("unknown message '" + message + "'");
@@ -468,24 +521,30 @@ int main(int argc, char** argv) {
         bus::parseVendor(ping_vendor);
         bus::parseVendor(pong_vendor);
         for (const bool shm : shm_modes) {
-          for (int k = 0; k < repeat; ++k) {
-            Row row{message, ping_vendor, pong_vendor, shm, k, loadAverage1(), 0.0, {}};
-            row.r = runRow(argv[0], message, ping_vendor, pong_vendor, shm, deadline, domain,
-                           count, rate_hz);
-            row.load_after = loadAverage1();
-            if (row.r.ok == 0) {
-              std::fprintf(stderr, "bench: %s %s -> %s (shm %s) failed\n", message.c_str(),
-                           ping_vendor.c_str(), pong_vendor.c_str(), shm ? "on" : "off");
-              return 1;
+          for (const bool secure : security_modes) {
+            const std::string dir = secure ? security_dir : std::string();
+            for (int k = 0; k < repeat; ++k) {
+              Row row{message, ping_vendor, pong_vendor, shm, secure, k, loadAverage1(), 0.0, {}};
+              row.r = runRow(argv[0], message, ping_vendor, pong_vendor, shm, deadline, domain,
+                             count, rate_hz, dir);
+              row.load_after = loadAverage1();
+              if (row.r.ok == 0) {
+                std::fprintf(stderr, "bench: %s %s -> %s (shm %s, security %s) failed\n",
+                             message.c_str(), ping_vendor.c_str(), pong_vendor.c_str(),
+                             shm ? "on" : "off", secure ? "on" : "off");
+                return 1;
+              }
+              const Result& r = row.r;
+              std::printf(
+                  "%-16s %-8s %-8s %-4s %-8s %6d %5d %9.1f %9.1f %9.1f %9.1f %9.1f %7.2f %7.2f "
+                  "%13.1f %5.1f-%-5.1f\n",
+                  message.c_str(), ping_vendor.c_str(), pong_vendor.c_str(), shm ? "on" : "off",
+                  secure ? "on" : "off", r.sent, r.lost, r.p50_us, r.p99_us, r.max_us, r.back_p50_us,
+                  r.back_p99_us, r.udp_per_exchange, r.ping_switches_per_exchange, r.discovery_ms,
+                  row.load_before, row.load_after);
+              std::fflush(stdout);
+              rows.push_back(row);
             }
-            const Result& r = row.r;
-            std::printf(
-                "%-16s %-8s %-8s %-4s %6d %5d %9.1f %9.1f %9.1f %9.1f %9.1f %7.2f %7.2f %5.1f-%-5.1f\n",
-                message.c_str(), ping_vendor.c_str(), pong_vendor.c_str(), shm ? "on" : "off", r.sent,
-                r.lost, r.p50_us, r.p99_us, r.max_us, r.back_p50_us, r.back_p99_us, r.udp_per_exchange,
-                r.ping_switches_per_exchange, row.load_before, row.load_after);
-            std::fflush(stdout);
-            rows.push_back(row);
           }
         }
       }
@@ -498,6 +557,8 @@ int main(int argc, char** argv) {
         const auto& r = row.r;
         out << "  {\"message\": \"" << row.message << "\", \"ping\": \"" << row.ping_vendor
             << "\", \"pong\": \"" << row.pong_vendor << "\", \"shm\": " << (row.shm ? "true" : "false")
+            << ", \"security\": " << (row.secure ? "true" : "false")
+            << ", \"discovery_ms\": " << r.discovery_ms
             << ", \"deadline\": \"" << deadline_text << "\", \"repeat\": " << row.repeat
             << ", \"sent\": " << r.sent << ", \"lost\": " << r.lost
             << ", \"one_way_p50_us\": " << r.p50_us << ", \"one_way_p99_us\": " << r.p99_us
