@@ -208,22 +208,37 @@ void PlantNode::stepRealtime(ifc::TimeNs now_wall) {
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
 }
 
+void writeRobotState(const PlantState& s, msg::RobotState& out) {
+  ifc::MeasuredState m;
+  m.tick = s.tick;
+  m.t = ifc::toNanoseconds(s.time);
+  m.q = s.q;
+  m.v = s.v;
+  for (std::size_t f = 0; f < 2; ++f) {
+    m.contact[f] = s.feet[f].in_contact;
+    m.normal_force[f] = s.feet[f].normal_force;
+  }
+  ifc::writeRobotState(m, out);
+  out.header.source_id.assign(kSourceId);
+}
+
+void writeHeightScan(const HeightScanData& scan, msg::HeightScan& out) {
+  stamp(out, scan.sim_time);
+  copy3(scan.sensor_position, out.sensor_position);
+  const std::size_t n =
+      std::min<std::size_t>(out.samples.size(), static_cast<std::size_t>(scan.sample_count));
+  out.sample_count = static_cast<std::uint32_t>(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    copy3(scan.position[i], out.samples[i].position);
+    out.samples[i].valid = scan.valid[i];
+  }
+  for (std::size_t i = n; i < out.samples.size(); ++i) out.samples[i] = msg::HeightSample{};
+}
+
 void PlantNode::collectOutputs(bool force_state, double wall_seconds, PlantOutputs& out) {
   const PlantState& s = run_.state();
   out.state = force_state || run_.stateDue();
-  if (out.state) {
-    ifc::MeasuredState m;
-    m.tick = s.tick;
-    m.t = ifc::toNanoseconds(s.time);
-    m.q = s.q;
-    m.v = s.v;
-    for (int f = 0; f < 2; ++f) {
-      m.contact[static_cast<std::size_t>(f)] = s.feet[static_cast<std::size_t>(f)].in_contact;
-      m.normal_force[static_cast<std::size_t>(f)] = s.feet[static_cast<std::size_t>(f)].normal_force;
-    }
-    ifc::writeRobotState(m, out.state_msg);
-    out.state_msg.header.source_id.assign(kSourceId);
-  }
+  if (out.state) writeRobotState(s, out.state_msg);
   out.contacts = run_.contactDue();
   if (out.contacts) {
     stamp(out.contacts_msg, s.time);
@@ -246,20 +261,7 @@ void PlantNode::collectOutputs(bool force_state, double wall_seconds, PlantOutpu
     out.clock_msg.real_time_factor = wall_seconds > 0.0 ? s.time / wall_seconds : 0.0;
   }
   out.scan = run_.scanDue();
-  if (out.scan) {
-    const HeightScanData& scan = run_.scan();
-    stamp(out.scan_msg, scan.sim_time);
-    copy3(scan.sensor_position, out.scan_msg.sensor_position);
-    const std::size_t n =
-        std::min<std::size_t>(out.scan_msg.samples.size(), static_cast<std::size_t>(scan.sample_count));
-    out.scan_msg.sample_count = static_cast<std::uint32_t>(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      copy3(scan.position[i], out.scan_msg.samples[i].position);
-      out.scan_msg.samples[i].valid = scan.valid[i];
-    }
-    for (std::size_t i = n; i < out.scan_msg.samples.size(); ++i)
-      out.scan_msg.samples[i] = msg::HeightSample{};
-  }
+  if (out.scan) writeHeightScan(run_.scan(), out.scan_msg);
   // the velocity schedule: each entry once, kCommandLead ahead of the time it applies (so that in
   // lockstep every service switches at that tick), one per tick; the newest repeated at the rate
   out.velocity = false;

@@ -58,6 +58,14 @@ void readTerrainEstimate(const msg::TerrainEstimate& in, TerrainEstimate& out) {
     b.radius = a.radius;
     b.fit_rms = a.fit_rms;
     b.support_count = a.support_count;
+    b.role = a.role;
+    b.foot = a.foot;
+    b.fit_model = a.fit_model;
+    b.center_source = a.center_source;
+    b.outlier_count = a.outlier_count;
+    b.normal_std = a.normal_std;
+    b.oldest_sample = a.oldest_sample_ns;
+    b.newest_sample = a.newest_sample_ns;
   }
   out.grid_origin = {in.grid_origin[0], in.grid_origin[1]};
   out.grid_resolution = in.grid_resolution;
@@ -65,6 +73,10 @@ void readTerrainEstimate(const msg::TerrainEstimate& in, TerrainEstimate& out) {
   out.grid_cols = static_cast<int>(std::min<std::uint32_t>(in.grid_cols, 32));
   out.grid_height = in.grid_height;
   out.grid_known = in.grid_known;
+  out.scan_seq = in.scan_seq;
+  out.scans_fused = in.scans_fused;
+  out.state_t = in.state_sim_time_ns;
+  out.ground_truth = in.ground_truth;
 }
 
 void writeTerrainEstimate(const TerrainEstimate& in, msg::TerrainEstimate& out) {
@@ -79,6 +91,14 @@ void writeTerrainEstimate(const TerrainEstimate& in, msg::TerrainEstimate& out) 
     b.radius = a.radius;
     b.fit_rms = a.fit_rms;
     b.support_count = a.support_count;
+    b.role = a.role;
+    b.foot = a.foot;
+    b.fit_model = a.fit_model;
+    b.center_source = a.center_source;
+    b.outlier_count = a.outlier_count;
+    b.normal_std = a.normal_std;
+    b.oldest_sample_ns = a.oldest_sample;
+    b.newest_sample_ns = a.newest_sample;
   }
   out.grid_origin = {in.grid_origin.x(), in.grid_origin.y()};
   out.grid_resolution = in.grid_resolution;
@@ -86,6 +106,10 @@ void writeTerrainEstimate(const TerrainEstimate& in, msg::TerrainEstimate& out) 
   out.grid_cols = static_cast<std::uint32_t>(std::clamp(in.grid_cols, 0, 32));
   out.grid_height = in.grid_height;
   out.grid_known = in.grid_known;
+  out.scan_seq = in.scan_seq;
+  out.scans_fused = in.scans_fused;
+  out.state_sim_time_ns = in.state_t;
+  out.ground_truth = in.ground_truth;
 }
 
 }  // namespace stride::interface

@@ -24,7 +24,7 @@
 #include <thread>
 #include <vector>
 
-#include "message_io.hpp"
+#include "stride/plant/node.hpp"
 #include "stride/bus/bus.hpp"
 #include "stride/bus/test_domains.hpp"
 #include "stride/perception/messages.hpp"
@@ -183,9 +183,9 @@ void BM_NodeUpdate(benchmark::State& state) {
     ps.q = walk.frames[k].q;
     ps.time = walk.frames[k].raw.sim_time;
     ps.feet[0].in_contact = ps.feet[1].in_contact = true;
-    plant::io::writeRobotState(ps, states[k]);
+    plant::writeRobotState(ps, states[k]);
     scans.push_back(std::make_unique<msg::HeightScan>());
-    plant::io::writeHeightScan(walk.frames[k].raw, *scans.back());
+    plant::writeHeightScan(walk.frames[k].raw, *scans.back());
     scans.back()->header.seq = k + 1;
   }
   auto node = std::make_unique<PerceptionNode>(robotModel(), PerceptionSettings{});
@@ -246,9 +246,9 @@ void BM_ScanToEstimate(benchmark::State& state) {
     for (std::size_t k = 0; k < walk.frames.size(); ++k) {
       ps.q = walk.frames[k].q;
       ps.time = walk.frames[k].raw.sim_time;
-      plant::io::writeRobotState(ps, states[k]);
+      plant::writeRobotState(ps, states[k]);
       scans.push_back(std::make_unique<msg::HeightScan>());
-      plant::io::writeHeightScan(walk.frames[k].raw, *scans.back());
+      plant::writeHeightScan(walk.frames[k].raw, *scans.back());
     }
     auto estimate = std::make_unique<msg::TerrainEstimate>();
     // discovery: until the service answers a scan

@@ -16,20 +16,20 @@ stride_add_test(NAME test_perception_planes SOURCES test_perception_planes.cpp
                 LIBS stride::perception KIND unit AREA perception TIMEOUT 60)
 stride_add_test(NAME test_perception_settings SOURCES test_perception_settings.cpp
                 LIBS stride::perception KIND unit AREA perception TIMEOUT 60)
-if(TARGET stride::plant_io)
+if(TARGET stride::plant)
   stride_add_test(NAME test_perception_node SOURCES test_perception_node.cpp
-                  LIBS stride::perception_node stride::plant_io KIND unit AREA perception
+                  LIBS stride::perception_node stride::plant KIND unit AREA perception
                   TIMEOUT 120)
 endif()
-if(TARGET stride::plant_io)
+if(TARGET stride::plant)
   # a separate binary: it interposes malloc to prove the update does not allocate
   stride_add_test(NAME test_perception_no_alloc SOURCES test_perception_no_alloc.cpp
-                  LIBS stride::perception_node stride::plant_io KIND unit AREA perception
+                  LIBS stride::perception_node stride::plant KIND unit AREA perception
                   TIMEOUT 60)
 endif()
-if(TARGET stride::perception_app AND TARGET stride::plant_io)
+if(TARGET stride::perception_app AND TARGET stride::plant)
   stride_add_test(NAME test_perception_service_inproc SOURCES test_perception_service_inproc.cpp
-                  LIBS stride::perception_app stride::plant_io KIND integration AREA perception
+                  LIBS stride::perception_app stride::plant KIND integration AREA perception
                   TIMEOUT 60)
 endif()
 # stride-plant and stride-perception as processes over Fast DDS and Cyclone DDS (domains 200, 201)

@@ -4,7 +4,7 @@
 
 #include <memory>
 
-#include "message_io.hpp"
+#include "stride/plant/node.hpp"
 #include "stride/perception/node.hpp"
 #include "stride/plant/height_scanner.hpp"
 #include "stride/plant/plant.hpp"
@@ -51,8 +51,8 @@ class StandingPlant {
   /// Steps to the next scan time and fills the state and scan messages of that tick.
   void next() {
     for (int k = 0; k < period_ticks_; ++k) plant_->step(pd_);
-    plant::io::writeRobotState(plant_->state(), state_msg_);
-    plant::io::writeHeightScan(scanner_.scan(*plant_), *scan_msg_);
+    plant::writeRobotState(plant_->state(), state_msg_);
+    plant::writeHeightScan(scanner_.scan(*plant_), *scan_msg_);
     state_msg_.header.seq = ++seq_;
     scan_msg_->header.seq = seq_;
   }

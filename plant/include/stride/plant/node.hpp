@@ -25,6 +25,12 @@
 
 namespace stride::plant {
 
+/// The plant's two sensor messages from its own types (what PlantNode publishes; also for tests
+/// and benchmarks that drive a Plant without a node). The RobotState goes through
+/// stride::interface, the one conversion of the measured state.
+void writeRobotState(const PlantState& state, msg::RobotState& out);
+void writeHeightScan(const HeightScanData& scan, msg::HeightScan& out);
+
 /// What the plant publishes after a tick (only the flagged ones are due).
 struct PlantOutputs {
   bool state{false}, contacts{false}, clock{false}, scan{false}, velocity{false}, health{false};

@@ -23,6 +23,14 @@ struct TerrainPlane {
   double radius{0.0};
   double fit_rms{0.0};
   std::uint32_t support_count{0};
+  // what the region is for and how the plane was found (docs/perception.md)
+  msg::TerrainRegionRole role{msg::TerrainRegionRole::TERRAIN_REGION_STANCE};
+  std::uint32_t foot{0};
+  msg::TerrainFitModel fit_model{msg::TerrainFitModel::TERRAIN_FIT_QUADRATIC};
+  msg::TerrainRegionSource center_source{msg::TerrainRegionSource::TERRAIN_SOURCE_KINEMATICS};
+  std::uint32_t outlier_count{0};
+  double normal_std{0.0};  // rad
+  TimeNs oldest_sample{0}, newest_sample{0};
 
   /// The horizontal plane through height z.
   [[nodiscard]] static TerrainPlane flat(double z);
@@ -42,6 +50,10 @@ struct TerrainEstimate {
   int grid_cols{0};  // along y
   std::array<float, kTerrainGridCells> grid_height{};
   std::array<bool, kTerrainGridCells> grid_known{};
+  std::uint64_t scan_seq{0};     // the newest HeightScan fused
+  std::uint64_t scans_fused{0};
+  TimeNs state_t{0};             // sim time of the RobotState that placed the regions
+  bool ground_truth{false};      // from the plant's terrain (A/B experiments only)
 
   /// The usable plane whose region centre is nearest to `near` in (x, y).
   [[nodiscard]] std::optional<TerrainPlane> planeNear(const Eigen::Vector3d& near) const;
