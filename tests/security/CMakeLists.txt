@@ -4,10 +4,8 @@
 add_executable(stride-security-probe security_probe.cpp)
 target_link_libraries(stride-security-probe PRIVATE stride::bus)
 
-if(TARGET stride::mpc_service)
-  stride_add_test(NAME test_security_policy SOURCES test_security_policy.cpp
-                  LIBS stride::bus stride::mpc_service KIND unit AREA security TIMEOUT 30)
-endif()
+stride_add_test(NAME test_security_policy SOURCES test_security_policy.cpp
+                LIBS stride::bus stride::mpc KIND unit AREA security TIMEOUT 30)
 
 # a 77 exit is a skip (the wire test without root, namespaces or tcpdump), with the reason printed
 add_test(NAME test_security_setup

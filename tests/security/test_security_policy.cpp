@@ -9,7 +9,7 @@
 
 #include "stride/bus/bus.hpp"
 #include "stride/bus/security_policy.hpp"
-#include "stride/mpc/mpc_service.hpp"
+#include "stride/mpc/contract.hpp"
 
 namespace {
 
@@ -46,12 +46,14 @@ TEST(SecurityPolicy, IdentityNamesAreUniqueAndFindable) {
   EXPECT_EQ(sec::findIdentity(sec::kStackPolicy, "nobody"), nullptr);
 }
 
-// Only the wbc commands the joints and only the MPC plans: the two topics that move the robot.
+// Only the wbc commands the joints and only the planners (the MPC and the two baselines) plan: the
+// two topics that move the robot.
 TEST(SecurityPolicy, OnlyTheWbcPublishesJointCommandAndOnlyTheMpcLocomotionPlan) {
   for (const auto& id : sec::kStackPolicy.identities) {
     const auto out = asSet(id.publishes);
     EXPECT_EQ(out.count(bus::topics::kJointCommand.spec.name) == 1, id.name == "wbc") << id.name;
-    EXPECT_EQ(out.count(bus::topics::kLocomotionPlan.spec.name) == 1, id.name == "mpc") << id.name;
+    const bool planner = id.name == "mpc" || id.name == "wmg" || id.name == "hlip";
+    EXPECT_EQ(out.count(bus::topics::kLocomotionPlan.spec.name) == 1, planner) << id.name;
   }
   EXPECT_TRUE(sec::findIdentity(sec::kStackPolicy, "monitor")->publishes.empty());
 }

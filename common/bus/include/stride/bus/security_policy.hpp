@@ -35,27 +35,37 @@ struct Policy {
 
 namespace detail {
 namespace t = topics;
-// the stack's services
+// the stack's services (docs/gait.md: the controller owns the gait and publishes GaitState; the
+// MPC plans from RobotState + GaitState and acks the plant's lockstep; the plant records the gait's
+// touchdowns and the plans for its summary)
 inline constexpr std::string_view kPlantOut[] = {
     t::kRobotState.spec.name, t::kContactWrenches.spec.name, t::kHeightScan.spec.name,
     t::kSimClock.spec.name,   t::kServiceHealth.spec.name,   t::kVelocityCommand.spec.name};
-inline constexpr std::string_view kPlantIn[] = {t::kJointCommand.spec.name,
-                                                t::kDisturbance.spec.name,
-                                                t::kLockstepAck.spec.name};
-inline constexpr std::string_view kWbcOut[] = {t::kJointCommand.spec.name,
-                                               t::kServiceHealth.spec.name};
+inline constexpr std::string_view kPlantIn[] = {
+    t::kJointCommand.spec.name, t::kDisturbance.spec.name, t::kLockstepAck.spec.name,
+    t::kGaitState.spec.name, t::kLocomotionPlan.spec.name};
+inline constexpr std::string_view kWbcOut[] = {
+    t::kJointCommand.spec.name, t::kGaitState.spec.name, t::kServiceHealth.spec.name};
 inline constexpr std::string_view kWbcIn[] = {t::kRobotState.spec.name,
-                                              t::kLocomotionPlan.spec.name, t::kSimClock.spec.name};
-inline constexpr std::string_view kMpcOut[] = {t::kLocomotionPlan.spec.name,
-                                               t::kServiceHealth.spec.name};
+                                              t::kLocomotionPlan.spec.name, t::kSimClock.spec.name,
+                                              t::kVelocityCommand.spec.name};
+inline constexpr std::string_view kMpcOut[] = {
+    t::kLocomotionPlan.spec.name, t::kLockstepAck.spec.name, t::kServiceHealth.spec.name};
 inline constexpr std::string_view kMpcIn[] = {
-    t::kRobotState.spec.name, t::kTerrainEstimate.spec.name, t::kVelocityCommand.spec.name};
+    t::kRobotState.spec.name,      t::kGaitState.spec.name, t::kSimClock.spec.name,
+    t::kTerrainEstimate.spec.name, t::kVelocityCommand.spec.name};
+// the baseline planners (issue #13): the same plan out, from the state and the command
+inline constexpr std::string_view kPlannerOut[] = {t::kLocomotionPlan.spec.name,
+                                                   t::kServiceHealth.spec.name};
+inline constexpr std::string_view kPlannerIn[] = {t::kRobotState.spec.name,
+                                                  t::kVelocityCommand.spec.name};
 // issue #12: HeightScan and RobotState in, TerrainEstimate out
 inline constexpr std::string_view kPerceptionOut[] = {t::kTerrainEstimate.spec.name,
                                                       t::kServiceHealth.spec.name};
-inline constexpr std::string_view kPerceptionIn[] = {t::kHeightScan.spec.name,
-                                                     t::kRobotState.spec.name};
-// the bus demo of deploy/run.sh (a RobotState stream and its listener)
+inline constexpr std::string_view kPerceptionIn[] = {
+    t::kHeightScan.spec.name, t::kRobotState.spec.name, t::kLocomotionPlan.spec.name,
+    t::kSimClock.spec.name};
+// the bus demo of the conformance suite (a RobotState stream and its listener)
 inline constexpr std::string_view kDemoTalkerOut[] = {t::kRobotState.spec.name,
                                                       t::kServiceHealth.spec.name};
 inline constexpr std::string_view kDemoListenerIn[] = {t::kRobotState.spec.name};
@@ -67,7 +77,7 @@ inline constexpr std::string_view kAllTopics[] = {
     t::kRobotState.spec.name,      t::kJointCommand.spec.name,     t::kLocomotionPlan.spec.name,
     t::kTerrainEstimate.spec.name, t::kHeightScan.spec.name,       t::kVelocityCommand.spec.name,
     t::kDisturbance.spec.name,     t::kContactWrenches.spec.name,  t::kSimClock.spec.name,
-    t::kLockstepAck.spec.name,     t::kServiceHealth.spec.name};
+    t::kLockstepAck.spec.name,     t::kServiceHealth.spec.name,    t::kGaitState.spec.name};
 static_assert(std::size(kAllTopics) == t::kAll.size(), "a topic of the table is missing here");
 
 // the three streams that carry the robot's state and its commands
@@ -78,6 +88,9 @@ inline constexpr Identity kStack[] = {
     {"plant", "the ODE plant (stride-plant)", kPlantOut, kPlantIn},
     {"wbc", "the whole-body controller (stride-wbc)", kWbcOut, kWbcIn},
     {"mpc", "the orientation-aware MPC (stride-mpc)", kMpcOut, kMpcIn},
+    {"wmg", "the walking motion generator baseline (stride-wmg, issue #13)", kPlannerOut,
+     kPlannerIn},
+    {"hlip", "the H-LIP stepping baseline (stride-hlip, issue #13)", kPlannerOut, kPlannerIn},
     {"perception", "terrain perception (stride-perception, issue #12)", kPerceptionOut,
      kPerceptionIn},
     {"demo-talker", "the bus demo's RobotState talker", kDemoTalkerOut, {}},
