@@ -70,7 +70,12 @@ for id in "${identities[@]}"; do
   n=$(publishes "$id" stride/joint_command)
   if [[ "$id" == wbc ]]; then [[ $n == 1 ]] && ok || fail "wbc may not publish JointCommand"; else [[ $n == 0 ]] && ok || fail "$id may publish JointCommand"; fi
   n=$(publishes "$id" stride/locomotion_plan)
-  if [[ "$id" == mpc ]]; then [[ $n == 1 ]] && ok || fail "mpc may not publish LocomotionPlan"; else [[ $n == 0 ]] && ok || fail "$id may publish LocomotionPlan"; fi
+  # the planners: the MPC and the two baselines
+  if [[ "$id" == mpc || "$id" == wmg || "$id" == hlip ]]; then
+    [[ $n == 1 ]] && ok || fail "$id may not publish LocomotionPlan"
+  else
+    [[ $n == 0 ]] && ok || fail "$id may publish LocomotionPlan"
+  fi
 done
 grep -q "<publish>" "$s/monitor/permissions.xml" && fail "the monitor may publish" || ok
 grep -q "<default>DENY</default>" "$s/perception/permissions.xml" && ok || fail "perception's default is not DENY"

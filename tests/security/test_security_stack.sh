@@ -1,11 +1,11 @@
 #!/bin/bash
-# The secure standing stack on every vendor pair: deploy/launch.sh runs stride-plant, stride-wbc
+# The secure walking stack on every vendor pair: deploy/launch.sh runs stride-plant, stride-wbc
 # and stride-mpc with DDS Security (PKI-DH, signed permissions, AES-GCM-GMAC), in lockstep, for the
 # vendor mixes below: the single-vendor ones with identities made once (--security-dir), the mixed
 # ones with --secure alone (a test CA per run, its identities issued in the handshake order the
 # mix needs: deploy/security/setup.sh --vendors). Each run must end as an open one does: the
-# plant reaches the end of its sim time standing (every tick answered by a JointCommand from the
-# wbc), and the wbc receives the MPC's plans.
+# plant reaches the end of its sim time walking (every tick answered by a JointCommand from the
+# wbc), and the wbc tracks the MPC's plans.
 # Then two runs that must fail:
 #  - the known mixed-vendor failure of these versions: a Fast DDS plant whose identity starts the
 #    handshake with a Cyclone wbc (identities without --vendors; plant's GUID is the lower): the
@@ -22,7 +22,8 @@ source "$SEC_SRC/tests/security/lib.sh"
 SEC_WORK="$(mktemp -d)"
 trap 'sec_stop_launch; sec_cleanup_work' EXIT
 sim_seconds="${STRIDE_SECURITY_SIM_SECONDS:-2}"
-scenario="$SEC_SRC/deploy/scenarios/stand_flat.yaml"
+# walking (the weight shift, then single support from 0.8 s): the wbc tracks the MPC's plans
+scenario="$SEC_SRC/deploy/scenarios/walk_main.yaml"
 
 sec_setup "$SEC_WORK/sec" plant,wbc,mpc,monitor || { echo "FAIL: setup.sh"; exit 1; }
 
@@ -62,16 +63,16 @@ EOF
     ticks="$(summary_field "$summary" ticks)"
     fell="$(summary_field "$summary" fell)"
   fi
-  plans="$(sed -n 's/.*plans out \([0-9]*\).*/\1/p' "$logs/mpc.log" | tail -1)"
+  plans="$(sed -n 's/.*stride-mpc: stopped: .* \([0-9]*\) plans out.*/\1/p' "$logs/mpc.log" | tail -1)"
   echo "  $mix: launch rc $rc, ${wall} s wall (${setup_s} s before the services started); plant: end '$end_reason', sim ${sim_time} s ($ticks ticks answered), fell $fell; mpc plans out ${plans:-?}"
   grep -q "DDS Security on" "$logs/launch.log" && ok || fail "$mix: the launcher did not turn security on"
   if [[ $rc == 0 && "$end_reason" == duration && "$fell" == False ]] &&
     awk -v s="$sim_time" -v d="$sim_seconds" 'BEGIN { exit !(s >= d - 0.002) }'; then
     ok
   else
-    fail "$mix: the secure stack did not stand its $sim_seconds s (rc $rc, end '$end_reason', sim '$sim_time', fell '$fell'); plant log: $(tail -3 "$logs/plant.log")"
+    fail "$mix: the secure stack did not walk its $sim_seconds s (rc $rc, end '$end_reason', sim '$sim_time', fell '$fell'); plant log: $(tail -3 "$logs/plant.log")"
   fi
-  # the wbc took plans: its mode left "no plan" (tracking, or standing on an expired plan)
+  # the wbc took plans: it tracked them once the first single support began
   if grep -q -e "-> tracking" -e "plan expired" "$logs/wbc.log"; then
     ok
   else

@@ -186,6 +186,14 @@ json exportRun(const RunFiles& run, const model::RobotModel& model,
 
   json t_frames = json::array(), row_index = json::array(), poses = json::array(),
        com = json::array(), push_point = json::array();
+  // where the plant applied the push: the whole-body CoM when its summary says so (issue #11),
+  // else (older runs) the torso body's CoM
+  bool push_at_whole_body_com = false;
+  if (run.summary) {
+    const json j = readJsonFile(*run.summary);
+    push_at_whole_body_com = j.value("disturbance_application_point", std::string()) ==
+                             "whole-body centre of mass";
+  }
   std::map<std::string, json> sig;
   auto put = [&sig](const std::string& name, double v, bool fine = false) {
     sig[name].push_back(num(v, fine));
@@ -234,7 +242,8 @@ json exportRun(const RunFiles& run, const model::RobotModel& model,
     }
     const Eigen::Vector3d p_com = model::centerOfMass(model, data, q);
     for (int i = 0; i < 3; ++i) com.push_back(r6(p_com(i)));
-    const Eigen::Vector3d p_push = data.body_placements[0].act(model.body(0).com);
+    const Eigen::Vector3d p_push =
+        push_at_whole_body_com ? p_com : data.body_placements[0].act(model.body(0).com);
     for (int i = 0; i < 3; ++i) push_point.push_back(r6(p_push(i)));
 
     // torso attitude and velocities in the heading frame

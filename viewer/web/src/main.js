@@ -55,7 +55,7 @@ function fillLegend(run) {
   const items = [
     [FOOT_COLORS[0], `right foot: line foot, ground reaction force (${(1 / GRF_SCALE).toFixed(0)} N per m), footholds`],
     [FOOT_COLORS[1], 'left foot: the same'],
-    [0xff7f0e, `push at the torso CoM while it acts (${(1 / PUSH_SCALE).toFixed(0)} N per m)`],
+    [0xff7f0e, `push at its point (the run's summary) while it acts (${(1 / PUSH_SCALE).toFixed(0)} N per m)`],
     [0x2ca02c, 'CoM path, CoM now'],
   ];
   const legend = $('legend');

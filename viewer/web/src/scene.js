@@ -277,7 +277,7 @@ export class Scene {
       a.visible = true;
     });
 
-    // the push, drawn ending at the torso CoM while it acts
+    // the push, drawn ending at its application point (push_point) while it acts
     const fx = s.dist_fx, fy = s.dist_fy, fzd = s.dist_fz;
     if (fx && (fx[k] || fy[k] || fzd[k])) {
       const F = new THREE.Vector3(fx[k], fy[k], fzd[k]);
