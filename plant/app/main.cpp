@@ -27,12 +27,13 @@
 
 int main(int argc, char** argv) {
   using namespace stride;
-  app::CommandLine cli("stride-plant",
-                       "[--scenario FILE] [--dds fast|cyclone|inproc] [--domain N]\n"
-                       "                    [--mode lockstep|realtime] [--ack-from NAME,...]\n"
-                       "                    [--log-dir DIR] [--duration S] [--model URDF] [--quiet]\n"
-                       "                    [--joint-pd KP,KD]\n"
-                       "logs go to --log-dir, else $STRIDE_LOG_DIR, else the scenario's log.folder");
+  app::CommandLine cli(
+      "stride-plant",
+      "[--scenario FILE] [--dds fast|cyclone|inproc] [--domain N]\n"
+      "                    [--mode lockstep|realtime] [--ack-from NAME,...]\n"
+      "                    [--log-dir DIR] [--duration S] [--model URDF] [--quiet]\n"
+      "                    [--joint-pd KP,KD]\n"
+      "logs go to --log-dir, else $STRIDE_LOG_DIR, else the scenario's log.folder");
   cli.option("scenario").option("dds").option("domain").option("mode").option("ack-from");
   cli.option("log-dir").option("duration").option("model").option("joint-pd").flag("quiet");
   if (!cli.parse(argc, argv)) return cli.exitCode();
@@ -77,7 +78,8 @@ int main(int argc, char** argv) {
   options.stop = stop.flag();
 
   try {
-    const model::RobotModel robot = model::loadRobotModel(cli.value("model", model::defaultModelPath()));
+    const model::RobotModel robot =
+        model::loadRobotModel(cli.value("model", model::defaultModelPath()));
     if (const auto joint_pd = cli.value("joint-pd")) {
       double kp = 0.0, kd = 0.0;
       char comma = 0;

@@ -134,8 +134,8 @@ int runPlantService(const ServiceOptions& options, const model::RobotModel& robo
           if (state_out.write(out.state_msg)) node.statePublished(state_out.lastSeq());
           next_resend = now + republish;
         }
-        const auto wait = std::min({deadline - now, next_resend - now,
-                                    Clock::duration(std::chrono::milliseconds(50))});
+        const auto wait = std::min(
+            {deadline - now, next_resend - now, Clock::duration(std::chrono::milliseconds(50))});
         if (!node.commandReady()) {
           if (cmd_in.waitFor(cmd_msg, wait)) node.onJointCommand(cmd_msg, interface::wallNowNs());
         } else {

@@ -89,7 +89,8 @@ void PlantNode::onJointCommand(const msg::JointCommand& command, ifc::TimeNs now
   if (lockstep()) {
     answered_ = true;
   } else {
-    if (stale_) say("realtime: JointCommand back at t = " + std::to_string(run_.state().time) + " s");
+    if (stale_)
+      say("realtime: JointCommand back at t = " + std::to_string(run_.state().time) + " s");
     stale_ = damping_on_ = false;
     health_mode_ = msg::HealthMode::HEALTH_OK;
     health_reason_.clear();
@@ -120,7 +121,8 @@ void PlantNode::onGaitState(const msg::GaitState& gait) {
   gait_ = gait;
   // a new touchdown since the last state seen (two cannot happen within one sample's gap: they
   // are at least half a stance apart)
-  if (gait.steps > recorded_steps_ && gait.last_touchdown.kind != msg::TouchdownKind::TOUCHDOWN_NONE) {
+  if (gait.steps > recorded_steps_ &&
+      gait.last_touchdown.kind != msg::TouchdownKind::TOUCHDOWN_NONE) {
     ifc::GaitState g;
     ifc::readGaitState(gait, g);
     const ifc::TouchdownEvent& e = g.last_touchdown;

@@ -115,7 +115,8 @@ Scenario readScenario(const app::ConfigFile& file) {
   root.read("name", sc.name);
   if (sc.name.empty()) root.fail("name", "missing: every scenario has a name");
   root.read("duration", sc.duration, openLow(0.0, 3600.0));
-  root.readEnum("mode", sc.mode, {{"lockstep", RunMode::kLockstep}, {"realtime", RunMode::kRealtime}});
+  root.readEnum("mode", sc.mode,
+                {{"lockstep", RunMode::kLockstep}, {"realtime", RunMode::kRealtime}});
   {
     const ConfigNode r = root.child("rates");
     r.read("physics_hz", sc.rates.physics_hz, closed(100.0, 20000.0));

@@ -144,10 +144,10 @@ void ScenarioRun::updateMetrics(const PlantState& s) {
     ++velocity_samples_;
   }
   // contact onsets and their peak normal force; the slip of each loaded stance
-  constexpr double kLoad = 20.0;        // N: a foot carrying load
-  constexpr double kImpactWindow = 0.06;  // s after the onset
+  constexpr double kLoad = 20.0;            // N: a foot carrying load
+  constexpr double kImpactWindow = 0.06;    // s after the onset
   constexpr double kOffBeforeOnset = 0.03;  // s unloaded before a load counts as a new onset
-  constexpr double kSlipThreshold = 0.01;  // m of sliding in one stance counts as a slip
+  constexpr double kSlipThreshold = 0.01;   // m of sliding in one stance counts as a slip
   for (int f = 0; f < 2; ++f) {
     FootTracker& ft = feet_[static_cast<size_t>(f)];
     const FootContactState& fc = s.feet[static_cast<size_t>(f)];
@@ -250,8 +250,8 @@ void ScenarioRun::writeCsvRow() {
   const VelocityCommandPoint c = velocityCommandAt(s.time);
   for (int i = 0; i < 3; ++i) std::fprintf(csv_, ",%.9g", com(i));
   for (int i = 0; i < 3; ++i) std::fprintf(csv_, ",%.9g", com_v(i));
-  std::fprintf(csv_, ",%.9g,%.9g,%.9g,%.9g,%.9g\n", c.vx, c.vy, c.yaw_rate,
-               s.feet[0].normal_force, s.feet[1].normal_force);
+  std::fprintf(csv_, ",%.9g,%.9g,%.9g,%.9g,%.9g\n", c.vx, c.vy, c.yaw_rate, s.feet[0].normal_force,
+               s.feet[1].normal_force);
 }
 
 RunSummary ScenarioRun::summary(double wall_seconds, const std::string& end_reason) const {
@@ -362,16 +362,17 @@ std::string ScenarioRun::writeSummary(const RunSummary& r) const {
     for (const TouchdownRecord& t : r.touchdowns)
       if (t.kind != "forced") errors.push_back((t.planned - t.actual).head<2>().norm());
     std::sort(errors.begin(), errors.end());
-    j["gait"] = {{"steps", r.steps},
-                 {"early_touchdowns", r.early_touchdowns},
-                 {"on_time_touchdowns", r.on_time_touchdowns},
-                 {"late_touchdowns", r.late_touchdowns},
-                 {"forced_touchdowns", r.forced_touchdowns},
-                 {"recorded_touchdowns", r.touchdowns.size()},
-                 {"median_foot_placement_error_m",
-                  errors.empty() ? nlohmann::json(nullptr) : nlohmann::json(errors[errors.size() / 2])},
-                 {"max_foot_placement_error_m",
-                  errors.empty() ? nlohmann::json(nullptr) : nlohmann::json(errors.back())}};
+    j["gait"] = {
+        {"steps", r.steps},
+        {"early_touchdowns", r.early_touchdowns},
+        {"on_time_touchdowns", r.on_time_touchdowns},
+        {"late_touchdowns", r.late_touchdowns},
+        {"forced_touchdowns", r.forced_touchdowns},
+        {"recorded_touchdowns", r.touchdowns.size()},
+        {"median_foot_placement_error_m",
+         errors.empty() ? nlohmann::json(nullptr) : nlohmann::json(errors[errors.size() / 2])},
+        {"max_foot_placement_error_m",
+         errors.empty() ? nlohmann::json(nullptr) : nlohmann::json(errors.back())}};
   }
   {
     std::vector<double> solve;
@@ -385,8 +386,8 @@ std::string ScenarioRun::writeSummary(const RunSummary& r) const {
     j["plans"] = {{"count", r.plans.size()},
                   {"not_solved", not_solved},
                   {"degraded", degraded},
-                  {"median_solve_time_us",
-                   solve.empty() ? nlohmann::json(nullptr) : nlohmann::json(solve[solve.size() / 2])},
+                  {"median_solve_time_us", solve.empty() ? nlohmann::json(nullptr)
+                                                         : nlohmann::json(solve[solve.size() / 2])},
                   {"max_solve_time_us",
                    solve.empty() ? nlohmann::json(nullptr) : nlohmann::json(solve.back())}};
   }
@@ -417,7 +418,8 @@ std::string ScenarioRun::writeSummary(const RunSummary& r) const {
     }
     std::ofstream im(base.string() + "_impacts.csv");
     im << "foot,time,peak_normal_force\n";
-    for (const ImpactRecord& i : r.impacts) im << i.foot << "," << i.time << "," << i.peak_force << "\n";
+    for (const ImpactRecord& i : r.impacts)
+      im << i.foot << "," << i.time << "," << i.peak_force << "\n";
   }
   const std::string path =
       (std::filesystem::path(scenario_.log.folder) / (scenario_.name + "_summary.json")).string();

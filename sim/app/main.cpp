@@ -19,12 +19,14 @@
 
 int main(int argc, char** argv) {
   using namespace stride;
-  app::CommandLine cli("stride-sim",
-                       "--scenario FILE [--planner mpc|none] [--log-dir DIR] [--duration S]\n"
-                       "                  [--tsc FILE] [--mpc FILE] [--gait FILE] [--model URDF] [--trace CSV]\n"
-                       "                  [--oracle-disturbance] [--oracle-disturbance-wbc] [--quiet]");
+  app::CommandLine cli(
+      "stride-sim",
+      "--scenario FILE [--planner mpc|none] [--log-dir DIR] [--duration S]\n"
+      "                  [--tsc FILE] [--mpc FILE] [--gait FILE] [--model URDF] [--trace CSV]\n"
+      "                  [--oracle-disturbance] [--oracle-disturbance-wbc] [--quiet]");
   cli.option("scenario").option("planner").option("log-dir").option("duration").option("tsc");
-  cli.option("mpc").option("gait").option("model").option("trace").flag("quiet").flag("oracle-disturbance");
+  cli.option("mpc").option("gait").option("model").option("trace").flag("quiet").flag(
+      "oracle-disturbance");
   cli.flag("oracle-disturbance-wbc");
   if (!cli.parse(argc, argv)) return cli.exitCode();
   sim::LoopOptions options;
@@ -44,7 +46,8 @@ int main(int argc, char** argv) {
     }
     options.tsc = wbc::loadTscSettings(cli.value("tsc", app::configPath("tsc.yaml")));
     options.mpc = mpc::loadMpcSettings(cli.value("mpc", app::configPath("mpc.yaml")));
-    options.gait = interface::loadGaitSettings(cli.value("gait", interface::defaultGaitConfigPath()));
+    options.gait =
+        interface::loadGaitSettings(cli.value("gait", interface::defaultGaitConfigPath()));
     robot = std::make_unique<model::RobotModel>(
         model::loadRobotModel(cli.value("model", model::defaultModelPath())));
   } catch (const std::exception& e) {

@@ -46,7 +46,8 @@ LoopResult runLoop(const LoopOptions& options, const model::RobotModel& robot) {
       plant.statePublished(seq);
     }
   };
-  std::FILE* trace = options.trace_path.empty() ? nullptr : std::fopen(options.trace_path.c_str(), "w");
+  std::FILE* trace =
+      options.trace_path.empty() ? nullptr : std::fopen(options.trace_path.c_str(), "w");
   if (trace)
     std::fprintf(trace,
                  "t,mode,stance,ref_cx,ref_cy,ref_cz,cx,cy,cz,ref_vx,ref_vy,ref_vz,vx,vy,vz,"
@@ -76,8 +77,8 @@ LoopResult runLoop(const LoopOptions& options, const model::RobotModel& robot) {
       const Eigen::Vector3d rpy = math::rotationToRpy(ws.data.body_placements[0].rotation);
       const int st = wbc.gait().singleSupport() ? wbc.gait().stance_foot : 0;
       const int sw = wbc.gait().swingFoot();
-      const Eigen::Vector3d sw_p = sw >= 0 ? ws.X_WF[static_cast<std::size_t>(sw)].translation
-                                           : Eigen::Vector3d::Zero();
+      const Eigen::Vector3d sw_p =
+          sw >= 0 ? ws.X_WF[static_cast<std::size_t>(sw)].translation : Eigen::Vector3d::Zero();
       const auto& ud = ws.wrench_ref[static_cast<std::size_t>(st)];
       const auto& u = ws.solution.foot_wrench[static_cast<std::size_t>(st)];
       std::fprintf(trace, "%.4f,%d,%d", interface::toSeconds(state.header.sim_time_ns),

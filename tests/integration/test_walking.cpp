@@ -38,9 +38,11 @@ struct WalkChecks {
 void expectNoControllerFailures(const ts::LaunchRun& run) {
   const std::string wbc = ts::readFile((run.folder / "logs" / "wbc.log").string());
   const std::string mpc = ts::readFile((run.folder / "logs" / "mpc.log").string());
-  EXPECT_EQ(countBefore(wbc, "QP failures"), 0) << wbc.substr(wbc.size() > 600 ? wbc.size() - 600 : 0);
+  EXPECT_EQ(countBefore(wbc, "QP failures"), 0)
+      << wbc.substr(wbc.size() > 600 ? wbc.size() - 600 : 0);
   EXPECT_EQ(countBefore(wbc, "plan-wait timeouts"), 0);
-  EXPECT_EQ(countBefore(mpc, "solver failures"), 0) << mpc.substr(mpc.size() > 600 ? mpc.size() - 600 : 0);
+  EXPECT_EQ(countBefore(mpc, "solver failures"), 0)
+      << mpc.substr(mpc.size() > 600 ? mpc.size() - 600 : 0);
   const auto& plans = run.summary["plans"];
   EXPECT_GT(plans["count"].get<int>(), 0);
   EXPECT_EQ(plans["not_solved"].get<int>(), 0) << plans.dump();
@@ -58,7 +60,8 @@ void expectWalks(const ts::LaunchRun& run, const WalkChecks& c) {
   const double cmd[3] = {c.vx, c.vy, c.yaw_rate};
   for (int i = 0; i < 3; ++i) {
     if (std::abs(cmd[i]) > 0.0) {
-      EXPECT_NEAR(achieved[static_cast<std::size_t>(i)], cmd[i], c.velocity_tolerance * std::abs(cmd[i]))
+      EXPECT_NEAR(achieved[static_cast<std::size_t>(i)], cmd[i],
+                  c.velocity_tolerance * std::abs(cmd[i]))
           << "component " << i << " of " << v.dump();
     }
   }
@@ -69,7 +72,8 @@ void expectWalks(const ts::LaunchRun& run, const WalkChecks& c) {
     for (double x : log.values(col, 2.0)) tilt = std::max(tilt, std::abs(x));
   EXPECT_LE(tilt, c.max_tilt) << "max |roll|, |pitch| after 2 s";
   // soft touchdowns and a held torso height
-  const double weight_multiple = s["touchdown_impacts"]["max_peak_force_body_weights"].get<double>();
+  const double weight_multiple =
+      s["touchdown_impacts"]["max_peak_force_body_weights"].get<double>();
   EXPECT_LE(weight_multiple, 2.5) << s["touchdown_impacts"].dump();
   EXPECT_LE(s["max_torso_height_deviation_after_1s_m"].get<double>(), 0.03);
   EXPECT_EQ(s["slips"].get<int>(), 0);

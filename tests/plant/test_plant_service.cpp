@@ -13,23 +13,23 @@
 #include <sstream>
 #include <thread>
 
+#include "plant_test_util.hpp"
+#include "service.hpp"
 #include "stride/app/exit_codes.hpp"
+#include "stride/bus/bus.hpp"
+#include "stride/bus/test_domains.hpp"
 #include "stride/interface/command.hpp"
 #include "stride/interface/state.hpp"
 #include "stride/plant/node.hpp"
-#include "plant_test_util.hpp"
-#include "service.hpp"
-#include "stride/bus/bus.hpp"
-#include "stride/bus/test_domains.hpp"
 #include "stride/plant/scenario.hpp"
 
 namespace stride::plant {
 namespace {
 
 namespace fs = std::filesystem;
-using test::robotModel;
 using app::kExitLockstepTimeout;
 using app::kExitOk;
+using test::robotModel;
 
 std::string readFile(const fs::path& path) {
   std::ifstream in(path);

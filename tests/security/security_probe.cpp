@@ -6,7 +6,8 @@
 //       (the stack itself never sends NaN: the bus refuses it on write). It writes through the
 //       vendor writer directly, past the bus's finite check. Its identity, if any, comes from the
 //       environment ($STRIDE_SECURITY_DIR, $STRIDE_SECURITY_IDENTITY) as for any stride process.
-//       Prints one JSON line: {"written": N, "written_joint_command": .., "written_locomotion_plan":
+//       Prints one JSON line: {"written": N, "written_joint_command": ..,
+//       "written_locomotion_plan":
 //       .., "matched_max": M, "denied": "..."}; a writer the
 //       local security plugin refuses is reported in "denied" (exit 0: that is a result).
 //   stride-security-probe canary pub|sub --topic NAME --dds V --domain D [--count N] [--rate HZ]
@@ -113,7 +114,8 @@ int runRogue(const Args& a) {
     std::this_thread::sleep_until(next);
   }
   std::string escaped;
-  for (const char ch : denied) escaped += ch == '"' || ch == '\\' ? std::string("\\") + ch : std::string(1, ch);
+  for (const char ch : denied)
+    escaped += ch == '"' || ch == '\\' ? std::string("\\") + ch : std::string(1, ch);
   std::printf(
       "{\"written\": %llu, \"written_joint_command\": %llu, \"written_locomotion_plan\": %llu, "
       "\"matched_max\": %lld, \"denied\": \"%s\"}\n",
@@ -137,8 +139,8 @@ bool isCanary(const msg::LocomotionPlan& m) { return m.knots[0].com_position[0] 
 template <class T>
 int runCanary(const Args& a, const bus::Topic<T>& topic) {
   auto p = bus::makeParticipant({.vendor = a.vendor, .domain_id = a.domain, .name = "canary"});
-  const auto timeout = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(a.timeout_s));
+  const auto timeout =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(a.timeout_s));
   if (a.role == "pub") {
     bus::Writer<T> out(*p, topic);
     const auto give_up = Clock::now() + timeout;
@@ -204,12 +206,14 @@ int main(int argc, char** argv) {
       usage("unknown argument '" + arg + "'");
     }
   }
-  if (!(a.rate_hz > 0.0) || !(a.duration_s > 0.0) || a.count < 1) usage("bad --rate/--duration/--count");
+  if (!(a.rate_hz > 0.0) || !(a.duration_s > 0.0) || a.count < 1)
+    usage("bad --rate/--duration/--count");
   try {
     if (a.mode == "rogue") return runRogue(a);
     if (a.mode == "canary") {
       if (a.role != "pub" && a.role != "sub") usage("canary needs pub or sub");
-      if (a.topic == bus::topics::kRobotState.spec.name) return runCanary(a, bus::topics::kRobotState);
+      if (a.topic == bus::topics::kRobotState.spec.name)
+        return runCanary(a, bus::topics::kRobotState);
       if (a.topic == bus::topics::kJointCommand.spec.name)
         return runCanary(a, bus::topics::kJointCommand);
       if (a.topic == bus::topics::kLocomotionPlan.spec.name)

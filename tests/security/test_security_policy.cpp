@@ -106,9 +106,10 @@ TEST(SecurityFiles, MissingFileIsNamedAndInprocRefusesAnIdentity) {
     bus::checkSecurityFiles(f);
     ADD_FAILURE() << "missing files accepted";
   } catch (const bus::BusError& e) {
-    EXPECT_STREQ(e.what(),
-                 "stride::bus: security: cannot read the identity CA '/nonexistent/identity_ca.pem' "
-                 "of identity 'plant' (No such file or directory)");
+    EXPECT_STREQ(
+        e.what(),
+        "stride::bus: security: cannot read the identity CA '/nonexistent/identity_ca.pem' "
+        "of identity 'plant' (No such file or directory)");
   }
   EXPECT_THROW((void)bus::makeParticipant({.vendor = bus::Vendor::kInproc, .security = f}),
                bus::BusError);

@@ -227,8 +227,7 @@ void ConfigNode::read(std::string_view key, std::vector<std::string>& out) const
   std::vector<std::string> values;
   for (std::size_t i = 0; i < n.size(); ++i) {
     if (!n[i].IsScalar())
-      throwAt(shared_->file, &n, keyPath(key) + "[" + std::to_string(i) + "]",
-              "expected a string");
+      throwAt(shared_->file, &n, keyPath(key) + "[" + std::to_string(i) + "]", "expected a string");
     values.push_back(n[i].Scalar());
   }
   out = std::move(values);
@@ -248,7 +247,8 @@ bool ConfigNode::readNumbers(std::string_view key, int count, std::vector<double
     const std::string ki = k + "[" + std::to_string(i) + "]";
     const YAML::Node e = n[i];
     const double v = number(shared_->file, e, ki);
-    if (!within(v, bounds)) throwAt(shared_->file, &e, ki, "out of range, expected " + describe(bounds));
+    if (!within(v, bounds))
+      throwAt(shared_->file, &e, ki, "out of range, expected " + describe(bounds));
     out.push_back(v);
   }
   return true;
@@ -288,8 +288,8 @@ void ConfigFile::open(const std::string& text, const std::string& name) {
   try {
     shared_->root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw ConfigError(oneLine(name + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML (" +
-                              e.msg + ")"));
+    throw ConfigError(
+        oneLine(name + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML (" + e.msg + ")"));
   }
   if (shared_->root.IsNull()) shared_->root = YAML::Node(YAML::NodeType::Map);
   if (!shared_->root.IsMap()) throwAt(name, &shared_->root, "", "expected a mapping of keys");

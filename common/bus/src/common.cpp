@@ -2,10 +2,10 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
-#include <thread>
 #include <cstdlib>
 #include <ctime>
 #include <string>
+#include <thread>
 
 #include "stride/bus/bus.hpp"
 
@@ -253,7 +253,8 @@ class LocalDeadlineMonitor {
       const std::int64_t now = monotonicNowNs();
       missed.clear();
       for (LocalDeadline* w : watches_) {
-        if (const std::uint64_t n = w->collect(now); n > 0) missed.emplace_back(w->sharedState(), n);
+        if (const std::uint64_t n = w->collect(now); n > 0)
+          missed.emplace_back(w->sharedState(), n);
       }
       if (missed.empty()) continue;
       scanning_ = true;
@@ -287,8 +288,8 @@ std::uint64_t LocalDeadline::collect(std::int64_t now_ns) {
   if (due == 0 || now_ns < due) return 0;
   const auto periods = static_cast<std::uint64_t>((now_ns - due) / period_ns_) + 1;
   // a renewal in between wins: then nothing was missed
-  if (!next_due_ns_.compare_exchange_strong(due, due + static_cast<std::int64_t>(periods) * period_ns_,
-                                            std::memory_order_relaxed)) {
+  if (!next_due_ns_.compare_exchange_strong(
+          due, due + static_cast<std::int64_t>(periods) * period_ns_, std::memory_order_relaxed)) {
     return 0;
   }
   return periods;

@@ -55,8 +55,7 @@ bool roudiAnswers() {
   sockaddr_un address{};
   address.sun_family = AF_UNIX;
   std::strncpy(address.sun_path, "/tmp/roudi", sizeof address.sun_path - 1);
-  const bool ok =
-      connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0;
+  const bool ok = connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0;
   close(fd);
   return ok;
 }
@@ -173,10 +172,10 @@ class CycloneContext {
       throw BusError("stride::bus: Cyclone DDS could not create a participant on domain " +
                      std::to_string(domain_id_) + " (" + rcText(participant_) +
                      (profile ? ", profile '" + *profile + "'" : ", $CYCLONEDDS_URI") +
-                     (security_ ? ", DDS Security identity '" + security_->identity + "' (" +
-                                      security_->identity_certificate +
-                                      "; Cyclone DDS logged why above)"
-                                : std::string()) +
+                     (security_
+                          ? ", DDS Security identity '" + security_->identity + "' (" +
+                                security_->identity_certificate + "; Cyclone DDS logged why above)"
+                          : std::string()) +
                      ")");
     }
   }
@@ -322,9 +321,9 @@ class CycloneReader final : public ReaderBackend {
     // with shared memory the reader's depth is its iceoryx queue (kShmVolatileReaderDepth); not
     // for transient-local topics, whose depth is what a late joiner gets (and which stay on UDP)
     if (context_->sharedMemory() && config_.topic.qos.durability == Durability::kVolatile) {
-      dds_qset_history(qos, DDS_HISTORY_KEEP_LAST,
-                       std::max<std::int32_t>(config_.topic.qos.history_depth,
-                                              kShmVolatileReaderDepth));
+      dds_qset_history(
+          qos, DDS_HISTORY_KEEP_LAST,
+          std::max<std::int32_t>(config_.topic.qos.history_depth, kShmVolatileReaderDepth));
     }
     dds_listener_t* listener = dds_create_listener(this);
     dds_lset_data_available(listener, &onData);

@@ -58,8 +58,9 @@ std::unique_ptr<Participant> makeParticipant(const ParticipantOptions& options) 
   if (options.vendor == Vendor::kInproc) {
     // no wire, nothing to protect; the environment's identity is for the DDS vendors
     if (options.security) {
-      throw BusError("stride::bus: security: the in-process vendor has no DDS Security (identity '" +
-                     options.security->identity + "'); use fast or cyclone");
+      throw BusError(
+          "stride::bus: security: the in-process vendor has no DDS Security (identity '" +
+          options.security->identity + "'); use fast or cyclone");
     }
     return detail::makeInprocParticipant(options);
   }

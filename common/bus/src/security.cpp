@@ -144,8 +144,8 @@ std::string verifySmime(const SecurityFiles& f, const char* role, const std::str
     const unsigned long err = ERR_peek_last_error();
     char reason[256] = "the signature does not verify";
     if (err != 0) ERR_error_string_n(err, reason, sizeof reason);
-    fail(named(f, role, path) + " is not signed by the permissions CA " +
-         quoted(f.permissions_ca) + " (" + reason + ")");
+    fail(named(f, role, path) + " is not signed by the permissions CA " + quoted(f.permissions_ca) +
+         " (" + reason + ")");
   }
   char* data = nullptr;
   const long n = BIO_get_mem_data(out.get(), &data);
@@ -221,15 +221,15 @@ void checkSecurityFiles(const SecurityFiles& f) {
     const std::string text = readFile(f, "private key", f.private_key);
     BioPtr bio = memoryBio(text);
     // no password callback: an encrypted key fails here instead of prompting on the terminal
-    KeyPtr key(PEM_read_bio_PrivateKey(bio.get(), nullptr,
-                                       [](char*, int, int, void*) { return 0; }, nullptr));
+    KeyPtr key(PEM_read_bio_PrivateKey(
+        bio.get(), nullptr, [](char*, int, int, void*) { return 0; }, nullptr));
     if (!key) {
       fail(named(f, "private key", f.private_key) +
            " is not a PEM private key (or it is password-protected)");
     }
     if (X509_check_private_key(cert.get(), key.get()) != 1) {
-      fail(named(f, "private key", f.private_key) + " does not belong to the identity certificate " +
-           quoted(f.identity_certificate));
+      fail(named(f, "private key", f.private_key) +
+           " does not belong to the identity certificate " + quoted(f.identity_certificate));
     }
   }
   X509Ptr permissions_ca = readCertificate(f, "permissions CA", f.permissions_ca);

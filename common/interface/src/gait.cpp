@@ -139,9 +139,7 @@ Vec3 lineFootNormal(const Eigen::Matrix3d& R_WF) {
   return n.z() > 0.1 ? n.normalized() : Vec3::UnitZ();
 }
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 void readGaitState(const msg::GaitState& in, GaitState& out) {
   out.state_seq = in.state_seq;
@@ -229,7 +227,7 @@ bool GaitStateMachine::wantsToWalk(const VelocityCommand& c) const {
 int GaitStateMachine::firstStanceFoot(const VelocityCommand& c) const {
   // the swing foot should be the one on the side the robot moves or turns to
   const double tol = settings_.still_tolerance;
-  if (c.vy > tol) return 0;   // moving left: stand on the right, swing the left
+  if (c.vy > tol) return 0;  // moving left: stand on the right, swing the left
   if (c.vy < -tol) return 1;
   if (c.yaw_rate > tol) return 0;
   if (c.yaw_rate < -tol) return 1;
@@ -282,8 +280,8 @@ void GaitStateMachine::touchdown(const GaitInputs& in, TouchdownKind kind) {
   const VelocityCommand& c = in.command;
   const bool still = c.isStill(settings_.still_tolerance);
   still_steps_ = still ? still_steps_ + 1 : 0;
-  const bool stop = c.gait == GaitRequest::kStand ||
-                    (c.gait == GaitRequest::kAuto && still && still_steps_ >= settings_.stop_after_steps);
+  const bool stop = c.gait == GaitRequest::kStand || (c.gait == GaitRequest::kAuto && still &&
+                                                      still_steps_ >= settings_.stop_after_steps);
   if (stop) {
     stand(in);
     return;
@@ -316,7 +314,8 @@ const GaitState& GaitStateMachine::update(const GaitInputs& in) {
         state_.stance_foot = firstStanceFoot(in.command);
         state_.stance_start = in.t;
         state_.planned_touchdown = in.t + toNanoseconds(settings_.weight_shift_duration);
-        state_.stance_foot_position = in.sole_position[static_cast<std::size_t>(state_.stance_foot)];
+        state_.stance_foot_position =
+            in.sole_position[static_cast<std::size_t>(state_.stance_foot)];
         state_.stance_foot_yaw =
             yawOf(in.sole_rotation[static_cast<std::size_t>(state_.stance_foot)]);
         still_steps_ = 0;
@@ -333,8 +332,9 @@ const GaitState& GaitStateMachine::update(const GaitInputs& in) {
       const int swing = 1 - state_.stance_foot;
       const TimeNs elapsed = in.t - state_.stance_start;
       const bool armed = elapsed >= toNanoseconds(settings_.min_swing_fraction * settings_.T_st);
-      const bool loaded = in.contact[static_cast<std::size_t>(swing)] &&
-                          in.normal_force[static_cast<std::size_t>(swing)] >= settings_.touchdown_force;
+      const bool loaded =
+          in.contact[static_cast<std::size_t>(swing)] &&
+          in.normal_force[static_cast<std::size_t>(swing)] >= settings_.touchdown_force;
       contact_ticks_ = armed && loaded ? contact_ticks_ + 1 : 0;
       const TimeNs tolerance = toNanoseconds(settings_.on_time_tolerance);
       if (contact_ticks_ >= settings_.touchdown_ticks) {

@@ -92,9 +92,7 @@ int stanceFootOf(msg::ContactMode mode) {
   }
 }
 
-TimeNs Plan::horizonEnd() const {
-  return horizon_start + toNanoseconds(knot_count * knot_dt);
-}
+TimeNs Plan::horizonEnd() const { return horizon_start + toNanoseconds(knot_count * knot_dt); }
 
 int Plan::knotAt(TimeNs t) const {
   if (knot_count <= 0 || !(knot_dt > 0.0)) return -1;

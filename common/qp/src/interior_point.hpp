@@ -9,8 +9,8 @@
 //   [A                 −δI] [Δy] = [r_y],   D = λ_u/s_u + λ_l/s_l,
 // which the Backend factorizes once per iteration and solves twice (predictor and corrector).
 //
-// The solve runs on the equilibrated problem (scaling.hpp); the solved test uses the KKT measures of
-// kkt.hpp, which are those of the original problem, and the answer is reported in the original
+// The solve runs on the equilibrated problem (scaling.hpp); the solved test uses the KKT measures
+// of kkt.hpp, which are those of the original problem, and the answer is reported in the original
 // variables.
 //
 // Backend interface (Backend::Problem is the problem type it multiplies with):

@@ -7,7 +7,8 @@
 // |z_b| for a stationarity component). They are therefore invariant under any positive scaling of
 // the rows, of the variables and of the cost, so the scaled problem and the original give the same
 // relative measures (up to rounding) and `solved` means the same whatever units the caller chose. A
-// small normwise floor (kNormwiseFloor) keeps the measure finite where every term of a row vanishes.
+// small normwise floor (kNormwiseFloor) keeps the measure finite where every term of a row
+// vanishes.
 #pragma once
 
 #include <Eigen/Core>

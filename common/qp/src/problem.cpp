@@ -347,9 +347,9 @@ void evaluateAtPoint(const Problem& p, QpResult& r) {
   const Eigen::VectorXd Aty = p.A.transpose() * r.y_eq;
   const Eigen::VectorXd Gtz = p.G.transpose() * r.z_ineq;
   Eigen::VectorXd stationarity(dims.n);
-  detail::copyMeasures(
-      kkt.evaluate(p, identity, r.x, r.y_eq, r.z_ineq, r.z_bound, Px, Ax, Gx, Aty, Gtz, stationarity),
-      r);
+  detail::copyMeasures(kkt.evaluate(p, identity, r.x, r.y_eq, r.z_ineq, r.z_bound, Px, Ax, Gx, Aty,
+                                    Gtz, stationarity),
+                       r);
 }
 
 }  // namespace

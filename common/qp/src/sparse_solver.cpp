@@ -380,8 +380,10 @@ class SparseBackend : public detail::ProblemProducts<SparseQpProblem> {
   static constexpr double kPivotFloor = 1e-13;
   // refinement stops at a residual of kRefinementTolerance·‖rhs‖∞, after kMaxRefinementSteps, or
   // when a step shrinks the residual by less than kRefinementProgress
-  static inline const double kRefinementTolerance = std::getenv("QPRT") ? std::atof(std::getenv("QPRT")) : 1e-13;
-  static inline const int kMaxRefinementSteps = std::getenv("QPRS") ? std::atoi(std::getenv("QPRS")) : 5;
+  static inline const double kRefinementTolerance =
+      std::getenv("QPRT") ? std::atof(std::getenv("QPRT")) : 1e-13;
+  static inline const int kMaxRefinementSteps =
+      std::getenv("QPRS") ? std::atoi(std::getenv("QPRS")) : 5;
   static constexpr double kRefinementProgress = 0.5;
 
   // res = rhs − K sol with K the unregularized matrix (values_ hold K + diag(ρI, −δI))

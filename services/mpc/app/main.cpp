@@ -6,9 +6,9 @@
 //              [--scenario FILE (accepted, unused)]
 //
 // Subscribes SimClock, RobotState, GaitState, VelocityCommand and TerrainEstimate; publishes
-// LocomotionPlan, LockstepAck (lockstep) and ServiceHealth. In lockstep it plans every 1/rate of sim
-// time and the plant waits for its ack; in realtime every 1/rate of wall time.
-// Exit codes (stride/app/exit_codes.hpp): 0 stopped, 1 internal error, 2 bad input.
+// LocomotionPlan, LockstepAck (lockstep) and ServiceHealth. In lockstep it plans every 1/rate of
+// sim time and the plant waits for its ack; in realtime every 1/rate of wall time. Exit codes
+// (stride/app/exit_codes.hpp): 0 stopped, 1 internal error, 2 bad input.
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -133,9 +133,9 @@ int main(int argc, char** argv) {
         last_health = Clock::now();
         const auto s = state_in.status(), g = gait_in.status(), c = command_in.status(),
                    t = terrain_in.status();
-        node.setBusCounters(s.rejected_invalid + g.rejected_invalid + c.rejected_invalid +
-                                t.rejected_invalid,
-                            s.deadline_missed + g.deadline_missed + plan_out.status().deadline_missed);
+        node.setBusCounters(
+            s.rejected_invalid + g.rejected_invalid + c.rejected_invalid + t.rejected_invalid,
+            s.deadline_missed + g.deadline_missed + plan_out.status().deadline_missed);
         (void)health_out.write(node.health());
       }
     }

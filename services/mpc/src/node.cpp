@@ -190,8 +190,7 @@ void MpcNode::solve(std::int64_t now_wall_ns) {
   const auto t_begin = std::chrono::steady_clock::now();
   const double t = ifc::toSeconds(state_.t);
   const GaitPhase gait = gaitPhaseOf(gait_, gait_settings_, t);
-  const Observation obs =
-      observeState(robot_, data_, state_, gait.stance_foot, last_yaw_, q_, v_);
+  const Observation obs = observeState(robot_, data_, state_, gait.stance_foot, last_yaw_, q_, v_);
   last_yaw_ = obs.x(state::kRpy + 2);
 
   MpcInput in;
@@ -218,7 +217,7 @@ void MpcNode::solve(std::int64_t now_wall_ns) {
   // current contact), or perception's estimate near the stance foot when configured and fresh
   const Vec3& n = gait_.stance_surface_normal;
   const Vec3 p = gait_.mode == ifc::GaitMode::kWalking ? gait_.stance_foot_position
-                                                      : obs.x.segment<3>(state::kFoot).eval();
+                                                       : obs.x.segment<3>(state::kFoot).eval();
   TerrainPlane stance_plane{n.z() > 0.1 ? n.normalized() : Vec3::UnitZ(), 0.0};
   stance_plane.offset = stance_plane.normal.dot(p);
   in.terrain = stance_plane;

@@ -123,8 +123,8 @@ MpcPlan fromPlan(const ifc::Plan& in) {
       ControlVector& u = plan.u[static_cast<std::size_t>(k)];
       u.segment<3>(control::kForce) = knot.force;
       u.segment<3>(control::kMoment) = knot.moment;
-      plan.stage_foot[static_cast<std::size_t>(k)] = knot.stance_foot == kLeftFoot ? kLeftFoot
-                                                                                    : kRightFoot;
+      plan.stage_foot[static_cast<std::size_t>(k)] =
+          knot.stance_foot == kLeftFoot ? kLeftFoot : kRightFoot;
     }
   }
   plan.gait.stance_foot = in.current_stance.foot;

@@ -37,11 +37,12 @@ MpcSettings loadMpcSettings(const std::filesystem::path& path) {
   r.read("F_z_max", s.F_z_max);
   r.read("h_c", s.h_c);
   r.read("step_width", s.step_width);
-  r.readEnum("foothold_reference", s.foothold_reference,
-             {{"capture_point", FootholdReference::kCapturePoint},
-              {"hlip", FootholdReference::kHlip}});
-  r.readEnum("terrain_source", s.terrain_source,
-             {{"stance_plane", TerrainSource::kStancePlane}, {"estimate", TerrainSource::kEstimate}});
+  r.readEnum(
+      "foothold_reference", s.foothold_reference,
+      {{"capture_point", FootholdReference::kCapturePoint}, {"hlip", FootholdReference::kHlip}});
+  r.readEnum(
+      "terrain_source", s.terrain_source,
+      {{"stance_plane", TerrainSource::kStancePlane}, {"estimate", TerrainSource::kEstimate}});
   r.readEnum("discretization", s.discretization,
              {{"forward_euler", Discretization::kForwardEuler},
               {"zero_order_hold", Discretization::kZeroOrderHold}});

@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
   try {
     options.duration_s = cli.seconds("duration", 0.0);
     options.settings = wbc::loadTscSettings(config_path);
-    options.gait = interface::loadGaitSettings(cli.value("gait", interface::defaultGaitConfigPath()));
+    options.gait =
+        interface::loadGaitSettings(cli.value("gait", interface::defaultGaitConfigPath()));
     robot = std::make_unique<model::RobotModel>(
         model::loadRobotModel(cli.value("model", model::defaultModelPath())));
     participant = bus::makeParticipant({.vendor = bus::vendorFromArgs(argc, argv),

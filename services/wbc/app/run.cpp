@@ -48,9 +48,9 @@ int runWbcService(const RunOptions& options, const model::RobotModel& robot,
       if (node.planMissingFor(state)) {
         // lockstep: the planner announced a plan for an earlier tick; it is on its way
         ++plan_waits;
-        const auto deadline = std::chrono::steady_clock::now() +
-                              std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                  plan_wait_limit);
+        const auto deadline =
+            std::chrono::steady_clock::now() +
+            std::chrono::duration_cast<std::chrono::steady_clock::duration>(plan_wait_limit);
         while (node.planMissingFor(state) && std::chrono::steady_clock::now() < deadline &&
                !(options.stop && options.stop->load())) {
           if (plan_in.waitFor(plan, std::chrono::milliseconds(5))) node.onPlan(plan);

@@ -13,7 +13,7 @@ namespace stride::wbc {
 
 struct RunOptions {
   TscSettings settings{TscSettings::paperDefaults()};
-  interface::GaitSettings gait{};
+  interface::GaitSettings gait {};
   double plan_wait_timeout_s{5.0};         // lockstep: bound on waiting for an announced plan
   const std::atomic<bool>* stop{nullptr};  // ends the loop when set
   double duration_s{0.0};                  // wall-clock limit, 0: none

@@ -192,7 +192,8 @@ const msg::JointCommand& WbcNode::onRobotState(const msg::RobotState& state, std
   in.contact = state_.contact;
   in.normal_force = state_.normal_force;
   for (int f = 0; f < 2; ++f) {
-    in.sole_position[static_cast<std::size_t>(f)] = ws_.X_WF[static_cast<std::size_t>(f)].translation;
+    in.sole_position[static_cast<std::size_t>(f)] =
+        ws_.X_WF[static_cast<std::size_t>(f)].translation;
     in.sole_rotation[static_cast<std::size_t>(f)] = ws_.X_WF[static_cast<std::size_t>(f)].rotation;
   }
   in.command = commands_.at(t);
@@ -232,8 +233,9 @@ const msg::JointCommand& WbcNode::onRobotState(const msg::RobotState& state, std
   bool tracking = false, no_plan = false;
   if (gait.singleSupport()) {
     const ifc::TimeNs t_eval = plan_current || !has_plan_ ? t : plan_.horizonEnd();
-    const PlanStatus ps =
-        has_plan_ ? tracker_.evaluate(plan_, gait, t_eval, ws_, swing_shape_, ref_) : PlanStatus::kEmpty;
+    const PlanStatus ps = has_plan_
+                              ? tracker_.evaluate(plan_, gait, t_eval, ws_, swing_shape_, ref_)
+                              : PlanStatus::kEmpty;
     tracking = ps == PlanStatus::kOk && plan_current;
     no_plan = !tracking;
     const Vector6d& u_d = ref_.foot_wrench[static_cast<std::size_t>(gait.stance_foot)];
@@ -253,7 +255,8 @@ const msg::JointCommand& WbcNode::onRobotState(const msg::RobotState& state, std
       // nothing to track in single support: hold the stance and bring the swing foot down in place
       ref_ = controller_.standingReference(ws_, standing_height_);
       ref_.contact = gait.stance_foot == 0 ? ContactState::kRightStance : ContactState::kLeftStance;
-      ref_.com_position.head<2>() = ws_.X_WF[static_cast<std::size_t>(gait.stance_foot)].translation.head<2>();
+      ref_.com_position.head<2>() =
+          ws_.X_WF[static_cast<std::size_t>(gait.stance_foot)].translation.head<2>();
       ref_.swing.position = ws_.X_WF[static_cast<std::size_t>(gait.swingFoot())].translation;
       ref_.wrench_follows_com_task = true;
     }
@@ -291,7 +294,8 @@ const msg::JointCommand& WbcNode::onRobotState(const msg::RobotState& state, std
 
 bool WbcNode::checkStale(std::int64_t now_ns, msg::JointCommand& command) {
   if (lockstep()) return false;
-  if (last_state_wall_ns_ == 0) last_state_wall_ns_ = now_ns;  // the clock starts at the first check
+  if (last_state_wall_ns_ == 0)
+    last_state_wall_ns_ = now_ns;  // the clock starts at the first check
   const double age_s = static_cast<double>(now_ns - last_state_wall_ns_) * 1e-9;
   if (age_s <= controller_.settings().safety.state_stale_s) return false;
   setMode(ServiceMode::kStateStale, messages_in_ == 0 ? "no RobotState yet: joint damping"

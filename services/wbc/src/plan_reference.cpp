@@ -65,8 +65,8 @@ PlanStatus PlanTracker::evaluate(const ifc::Plan& plan, const ifc::GaitState& ga
   const Eigen::Matrix3d E = math::rpyRateToWorldOmega(rpy);
   out.torso_rotation = math::rpyToRotation(rpy);
   out.torso_omega = E * lerp(a.rpy_rate, b.rpy_rate);
-  out.torso_omega_dot = k1 == k ? Eigen::Vector3d::Zero()
-                                : (E * (b.rpy_rate - a.rpy_rate) / plan.knot_dt).eval();
+  out.torso_omega_dot =
+      k1 == k ? Eigen::Vector3d::Zero() : (E * (b.rpy_rate - a.rpy_rate) / plan.knot_dt).eval();
 
   // the planned wrench, held per knot, for the foot that is actually in stance
   const int ku = plan.knotAt(t, stance);
@@ -88,8 +88,8 @@ PlanStatus PlanTracker::evaluate(const ifc::Plan& plan, const ifc::GaitState& ga
     target.normal = step->normal;
   } else {
     // no foothold for this foot in the plan: step in place
-    target.position = swing_.active() && swing_foot_ == sw ? swing_.target().position
-                                                           : X.translation;
+    target.position =
+        swing_.active() && swing_foot_ == sw ? swing_.target().position : X.translation;
     double pitch = 0.0, yaw = 0.0;
     footPitchYaw(X.rotation, pitch, yaw);
     target.yaw = swing_.active() && swing_foot_ == sw ? swing_.target().yaw : yaw;

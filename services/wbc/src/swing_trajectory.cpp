@@ -70,8 +70,8 @@ void SwingTrajectory::start(double t, const Eigen::Vector3d& position, double ya
 void SwingTrajectory::planFrom(double t, const SwingSample& now, double terrain_peak) {
   const double t_td = std::max(target_.time, t + 1e-3);
   for (int i = 0; i < 2; ++i)
-    xy_[static_cast<std::size_t>(i)].plan(t, now.position(i), now.velocity(i),
-                                          now.acceleration(i), t_td, target_.position(i), 0.0);
+    xy_[static_cast<std::size_t>(i)].plan(t, now.position(i), now.velocity(i), now.acceleration(i),
+                                          t_td, target_.position(i), 0.0);
   yaw_.plan(t, now.yaw, now.yaw_rate, now.yaw_acceleration, t_td, target_.yaw, 0.0);
   pitch_landing_ = landingPitch(target_.normal, target_.yaw);
   // the apex height never decreases during a swing (a re-plan must not pull the foot down early)
@@ -92,11 +92,10 @@ bool SwingTrajectory::retarget(double t, const SwingTarget& target, double terra
   if (t > target_.time - shape_.min_replan_time) return false;  // too late to move the foot
   SwingTarget next = target;
   next.yaw = math::unwrapNear(target.yaw, target_.yaw);
-  const bool moved = (next.position - target_.position).norm() > 1e-6 ||
-                     std::abs(next.yaw - target_.yaw) > 1e-6 ||
-                     std::abs(next.time - target_.time) > 1e-6 ||
-                     (next.normal - target_.normal).norm() > 1e-6 ||
-                     terrain_peak + shape_.height > z_apex_ + 1e-6;
+  const bool moved =
+      (next.position - target_.position).norm() > 1e-6 || std::abs(next.yaw - target_.yaw) > 1e-6 ||
+      std::abs(next.time - target_.time) > 1e-6 || (next.normal - target_.normal).norm() > 1e-6 ||
+      terrain_peak + shape_.height > z_apex_ + 1e-6;
   if (!moved) return false;
   const SwingSample now = evaluate(t);
   // the apex time follows the new touchdown time, but never moves into the past

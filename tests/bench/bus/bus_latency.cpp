@@ -34,8 +34,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdlib>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -214,7 +212,8 @@ long long udpOutDatagrams() {
 long long contextSwitches() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
-  return usage.ru_nvcsw;  // voluntary: waits for data, locks, timers (not the preemptions of a loaded machine)
+  return usage.ru_nvcsw;  // voluntary: waits for data, locks, timers (not the preemptions of a
+                          // loaded machine)
 }
 
 double percentile(std::vector<double> v, double q) {
@@ -335,7 +334,8 @@ std::string profileDir() {
 // Points this process (and the pong it forks) at the shared-memory or the loopback profiles.
 void selectProfiles(bool shm) {
   const std::string dir = profileDir();
-  setenv("STRIDE_FASTDDS_PROFILE", (dir + (shm ? "/fastdds_shm.xml" : "/fastdds_loopback.xml")).c_str(), 1);
+  setenv("STRIDE_FASTDDS_PROFILE",
+         (dir + (shm ? "/fastdds_shm.xml" : "/fastdds_loopback.xml")).c_str(), 1);
   setenv("STRIDE_CYCLONEDDS_PROFILE",
          (dir + (shm ? "/cyclonedds_shm.xml" : "/cyclonedds_loopback.xml")).c_str(), 1);
 }
@@ -377,8 +377,8 @@ double loadAverage1() {
 // One row in a fresh ping process (forked before this process has touched DDS), which starts its
 // pong; the parent gets the numbers through a pipe.
 Result runRow(const char* self, const std::string& message, const std::string& ping_vendor,
-              const std::string& pong_vendor, bool shm, DeadlineMode deadline, int domain, int count,
-              double rate_hz, const std::string& security_dir) {
+              const std::string& pong_vendor, bool shm, DeadlineMode deadline, int domain,
+              int count, double rate_hz, const std::string& security_dir) {
   int fds[2];
   if (pipe(fds) != 0) return {};
   const pid_t child = fork();
@@ -479,7 +479,8 @@ int main(int argc, char** argv) {
   if (security_text.empty()) security_text = security_dir.empty() ? "off" : "off,on";
   std::vector<bool> security_modes;
   for (const auto& mode : splitCsv(security_text)) {
-    if (mode != "off" && mode != "on") usage("--security '" + mode + "': expected off, on or off,on");
+    if (mode != "off" && mode != "on")
+      usage("--security '" + mode + "': expected off, on or off,on");
     security_modes.push_back(mode == "on");
   }
   if (security_modes.empty()) usage("--security: no mode given");
@@ -539,9 +540,9 @@ int main(int argc, char** argv) {
                   "%-16s %-8s %-8s %-4s %-8s %6d %5d %9.1f %9.1f %9.1f %9.1f %9.1f %7.2f %7.2f "
                   "%13.1f %5.1f-%-5.1f\n",
                   message.c_str(), ping_vendor.c_str(), pong_vendor.c_str(), shm ? "on" : "off",
-                  secure ? "on" : "off", r.sent, r.lost, r.p50_us, r.p99_us, r.max_us, r.back_p50_us,
-                  r.back_p99_us, r.udp_per_exchange, r.ping_switches_per_exchange, r.discovery_ms,
-                  row.load_before, row.load_after);
+                  secure ? "on" : "off", r.sent, r.lost, r.p50_us, r.p99_us, r.max_us,
+                  r.back_p50_us, r.back_p99_us, r.udp_per_exchange, r.ping_switches_per_exchange,
+                  r.discovery_ms, row.load_before, row.load_after);
               std::fflush(stdout);
               rows.push_back(row);
             }
@@ -556,14 +557,15 @@ int main(int argc, char** argv) {
         const auto& row = rows[i];
         const auto& r = row.r;
         out << "  {\"message\": \"" << row.message << "\", \"ping\": \"" << row.ping_vendor
-            << "\", \"pong\": \"" << row.pong_vendor << "\", \"shm\": " << (row.shm ? "true" : "false")
+            << "\", \"pong\": \"" << row.pong_vendor
+            << "\", \"shm\": " << (row.shm ? "true" : "false")
             << ", \"security\": " << (row.secure ? "true" : "false")
-            << ", \"discovery_ms\": " << r.discovery_ms
-            << ", \"deadline\": \"" << deadline_text << "\", \"repeat\": " << row.repeat
-            << ", \"sent\": " << r.sent << ", \"lost\": " << r.lost
-            << ", \"one_way_p50_us\": " << r.p50_us << ", \"one_way_p99_us\": " << r.p99_us
-            << ", \"one_way_max_us\": " << r.max_us << ", \"back_p50_us\": " << r.back_p50_us
-            << ", \"back_p99_us\": " << r.back_p99_us << ", \"rtt_half_p50_us\": " << r.rtt_half_p50_us
+            << ", \"discovery_ms\": " << r.discovery_ms << ", \"deadline\": \"" << deadline_text
+            << "\", \"repeat\": " << row.repeat << ", \"sent\": " << r.sent
+            << ", \"lost\": " << r.lost << ", \"one_way_p50_us\": " << r.p50_us
+            << ", \"one_way_p99_us\": " << r.p99_us << ", \"one_way_max_us\": " << r.max_us
+            << ", \"back_p50_us\": " << r.back_p50_us << ", \"back_p99_us\": " << r.back_p99_us
+            << ", \"rtt_half_p50_us\": " << r.rtt_half_p50_us
             << ", \"udp_datagrams_per_exchange\": " << r.udp_per_exchange
             << ", \"ping_context_switches_per_exchange\": " << r.ping_switches_per_exchange
             << ", \"rate_hz\": " << rate_hz << ", \"load_before\": " << row.load_before

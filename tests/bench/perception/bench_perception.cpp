@@ -24,11 +24,11 @@
 #include <thread>
 #include <vector>
 
-#include "stride/plant/node.hpp"
 #include "stride/bus/bus.hpp"
 #include "stride/bus/test_domains.hpp"
 #include "stride/perception/messages.hpp"
 #include "stride/perception/node.hpp"
+#include "stride/plant/node.hpp"
 #include "walk_scan.hpp"  // services/perception/tools
 
 extern char** environ;

@@ -69,11 +69,11 @@ TEST(Config, ErrorsNameFileLineKeyAndValue) {
   int i = 0;
   EXPECT_EQ(errorOf("a: 1\nb: big\n", [&](const ConfigFile& f) { f.root().read("b", d); }),
             "cfg.yaml:2: b = 'big': not a number");
-  EXPECT_EQ(errorOf("b: -1\n", [&](const ConfigFile& f) {
-              f.root().read("b", d, Bounds::positive());
-            }),
-            "cfg.yaml:1: b = '-1': out of range, expected > 0");
-  EXPECT_EQ(errorOf("s:\n  n: 2.5\n", [&](const ConfigFile& f) { f.root().child("s").read("n", i, 0, 9); }),
+  EXPECT_EQ(
+      errorOf("b: -1\n", [&](const ConfigFile& f) { f.root().read("b", d, Bounds::positive()); }),
+      "cfg.yaml:1: b = '-1': out of range, expected > 0");
+  EXPECT_EQ(errorOf("s:\n  n: 2.5\n",
+                    [&](const ConfigFile& f) { f.root().child("s").read("n", i, 0, 9); }),
             "cfg.yaml:2: s.n = '2.5': expected an integer in [0, 9]");
   Eigen::Vector3d v;
   EXPECT_EQ(errorOf("v: [1, 2]\n", [&](const ConfigFile& f) { f.root().read("v", v); }),
@@ -84,21 +84,26 @@ TEST(Config, ErrorsNameFileLineKeyAndValue) {
   EXPECT_EQ(errorOf("b: yes\n", [&](const ConfigFile& f) { f.root().read("b", b); }),
             "cfg.yaml:1: b = 'yes': expected true or false");
   enum class E { kA } e = E::kA;
-  EXPECT_EQ(errorOf("e: c\n", [&](const ConfigFile& f) { f.root().readEnum("e", e, {{"a", E::kA}}); }),
+  EXPECT_EQ(errorOf("e: c\n",
+                    [&](const ConfigFile& f) {
+                      f.root().readEnum("e", e, {{"a", E::kA}});
+                    }),
             "cfg.yaml:1: e = 'c': expected one of a");
 }
 
 TEST(Config, AKeyThatNothingReadIsAnErrorListingTheKnownOnes) {
   double d = 0;
-  EXPECT_EQ(errorOf("a: 1\nsub:\n  x: 1\n  typo: 2\n", [&](const ConfigFile& f) {
-              f.root().read("a", d);
-              f.root().child("sub").read("x", d);
-            }),
+  EXPECT_EQ(errorOf("a: 1\nsub:\n  x: 1\n  typo: 2\n",
+                    [&](const ConfigFile& f) {
+                      f.root().read("a", d);
+                      f.root().child("sub").read("x", d);
+                    }),
             "cfg.yaml:4: sub.typo: unknown key (known: x)");
-  EXPECT_EQ(errorOf("a: 1\nother: {deep: [1, 2]}\n", [&](const ConfigFile& f) {
-              f.root().read("a", d);
-              f.root().ignore("other");  // another reader's section
-            }),
+  EXPECT_EQ(errorOf("a: 1\nother: {deep: [1, 2]}\n",
+                    [&](const ConfigFile& f) {
+                      f.root().read("a", d);
+                      f.root().ignore("other");  // another reader's section
+                    }),
             "");
 }
 

@@ -1,8 +1,8 @@
 // Deadlines that stride::bus watches itself (DeadlineWatch::kLocal, the 1 kHz state streams of the
 // topic table), on each backend in one process: misses are counted on both sides once the writer
-// stops (one per elapsed period) and not while it keeps its period, and a local deadline takes no part in matching (a
-// reader watching a shorter local deadline still matches and gets data, where a vendor deadline
-// would make the pair incompatible).
+// stops (one per elapsed period) and not while it keeps its period, and a local deadline takes no
+// part in matching (a reader watching a shorter local deadline still matches and gets data, where a
+// vendor deadline would make the pair incompatible).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -34,8 +34,8 @@ bool eventually(Pred pred, std::chrono::milliseconds timeout) {
 std::string_view freshName(const char* base) {
   static std::atomic<int> counter{0};
   static std::vector<std::unique_ptr<std::string>> names;
-  names.push_back(std::make_unique<std::string>(std::string("test/") + base + "_" +
-                                                std::to_string(counter++)));
+  names.push_back(
+      std::make_unique<std::string>(std::string("test/") + base + "_" + std::to_string(counter++)));
   return *names.back();
 }
 
@@ -70,7 +70,8 @@ TEST(LocalDeadline, TheStateStreamsAreWatchedLocally) {
   EXPECT_EQ(bus::topics::kJointCommand.spec.qos.deadline_watch, bus::DeadlineWatch::kLocal);
   EXPECT_EQ(bus::topics::kRobotState.spec.qos.deadline, 20ms);
   // an overridden deadline is a vendor one (the conformance and QoS tests rely on it)
-  const auto overridden = bus::detail::applyOverride(bus::topics::kRobotState.spec, {.deadline = 5ms});
+  const auto overridden =
+      bus::detail::applyOverride(bus::topics::kRobotState.spec, {.deadline = 5ms});
   EXPECT_EQ(overridden.qos.deadline_watch, bus::DeadlineWatch::kMatched);
 }
 
@@ -85,8 +86,8 @@ TEST_P(LocalDeadlineTest, MissesCountOnBothSidesOnlyAfterTheWriterStops) {
     if (e.kind == bus::EventKind::kDeadlineMissed) ++reader_events;
   });
   msg::RobotState got;
-  ASSERT_TRUE(eventually([&] { return writer.write(msg::RobotState{}) && reader.waitFor(got, 2ms); },
-                         5000ms));
+  ASSERT_TRUE(eventually(
+      [&] { return writer.write(msg::RobotState{}) && reader.waitFor(got, 2ms); }, 5000ms));
   // Writes every 2 ms keep the 20 ms deadline: no miss (measured 0), except where a write itself
   // came more than a period after the one before (+1: the delivery of the sample after such a gap
   // may be later still on the reader's side).
@@ -125,8 +126,8 @@ TEST_P(LocalDeadlineTest, ALocalDeadlineTakesNoPartInMatching) {
   bus::Reader<msg::RobotState> reader(
       *q, topic, {.deadline = 5ms, .deadline_watch = bus::DeadlineWatch::kLocal});
   msg::RobotState got;
-  ASSERT_TRUE(eventually([&] { return writer.write(msg::RobotState{}) && reader.waitFor(got, 2ms); },
-                         5000ms));
+  ASSERT_TRUE(eventually(
+      [&] { return writer.write(msg::RobotState{}) && reader.waitFor(got, 2ms); }, 5000ms));
   EXPECT_EQ(writer.status().incompatible_qos, 0u);
   EXPECT_EQ(reader.status().incompatible_qos, 0u);
   // the reader's own 5 ms deadline is watched: writes every 10 ms miss it once or twice each,

@@ -121,8 +121,9 @@ TEST(Conversions, GaitStateRoundTrips) {
     msg::GaitState in = pattern<msg::GaitState>(13);
     in.mode = mode;
     in.stance_foot = 1;
-    in.contact_mode = mode == msg::GaitMode::GAIT_WALKING ? msg::ContactMode::CONTACT_LEFT_STANCE
-                                                          : msg::ContactMode::CONTACT_DOUBLE_SUPPORT;
+    in.contact_mode = mode == msg::GaitMode::GAIT_WALKING
+                          ? msg::ContactMode::CONTACT_LEFT_STANCE
+                          : msg::ContactMode::CONTACT_DOUBLE_SUPPORT;
     in.last_touchdown.foot = 0;
     in.last_touchdown.kind = msg::TouchdownKind::TOUCHDOWN_LATE;
     ifc::GaitState g;
@@ -169,7 +170,8 @@ TEST(Plan, TheWrenchKnotIsContactConsistent) {
   const ifc::TimeNs t_knot2 = p.horizon_start + ifc::toNanoseconds(2 * 0.04) + 1000;
   EXPECT_EQ(p.knotAt(t_knot2), 2);
   EXPECT_EQ(p.knotAt(t_knot2, 0), 2);
-  // an early touchdown: the left foot stands at knot 2's time; it gets the first knot planned for it
+  // an early touchdown: the left foot stands at knot 2's time; it gets the first knot planned for
+  // it
   EXPECT_EQ(p.knotAt(t_knot2, 1), 3);
   // a late touchdown: the right foot still stands at knot 4's time; it keeps its last knot
   EXPECT_EQ(p.knotAt(p.horizon_start + ifc::toNanoseconds(4 * 0.04), 0), 2);

@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-
 #include <cmath>
 
 #include "stride/interface/gait.hpp"
@@ -86,7 +85,7 @@ TEST_F(GaitTest, AnEarlyTouchdownStartsTheNextStanceAtTheEvent) {
   const TimeNs planned = machine.state().planned_touchdown;
   // contact well before the schedule but after min_swing_fraction of the swing
   swingUntil(planned - ifc::toNanoseconds(0.05));
-  tick(true, true);                              // first tick of contact: not yet
+  tick(true, true);  // first tick of contact: not yet
   EXPECT_EQ(machine.state().stance_foot, 0);
   const TimeNs second = t;
   tick(true, true);  // second tick: touchdown

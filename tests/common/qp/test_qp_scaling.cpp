@@ -120,7 +120,8 @@ void expectScaleRobust(const char* solver_name, Solve&& solve, double x_toleranc
 
 TEST(QpScaling, SparseInteriorPointGivesTheSameAnswerAtEveryScale) {
   // measured: at most 6.0e-5 from the 1e-10 solve (qp_mpc_turn_tick49.json)
-  expectScaleRobust("SparseQpSolver", [](const SparseQpProblem& p) { return solveQp(p); }, 1.2e-4);
+  expectScaleRobust(
+      "SparseQpSolver", [](const SparseQpProblem& p) { return solveQp(p); }, 1.2e-4);
 }
 
 TEST(QpScaling, DenseInteriorPointGivesTheSameAnswerAtEveryScale) {
@@ -129,9 +130,9 @@ TEST(QpScaling, DenseInteriorPointGivesTheSameAnswerAtEveryScale) {
   QpSettings schur;
   schur.dense_factorization = DenseFactorization::kSchurCholesky;
   const fs::path data = fs::path(STRIDE_SOURCE_DIR) / "tests/data";
-  expectScaleRobust(
-      "DenseQpSolver (Schur)", [&](const SparseQpProblem& p) { return solveQp(toDense(p), schur); },
-      1.2e-4, {data / "qp_mpc_midstance.json", data / "qp_tsc_double_support.json"});
+  expectScaleRobust("DenseQpSolver (Schur)",
+                    [&](const SparseQpProblem& p) { return solveQp(toDense(p), schur); }, 1.2e-4,
+                    {data / "qp_mpc_midstance.json", data / "qp_tsc_double_support.json"});
 }
 
 TEST(QpScaling, ActiveSetGivesTheSameAnswerAtEveryScale) {

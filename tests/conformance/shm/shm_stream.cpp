@@ -77,7 +77,8 @@ int runPub(bus::Participant& p, std::uint64_t count, double rate_hz, double time
   bus::Writer<msg::RobotState> state_out(p, bus::topics::kRobotState);
   bus::Writer<msg::JointCommand> command_out(p, bus::topics::kJointCommand);
   const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
-  while ((state_out.status().matched < 1 || command_out.status().matched < 1) && Clock::now() < end) {
+  while ((state_out.status().matched < 1 || command_out.status().matched < 1) &&
+         Clock::now() < end) {
     std::this_thread::sleep_for(5ms);
   }
   if (state_out.status().matched < 1 || command_out.status().matched < 1) {

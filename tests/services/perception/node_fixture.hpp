@@ -4,9 +4,9 @@
 
 #include <memory>
 
-#include "stride/plant/node.hpp"
 #include "stride/perception/node.hpp"
 #include "stride/plant/height_scanner.hpp"
+#include "stride/plant/node.hpp"
 #include "stride/plant/plant.hpp"
 #include "walk_scan.hpp"  // services/perception/tools
 

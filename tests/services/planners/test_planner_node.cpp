@@ -8,12 +8,12 @@
 #include <memory>
 
 #include "stride/hlip/hlip.hpp"
+#include "stride/interface/gait.hpp"
+#include "stride/interface/plan.hpp"
 #include "stride/model/model.hpp"
 #include "stride/planners/node.hpp"
 #include "stride/planners/plan_message.hpp"
 #include "stride/planners/robot.hpp"
-#include "stride/interface/gait.hpp"
-#include "stride/interface/plan.hpp"
 #include "stride/wbc/plan_reference.hpp"
 #include "stride/wbc/settings.hpp"
 #include "stride/wbc/tsc.hpp"

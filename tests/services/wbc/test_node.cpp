@@ -151,7 +151,8 @@ TEST(WbcNode, InLockstepAnAnnouncedPlanIsAwaitedAndOlderPlansAreRejected) {
   const Eigen::Vector3d com = robotModel().nominalConfiguration().head<3>();
   EXPECT_FALSE(node.planMissingFor(standingState(1))) << "nothing announced yet";
   node.onPlan(standingPlan(com, 0, 20));
-  EXPECT_FALSE(node.planMissingFor(standingState(21))) << "tick 20: the plan of tick 20 comes later";
+  EXPECT_FALSE(node.planMissingFor(standingState(21)))
+      << "tick 20: the plan of tick 20 comes later";
   EXPECT_TRUE(node.planMissingFor(standingState(22))) << "tick 21 needs the plan of tick 20";
   node.onPlan(standingPlan(com, 20, 40));
   EXPECT_FALSE(node.planMissingFor(standingState(22)));

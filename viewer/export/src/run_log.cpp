@@ -172,9 +172,10 @@ RunFiles discoverRun(const std::string& dir, const std::string& scenario_overrid
     run.plant_csv = plant_csvs.front();
   }
   {
-    const std::string stem = (fs::path(run.plant_csv).parent_path() /
-                              fs::path(run.plant_csv).stem()).string();
-    if (fs::is_regular_file(stem + "_touchdowns.csv", ec)) run.plant_touchdowns = stem + "_touchdowns.csv";
+    const std::string stem =
+        (fs::path(run.plant_csv).parent_path() / fs::path(run.plant_csv).stem()).string();
+    if (fs::is_regular_file(stem + "_touchdowns.csv", ec))
+      run.plant_touchdowns = stem + "_touchdowns.csv";
     if (fs::is_regular_file(stem + "_plans.csv", ec)) run.plant_plans = stem + "_plans.csv";
   }
   if (!scenario_override.empty()) {

@@ -191,8 +191,8 @@ json exportRun(const RunFiles& run, const model::RobotModel& model,
   bool push_at_whole_body_com = false;
   if (run.summary) {
     const json j = readJsonFile(*run.summary);
-    push_at_whole_body_com = j.value("disturbance_application_point", std::string()) ==
-                             "whole-body centre of mass";
+    push_at_whole_body_com =
+        j.value("disturbance_application_point", std::string()) == "whole-body centre of mass";
   }
   std::map<std::string, json> sig;
   auto put = [&sig](const std::string& name, double v, bool fine = false) {
@@ -462,11 +462,10 @@ json exportRun(const RunFiles& run, const model::RobotModel& model,
       {"csv_rows", log.rows()},
       {"scenario", run.scenario ? json(*run.scenario) : json(nullptr)},
       {"summary_file", run.summary ? json(*run.summary) : json(nullptr)},
-      {"footsteps_planned_file",
-       run.footsteps_planned  ? json(*run.footsteps_planned)
-       : run.plant_touchdowns ? json(*run.plant_touchdowns)
-                              : json(nullptr)},
-      {"solver_times_file", run.solver_times   ? json(*run.solver_times)
+      {"footsteps_planned_file", run.footsteps_planned  ? json(*run.footsteps_planned)
+                                 : run.plant_touchdowns ? json(*run.plant_touchdowns)
+                                                        : json(nullptr)},
+      {"solver_times_file", run.solver_times  ? json(*run.solver_times)
                             : run.plant_plans ? json(*run.plant_plans)
                                               : json(nullptr)},
       {"deadline_misses_file", run.deadline_misses ? json(*run.deadline_misses) : json(nullptr)},

@@ -101,7 +101,9 @@ class PlantNode {
   bool answered_{false};
   // realtime
   bool have_command_{false};
-  interface::TimeNs last_command_wall_{0};
+  interface::TimeNs last_command_wall_ {
+    0
+  };
   bool stale_{false}, damping_on_{false};
   msg::HealthMode health_mode_{msg::HealthMode::HEALTH_OK};
   std::string health_reason_;

@@ -38,7 +38,9 @@ struct DisturbanceEvent {
 struct VelocityCommandPoint {
   double time{0.0};
   double vx{0.0}, vy{0.0}, yaw_rate{0.0};
-  interface::GaitRequest gait{interface::GaitRequest::kAuto};
+  interface::GaitRequest gait {
+    interface::GaitRequest::kAuto
+  };
 };
 
 struct RateSettings {

@@ -22,11 +22,11 @@ namespace stride::plant {
 /// One touchdown of the gait (recorded from the controller's GaitState by the plant node).
 struct TouchdownRecord {
   int foot{0};
-  std::string kind;           // early, on_time, late, forced
+  std::string kind;  // early, on_time, late, forced
   std::uint64_t tick{0};
-  double time{0.0};           // s, detection
-  double planned_time{0.0};   // s, the swing's scheduled touchdown
-  double liftoff_time{0.0};   // s
+  double time{0.0};                                  // s, detection
+  double planned_time{0.0};                          // s, the swing's scheduled touchdown
+  double liftoff_time{0.0};                          // s
   Eigen::Vector3d planned{Eigen::Vector3d::Zero()};  // the foothold aimed at
   Eigen::Vector3d actual{Eigen::Vector3d::Zero()};   // the sole at touchdown
   double terrain_minus_plan{0.0};  // m: the ground height under the actual foothold minus the
@@ -78,12 +78,12 @@ struct RunSummary {
   // walking (the plant's ground truth)
   double max_abs_pitch_after_1s{0.0}, max_abs_roll_after_1s{0.0};  // rad
   double initial_torso_height{0.0};
-  double max_torso_height_deviation_after_1s{0.0};  // m from the initial torso height
+  double max_torso_height_deviation_after_1s{0.0};              // m from the initial torso height
   double velocity_window_start{0.0}, velocity_window_end{0.0};  // s
   Eigen::Vector3d mean_commanded_velocity{Eigen::Vector3d::Zero()};  // vx, vy, yaw rate
   Eigen::Vector3d mean_achieved_velocity{Eigen::Vector3d::Zero()};   // CoM in the heading frame
   std::vector<ImpactRecord> impacts;
-  uint64_t slips{0};             // stances whose sole slid more than 1 cm while loaded
+  uint64_t slips{0};              // stances whose sole slid more than 1 cm while loaded
   double max_slip_distance{0.0};  // m
   // the controller's gait, recorded by the plant node (empty without one)
   std::vector<TouchdownRecord> touchdowns;

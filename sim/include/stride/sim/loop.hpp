@@ -28,7 +28,7 @@ struct LoopOptions {
   Planner planner{Planner::kMpc};
   wbc::TscSettings tsc{wbc::TscSettings::paperDefaults()};
   mpc::MpcSettings mpc{};
-  interface::GaitSettings gait{};
+  interface::GaitSettings gait {};
   bool quiet{false};
   std::string trace_path;  // non-empty: a CSV of the controller's references and solution per tick
   bool oracle_disturbance{false};  // diagnostic: the planner is told the scenario's true push

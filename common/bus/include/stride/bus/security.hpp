@@ -23,7 +23,8 @@ namespace stride::bus {
 // and permissions documents that name a domain above 230 (Fast DDS would take up to 232).
 inline constexpr int kMaxSecureDomainId = 230;
 
-// The six files of one secure participant (paths; relative paths are taken from the current folder).
+// The six files of one secure participant (paths; relative paths are taken from the current
+// folder).
 struct SecurityFiles {
   std::string identity_ca;           // PEM X.509: the CA that signs every participant's certificate
   std::string identity_certificate;  // PEM X.509: this participant's certificate

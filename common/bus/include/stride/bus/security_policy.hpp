@@ -44,16 +44,16 @@ inline constexpr std::string_view kPlantOut[] = {
 inline constexpr std::string_view kPlantIn[] = {
     t::kJointCommand.spec.name, t::kDisturbance.spec.name, t::kLockstepAck.spec.name,
     t::kGaitState.spec.name, t::kLocomotionPlan.spec.name};
-inline constexpr std::string_view kWbcOut[] = {
-    t::kJointCommand.spec.name, t::kGaitState.spec.name, t::kServiceHealth.spec.name};
+inline constexpr std::string_view kWbcOut[] = {t::kJointCommand.spec.name, t::kGaitState.spec.name,
+                                               t::kServiceHealth.spec.name};
 inline constexpr std::string_view kWbcIn[] = {t::kRobotState.spec.name,
                                               t::kLocomotionPlan.spec.name, t::kSimClock.spec.name,
                                               t::kVelocityCommand.spec.name};
 inline constexpr std::string_view kMpcOut[] = {
     t::kLocomotionPlan.spec.name, t::kLockstepAck.spec.name, t::kServiceHealth.spec.name};
-inline constexpr std::string_view kMpcIn[] = {
-    t::kRobotState.spec.name,      t::kGaitState.spec.name, t::kSimClock.spec.name,
-    t::kTerrainEstimate.spec.name, t::kVelocityCommand.spec.name};
+inline constexpr std::string_view kMpcIn[] = {t::kRobotState.spec.name, t::kGaitState.spec.name,
+                                              t::kSimClock.spec.name, t::kTerrainEstimate.spec.name,
+                                              t::kVelocityCommand.spec.name};
 // the baseline planners (issue #13): the same plan out, from the state and the command
 inline constexpr std::string_view kPlannerOut[] = {t::kLocomotionPlan.spec.name,
                                                    t::kServiceHealth.spec.name};
@@ -74,10 +74,10 @@ inline constexpr std::string_view kDemoListenerIn[] = {t::kRobotState.spec.name}
 inline constexpr std::string_view kOperatorOut[] = {t::kVelocityCommand.spec.name,
                                                     t::kDisturbance.spec.name};
 inline constexpr std::string_view kAllTopics[] = {
-    t::kRobotState.spec.name,      t::kJointCommand.spec.name,     t::kLocomotionPlan.spec.name,
-    t::kTerrainEstimate.spec.name, t::kHeightScan.spec.name,       t::kVelocityCommand.spec.name,
-    t::kDisturbance.spec.name,     t::kContactWrenches.spec.name,  t::kSimClock.spec.name,
-    t::kLockstepAck.spec.name,     t::kServiceHealth.spec.name,    t::kGaitState.spec.name};
+    t::kRobotState.spec.name,      t::kJointCommand.spec.name,    t::kLocomotionPlan.spec.name,
+    t::kTerrainEstimate.spec.name, t::kHeightScan.spec.name,      t::kVelocityCommand.spec.name,
+    t::kDisturbance.spec.name,     t::kContactWrenches.spec.name, t::kSimClock.spec.name,
+    t::kLockstepAck.spec.name,     t::kServiceHealth.spec.name,   t::kGaitState.spec.name};
 static_assert(std::size(kAllTopics) == t::kAll.size(), "a topic of the table is missing here");
 
 // the three streams that carry the robot's state and its commands
@@ -109,10 +109,9 @@ inline constexpr Identity kBench[] = {
     {"bench-ping", "the latency benchmark's ping side", kBenchPing, kBenchPong},
     {"bench-pong", "the latency benchmark's pong side", kBenchPong, kBenchPing},
 };
-inline constexpr std::string_view kBenchEncrypted[] = {"bench/ping_robot_state",
-                                                       "bench/pong_robot_state",
-                                                       "bench/ping_locomotion_plan",
-                                                       "bench/pong_locomotion_plan"};
+inline constexpr std::string_view kBenchEncrypted[] = {
+    "bench/ping_robot_state", "bench/pong_robot_state", "bench/ping_locomotion_plan",
+    "bench/pong_locomotion_plan"};
 }  // namespace detail
 
 // The stack: every service and tool of a stride deployment.

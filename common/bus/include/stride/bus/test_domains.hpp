@@ -17,29 +17,29 @@ struct DomainRange {
   }
 };
 
-inline constexpr DomainRange kInteractive{0, 9};        // launch.sh/run.sh default 0, manual runs
-inline constexpr DomainRange kConformance{10, 69};      // tests/conformance pair cases (CMake: 10..67)
-inline constexpr DomainRange kReliability{70, 79};      // mixes of 3+ participants, hostile input,
-                                                        // kill/restart (tests/reliability, #16)
-inline constexpr DomainRange kSecurity{80, 89};         // DDS Security (tests/security, #17)
-inline constexpr DomainRange kConformanceTools{90, 99}; // contract demo 90/91, netns interop 98
-inline constexpr DomainRange kBusUnit{100, 129};        // tests/common/bus
-inline constexpr DomainRange kBusFaults{130, 134};      // the link-fault layer (#14)
-inline constexpr DomainRange kBusShm{135, 139};         // shared-memory transport (#18)
-inline constexpr DomainRange kRemote{140, 149};         // remote MPC, fault sweeps (tests/remote, #14)
-inline constexpr DomainRange kPlant{150, 169};          // tests/plant
-inline constexpr DomainRange kWbc{170, 189};            // tests/services/wbc
-inline constexpr DomainRange kMpc{190, 199};            // tests/services/mpc
-inline constexpr DomainRange kPerception{200, 204};     // tests/services/perception
-inline constexpr DomainRange kPlanners{205, 209};       // tests/services/planners
-inline constexpr DomainRange kCampaign{210, 214};       // stride-campaign tests
-inline constexpr DomainRange kIntegration{215, 222};    // tests/integration (full-body walking)
-inline constexpr DomainRange kBench{223, 232};          // tests/bench (bus latency: 223)
+inline constexpr DomainRange kInteractive{0, 9};    // launch.sh/run.sh default 0, manual runs
+inline constexpr DomainRange kConformance{10, 69};  // tests/conformance pair cases (CMake: 10..67)
+inline constexpr DomainRange kReliability{70, 79};  // mixes of 3+ participants, hostile input,
+                                                    // kill/restart (tests/reliability, #16)
+inline constexpr DomainRange kSecurity{80, 89};     // DDS Security (tests/security, #17)
+inline constexpr DomainRange kConformanceTools{90, 99};  // contract demo 90/91, netns interop 98
+inline constexpr DomainRange kBusUnit{100, 129};         // tests/common/bus
+inline constexpr DomainRange kBusFaults{130, 134};       // the link-fault layer (#14)
+inline constexpr DomainRange kBusShm{135, 139};          // shared-memory transport (#18)
+inline constexpr DomainRange kRemote{140, 149};      // remote MPC, fault sweeps (tests/remote, #14)
+inline constexpr DomainRange kPlant{150, 169};       // tests/plant
+inline constexpr DomainRange kWbc{170, 189};         // tests/services/wbc
+inline constexpr DomainRange kMpc{190, 199};         // tests/services/mpc
+inline constexpr DomainRange kPerception{200, 204};  // tests/services/perception
+inline constexpr DomainRange kPlanners{205, 209};    // tests/services/planners
+inline constexpr DomainRange kCampaign{210, 214};    // stride-campaign tests
+inline constexpr DomainRange kIntegration{215, 222};  // tests/integration (full-body walking)
+inline constexpr DomainRange kBench{223, 232};        // tests/bench (bus latency: 223)
 
 // Fixed domains inside kBusUnit and kConformance (one test, or one process pair, each).
-inline constexpr int kTestBus = 100;          // test_bus: 100, 101 (domain isolation)
-inline constexpr int kTestBadInput = 110;     // test_bus_bad_input: 110..112
-inline constexpr int kTestNoAlloc = 120;      // test_bus_no_alloc
+inline constexpr int kTestBus = 100;            // test_bus: 100, 101 (domain isolation)
+inline constexpr int kTestBadInput = 110;       // test_bus_bad_input: 110..112
+inline constexpr int kTestNoAlloc = 120;        // test_bus_no_alloc
 inline constexpr int kTestLocalDeadline = 121;  // test_bus_local_deadline
 inline constexpr int kTestStrideTopic = 125;  // test_stride_topic.sh (a shell script: keep in step)
 inline constexpr int kTestContractDemoFast = 90;     // test_contract_demo, Fast DDS
@@ -61,8 +61,9 @@ static_assert(kConformanceTools.contains(kTestContractDemoFast) &&
               kConformanceTools.contains(kTestContractDemoCyclone) &&
               kConformanceTools.contains(kTestNetnsInterop));
 static_assert(kBench.contains(kBenchBusLatency));
-static_assert(kReliability.contains(kTestSharedMulticast) && kReliability.contains(kTestMixFirst + 7) &&
-              kReliability.contains(kTestRogue) && kTestMixFirst + 7 < kTestRogue);
+static_assert(kReliability.contains(kTestSharedMulticast) &&
+              kReliability.contains(kTestMixFirst + 7) && kReliability.contains(kTestRogue) &&
+              kTestMixFirst + 7 < kTestRogue);
 static_assert(kBusShm.contains(kTestShmConformance + 1) && kBusShm.contains(kTestShmNoLoss));
 
 }  // namespace stride::bus::test_domains

@@ -90,7 +90,8 @@ inline constexpr auto kRobotState =
 inline constexpr auto kJointCommand =
     makeTopic<msg::JointCommand>("stride/joint_command", qos::kStateStream);
 // the gait state machine's state, one per RobotState the whole-body controller answers.
-inline constexpr auto kGaitState = makeTopic<msg::GaitState>("stride/gait_state", qos::kStateStream);
+inline constexpr auto kGaitState =
+    makeTopic<msg::GaitState>("stride/gait_state", qos::kStateStream);
 inline constexpr auto kLocomotionPlan =
     makeTopic<msg::LocomotionPlan>("stride/locomotion_plan", qos::kPlanStream);
 inline constexpr auto kTerrainEstimate =
@@ -113,9 +114,9 @@ inline constexpr auto kServiceHealth =
 
 // Every topic of the table, for tools that look topics up by name (stride-topic).
 inline constexpr std::array<TopicSpec, 12> kAll{
-    kRobotState.spec,     kJointCommand.spec,    kGaitState.spec,     kLocomotionPlan.spec,
-    kTerrainEstimate.spec, kHeightScan.spec,     kVelocityCommand.spec, kDisturbance.spec,
-    kContactWrenches.spec, kSimClock.spec,       kLockstepAck.spec,   kServiceHealth.spec};
+    kRobotState.spec,      kJointCommand.spec, kGaitState.spec,       kLocomotionPlan.spec,
+    kTerrainEstimate.spec, kHeightScan.spec,   kVelocityCommand.spec, kDisturbance.spec,
+    kContactWrenches.spec, kSimClock.spec,     kLockstepAck.spec,     kServiceHealth.spec};
 
 // The table entry of a topic name, or nullptr.
 constexpr const TopicSpec* find(std::string_view name) {

@@ -39,14 +39,14 @@ enum class TouchdownKind : std::uint8_t { kNone, kEarly, kOnTime, kLate, kForced
 
 /// deploy/config/gait.yaml: the gait's timing and its touchdown detection.
 struct GaitSettings {
-  double T_st{0.38};                 // s, stance duration (Table I)
+  double T_st{0.38};  // s, stance duration (Table I)
   // touchdown detection
-  double min_swing_fraction{0.5};    // of T_st, before which contact is not a touchdown
-  double touchdown_force{15.0};      // N, normal force that counts as contact
-  int touchdown_ticks{2};            // consecutive ticks of contact
-  double on_time_tolerance{0.01};    // s, |t − scheduled| within which a touchdown is on time
-  double max_descent_time{0.15};     // s after the scheduled touchdown before the switch is forced
-  double descent_speed{0.3};         // m/s, the late swing foot's descent along −n (the controller)
+  double min_swing_fraction{0.5};  // of T_st, before which contact is not a touchdown
+  double touchdown_force{15.0};    // N, normal force that counts as contact
+  int touchdown_ticks{2};          // consecutive ticks of contact
+  double on_time_tolerance{0.01};  // s, |t − scheduled| within which a touchdown is on time
+  double max_descent_time{0.15};   // s after the scheduled touchdown before the switch is forced
+  double descent_speed{0.3};       // m/s, the late swing foot's descent along −n (the controller)
   // start and stop
   double weight_shift_duration{0.5};  // s of double support before the first lift-off
   int first_stance_foot{0};           // 0 right, 1 left (when the command does not choose)
@@ -66,9 +66,9 @@ struct TouchdownEvent {
   int foot{0};
   TouchdownKind kind{TouchdownKind::kNone};
   std::uint64_t tick{0};
-  TimeNs time{0};           // detection (= the new stance's start)
-  TimeNs planned_time{0};   // the swing's scheduled touchdown
-  TimeNs liftoff_time{0};   // when that foot lifted off
+  TimeNs time{0};                       // detection (= the new stance's start)
+  TimeNs planned_time{0};               // the swing's scheduled touchdown
+  TimeNs liftoff_time{0};               // when that foot lifted off
   Vec3 planned_position{Vec3::Zero()};  // the foothold aimed at, W
   Vec3 actual_position{Vec3::Zero()};   // the sole at touchdown, W
 };
@@ -78,8 +78,8 @@ struct GaitState {
   std::uint64_t tick{0};
   TimeNs t{0};
   GaitMode mode{GaitMode::kStanding};
-  int stance_foot{0};  // single support: the stance foot; double support: the first stance foot
-  TimeNs stance_start{0};       // single support: its touchdown (or the first lift-off)
+  int stance_foot{0};      // single support: the stance foot; double support: the first stance foot
+  TimeNs stance_start{0};  // single support: its touchdown (or the first lift-off)
   TimeNs planned_touchdown{0};  // single support: stance_start + T_st; weight shift: lift-off
   double stance_duration{0.38};
   Vec3 stance_foot_position{Vec3::Zero()};  // the stance sole at its touchdown
@@ -121,7 +121,7 @@ struct GaitInputs {
   std::array<Eigen::Matrix3d, 2> sole_rotation{Eigen::Matrix3d::Identity(),
                                                Eigen::Matrix3d::Identity()};
   VelocityCommand command{};
-  bool planner_ready{false};  // a plan is at hand (walking does not start without one)
+  bool planner_ready{false};        // a plan is at hand (walking does not start without one)
   Vec3 swing_target{Vec3::Zero()};  // the swing foot's foothold now (for the touchdown record)
 };
 
@@ -145,8 +145,8 @@ class GaitStateMachine {
   GaitSettings settings_;
   GaitState state_{};
   bool started_{false};
-  int contact_ticks_{0};   // consecutive ticks the swing foot met the touchdown test
-  int still_steps_{0};     // steps taken since the command became still (kAuto)
+  int contact_ticks_{0};  // consecutive ticks the swing foot met the touchdown test
+  int still_steps_{0};    // steps taken since the command became still (kAuto)
   TimeNs swing_liftoff_{0};
 };
 

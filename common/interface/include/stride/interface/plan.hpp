@@ -15,8 +15,8 @@
 
 namespace stride::interface {
 
-inline constexpr int kMaxKnots = 32;      // LocomotionPlan::knots
-inline constexpr int kMaxFootsteps = 2;   // LocomotionPlan::next_footsteps
+inline constexpr int kMaxKnots = 32;       // LocomotionPlan::knots
+inline constexpr int kMaxFootsteps = 2;    // LocomotionPlan::next_footsteps
 inline constexpr int kDoubleSupport = -1;  // "stance foot" of a double-support knot
 
 using Vec3 = Eigen::Vector3d;
@@ -33,12 +33,12 @@ struct PlanKnot {
 };
 
 struct Footstep {
-  int foot{0};                   // 0 right, 1 left
-  Vec3 position{Vec3::Zero()};   // foothold in W
-  double yaw{0.0};               // heading of the foot
-  Vec3 normal{Vec3::UnitZ()};    // terrain normal at the foothold
-  TimeNs touchdown{0};           // scheduled touchdown
-  TimeNs liftoff{0};             // lift-off of this foot before the step
+  int foot{0};                  // 0 right, 1 left
+  Vec3 position{Vec3::Zero()};  // foothold in W
+  double yaw{0.0};              // heading of the foot
+  Vec3 normal{Vec3::UnitZ()};   // terrain normal at the foothold
+  TimeNs touchdown{0};          // scheduled touchdown
+  TimeNs liftoff{0};            // lift-off of this foot before the step
 };
 
 enum class SolveStatus : std::uint8_t {
@@ -63,9 +63,9 @@ struct SolveStats {
 
 struct Plan {
   // provenance
-  std::uint64_t observation_seq{0};   // RobotState.header.seq it was solved from
-  std::uint64_t observation_tick{0};  // RobotState.tick
-  TimeNs observation_time{0};         // its sim time
+  std::uint64_t observation_seq{0};        // RobotState.header.seq it was solved from
+  std::uint64_t observation_tick{0};       // RobotState.tick
+  TimeNs observation_time{0};              // its sim time
   std::uint64_t next_observation_tick{0};  // lockstep: the tick of the next plan (0: none)
   // the horizon
   TimeNs horizon_start{0};  // sim time of knots[0]
@@ -73,8 +73,8 @@ struct Plan {
   int knot_count{0};        // valid knots, ≤ kMaxKnots
   std::array<PlanKnot, kMaxKnots> knots{};
   // the contact schedule it assumed
-  int stance_foot{0};       // at horizon_start
-  double phase{0.0};        // progress through the current stance, [0, 1]
+  int stance_foot{0};           // at horizon_start
+  double phase{0.0};            // progress through the current stance, [0, 1]
   double stance_duration{0.0};  // T_st
   TimeNs stance_start{0};
   TimeNs stance_end{0};

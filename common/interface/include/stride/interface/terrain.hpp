@@ -50,10 +50,10 @@ struct TerrainEstimate {
   int grid_cols{0};  // along y
   std::array<float, kTerrainGridCells> grid_height{};
   std::array<bool, kTerrainGridCells> grid_known{};
-  std::uint64_t scan_seq{0};     // the newest HeightScan fused
+  std::uint64_t scan_seq{0};  // the newest HeightScan fused
   std::uint64_t scans_fused{0};
-  TimeNs state_t{0};             // sim time of the RobotState that placed the regions
-  bool ground_truth{false};      // from the plant's terrain (A/B experiments only)
+  TimeNs state_t{0};         // sim time of the RobotState that placed the regions
+  bool ground_truth{false};  // from the plant's terrain (A/B experiments only)
 
   /// The usable plane whose region centre is nearest to `near` in (x, y).
   [[nodiscard]] std::optional<TerrainPlane> planeNear(const Eigen::Vector3d& near) const;

@@ -48,8 +48,8 @@ template <class Q>
 /// The base orientation of q as a quaternion (not normalized).
 template <class Q>
 [[nodiscard]] Eigen::Quaterniond baseQuaternion(const Q& q) {
-  return Eigen::Quaterniond(q(kQBaseQuaternion), q(kQBaseQuaternion + 1),
-                            q(kQBaseQuaternion + 2), q(kQBaseQuaternion + 3));
+  return Eigen::Quaterniond(q(kQBaseQuaternion), q(kQBaseQuaternion + 1), q(kQBaseQuaternion + 2),
+                            q(kQBaseQuaternion + 3));
 }
 /// Writes a quaternion into q in stride's (w, x, y, z) order.
 template <class Q>

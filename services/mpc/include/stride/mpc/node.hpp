@@ -110,19 +110,21 @@ class MpcNode {
   MpcModel model_;
   MpcWorkspace workspace_;
   MpcPlan plan_{};
-  interface::Plan plan_out_{};
+  interface::Plan plan_out_ {};
   // inputs
-  interface::TimeMode time_mode_{interface::TimeMode::kUnknown};
+  interface::TimeMode time_mode_ {
+    interface::TimeMode::kUnknown
+  };
   double step_s_{0.001};
-  interface::MeasuredState state_{};
+  interface::MeasuredState state_ {};
   bool have_state_{false};
   bool state_solved_{false};
   bool repeat_owed_{false};
   std::int64_t last_state_wall_ns_{0};
-  interface::GaitState gait_{};
+  interface::GaitState gait_ {};
   bool have_gait_{false};
-  interface::VelocityCommandSchedule commands_{};
-  interface::TerrainEstimate terrain_{};
+  interface::VelocityCommandSchedule commands_ {};
+  interface::TerrainEstimate terrain_ {};
   bool have_terrain_{false};
   std::uint64_t next_solve_tick_{0};
   Vec3 external_force_{Vec3::Zero()}, external_torque_{Vec3::Zero()};

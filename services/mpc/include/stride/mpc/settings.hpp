@@ -95,8 +95,8 @@ struct MpcSettings {
   int max_failure_dumps{5};
 
   // service
-  double rate_hz{50.0};         // plan publishing rate
-  double input_timeout_s{0.1};  // realtime: a RobotState older than this (wall time) is stale
+  double rate_hz{50.0};           // plan publishing rate
+  double input_timeout_s{0.1};    // realtime: a RobotState older than this (wall time) is stale
   double terrain_timeout_s{0.5};  // a TerrainEstimate older than this (sim time) is not used
 };
 

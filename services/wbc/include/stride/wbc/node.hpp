@@ -109,21 +109,28 @@ class WbcNode {
   interface::GaitStateMachine gait_;
   ExternalWrenchObserver wrench_observer_;
   SwingShape swing_shape_{};
-  Eigen::Vector3d external_force_{Eigen::Vector3d::Zero()}, external_torque_{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d external_force_{Eigen::Vector3d::Zero()},
+      external_torque_{Eigen::Vector3d::Zero()};
   TscReference ref_;
   std::string name_;
   // inputs
-  interface::TimeMode time_mode_{interface::TimeMode::kUnknown};
-  interface::MeasuredState state_{};
-  interface::Plan plan_{};
+  interface::TimeMode time_mode_ {
+    interface::TimeMode::kUnknown
+  };
+  interface::MeasuredState state_ {};
+  interface::Plan plan_ {};
   bool has_plan_{false};
-  interface::ScheduledInput plan_schedule_{};
-  interface::VelocityCommandSchedule commands_{};
+  interface::ScheduledInput plan_schedule_ {};
+  interface::VelocityCommandSchedule commands_ {};
   // standing
   double standing_height_{0.0};
   bool standing_latched_{false};
-  interface::GaitMode last_gait_mode_{interface::GaitMode::kStanding};
-  interface::TimeNs stand_blend_start_{0};
+  interface::GaitMode last_gait_mode_ {
+    interface::GaitMode::kStanding
+  };
+  interface::TimeNs stand_blend_start_ {
+    0
+  };
   Eigen::Vector3d stand_blend_from_{Eigen::Vector3d::Zero()};
   Eigen::Vector3d stand_blend_from_velocity_{Eigen::Vector3d::Zero()};
   bool stand_blend_{false};

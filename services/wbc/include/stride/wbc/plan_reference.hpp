@@ -51,7 +51,9 @@ class PlanTracker {
 
  private:
   int swing_foot_{-1};
-  interface::TimeNs swing_stance_start_{0};  // the stance whose swing this is
+  interface::TimeNs swing_stance_start_ {
+    0
+  };  // the stance whose swing this is
   SwingTrajectory swing_{};
 };
 

@@ -8,11 +8,11 @@
 // When the target moves (the MPC re-plans δc every solve), each quintic is re-planned from the
 // reference's current position, velocity and acceleration: the reference never jumps in position,
 // velocity or acceleration. The height arrives descending at touchdown_speed, so that a foot on
-// time meets the ground with a small, definite speed. Pitch: held at the lift-off pitch, then blended to the landing
-// pitch (the foothold's surface normal along the foot) over the last `pitch_blend` of the swing.
-// After the scheduled touchdown the foot keeps descending (a late touchdown, the paper's Fig. 3a),
-// its speed ramped from touchdown_speed to descent_speed over descent_ramp, holding x, y and the
-// orientation.
+// time meets the ground with a small, definite speed. Pitch: held at the lift-off pitch, then
+// blended to the landing pitch (the foothold's surface normal along the foot) over the last
+// `pitch_blend` of the swing. After the scheduled touchdown the foot keeps descending (a late
+// touchdown, the paper's Fig. 3a), its speed ramped from touchdown_speed to descent_speed over
+// descent_ramp, holding x, y and the orientation.
 #pragma once
 
 #include <Eigen/Core>
@@ -48,13 +48,13 @@ struct SwingTarget {
 };
 
 struct SwingShape {
-  double height{0.08};         // apex clearance above max(lift-off, landing, terrain under the path)
-  double pitch_blend{0.3};     // fraction of the swing over which the pitch turns to the landing pitch
+  double height{0.08};      // apex clearance above max(lift-off, landing, terrain under the path)
+  double pitch_blend{0.3};  // fraction of the swing over which the pitch turns to the landing pitch
   double min_replan_time{0.03};  // s before touchdown after which the target is frozen
-  double touchdown_speed{0.1};  // m/s of descent at the scheduled touchdown: the foot arrives,
-                                // it does not hover
-  double descent_speed{0.3};   // m/s after the scheduled touchdown (late touchdown)
-  double descent_ramp{0.03};   // s to reach it from touchdown_speed
+  double touchdown_speed{0.1};   // m/s of descent at the scheduled touchdown: the foot arrives,
+                                 // it does not hover
+  double descent_speed{0.3};     // m/s after the scheduled touchdown (late touchdown)
+  double descent_ramp{0.03};     // s to reach it from touchdown_speed
 };
 
 class SwingTrajectory {
@@ -91,7 +91,7 @@ class SwingTrajectory {
   double z_apex_{0.0};
   std::array<Quintic, 2> xy_{};  // x, y
   Quintic yaw_{};
-  Quintic z_up_{}, z_down_{};    // to the apex, then to the foothold
+  Quintic z_up_{}, z_down_{};  // to the apex, then to the foothold
 };
 
 }  // namespace stride::wbc

@@ -18,10 +18,10 @@ namespace stride::wbc {
 
 struct WrenchObserverSettings {
   bool enabled{true};
-  double time_constant{0.1};   // s, T_f
+  double time_constant{0.1};          // s, T_f
   double gate_after_touchdown{0.04};  // s without updates after a touchdown
-  double max_force{300.0};     // N, bound of each component's magnitude
-  double max_torque{100.0};    // N m
+  double max_force{300.0};            // N, bound of each component's magnitude
+  double max_torque{100.0};           // N m
 };
 
 class ExternalWrenchObserver {

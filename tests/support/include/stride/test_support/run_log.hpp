@@ -99,9 +99,9 @@ struct LaunchOptions {
   std::string services{"plant,mpc,wbc"};
   std::string dds{"fast"};  // launch.sh's --dds spec
   int domain{0};
-  std::string scenario;     // deploy/scenarios/<scenario>.yaml
-  double sim_seconds{0.0};  // 0: the scenario's duration
-  std::string tag;          // folder under $TMPDIR: stride_<tag>
+  std::string scenario;            // deploy/scenarios/<scenario>.yaml
+  double sim_seconds{0.0};         // 0: the scenario's duration
+  std::string tag;                 // folder under $TMPDIR: stride_<tag>
   std::vector<std::string> extra;  // further launch.sh arguments
 };
 
