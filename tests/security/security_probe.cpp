@@ -145,6 +145,10 @@ int runCanary(const Args& a, const bus::Topic<T>& topic) {
     bus::Writer<T> out(*p, topic);
     const auto give_up = Clock::now() + timeout;
     while (out.status().matched < 1 && Clock::now() < give_up) std::this_thread::sleep_for(5ms);
+    // matching is not symmetric: this writer has matched the reader, but the reader may not yet
+    // have matched this writer, and a best-effort stream (RobotState) drops what it writes before
+    // that (a loaded fast -> cyclone run lost all 100 canaries); give the other side time
+    std::this_thread::sleep_for(1s);
     T m{};
     m.header.source_id.assign(kCanarySource);
     fillCanary(m);
