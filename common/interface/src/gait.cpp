@@ -7,6 +7,7 @@
 
 #include "stride/app/cli.hpp"
 #include "stride/app/config.hpp"
+#include "vectors.hpp"
 
 namespace stride::interface {
 
@@ -67,8 +68,8 @@ std::string defaultGaitConfigPath() {
 
 namespace {
 
-void put(const Vec3& v, std::array<double, 3>& out) { out = {v.x(), v.y(), v.z()}; }
-Vec3 get(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+using detail::get;
+using detail::put;
 
 msg::GaitMode toMessage(GaitMode m) {
   switch (m) {
@@ -138,8 +139,6 @@ Vec3 lineFootNormal(const Eigen::Matrix3d& R_WF) {
   if (n.z() < 0.0) n = -n;
   return n.z() > 0.1 ? n.normalized() : Vec3::UnitZ();
 }
-
-namespace {}  // namespace
 
 void readGaitState(const msg::GaitState& in, GaitState& out) {
   out.state_seq = in.state_seq;

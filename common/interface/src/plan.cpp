@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vectors.hpp"
+
 namespace stride::interface {
 
 namespace {
 
-void put(const Vec3& v, std::array<double, 3>& out) { out = {v.x(), v.y(), v.z()}; }
-Vec3 get(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+using detail::get;
+using detail::put;
 
 msg::SolveStatus toMessage(SolveStatus s) {
   switch (s) {

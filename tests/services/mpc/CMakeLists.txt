@@ -21,5 +21,5 @@ endif()
 
 stride_add_test(NAME test_mpc_no_alloc
   SOURCES test_no_alloc.cpp
-  LIBS stride::mpc_sim
+  LIBS stride::mpc_sim stride::test_support
   KIND unit AREA mpc TIMEOUT 60)

@@ -24,8 +24,8 @@ endif()
 if(TARGET stride::plant)
   # a separate binary: it interposes malloc to prove the update does not allocate
   stride_add_test(NAME test_perception_no_alloc SOURCES test_perception_no_alloc.cpp
-                  LIBS stride::perception_node stride::plant KIND unit AREA perception
-                  TIMEOUT 60)
+                  LIBS stride::perception_node stride::plant stride::test_support KIND unit
+                  AREA perception TIMEOUT 60)
 endif()
 if(TARGET stride::perception_app AND TARGET stride::plant)
   stride_add_test(NAME test_perception_service_inproc SOURCES test_perception_service_inproc.cpp

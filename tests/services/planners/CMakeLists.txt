@@ -26,5 +26,5 @@ endif()
 
 stride_add_test(NAME test_planners_no_alloc
   SOURCES test_no_alloc.cpp
-  LIBS stride::wmg stride::hlip
+  LIBS stride::wmg stride::hlip stride::test_support
   KIND unit AREA planners TIMEOUT 60)

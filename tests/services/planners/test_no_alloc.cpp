@@ -7,47 +7,10 @@
 #include <cstddef>
 
 #include "stride/hlip/hlip.hpp"
+#include "stride/test_support/malloc_counter.hpp"
 #include "stride/wmg/wmg.hpp"
 
-// AddressSanitizer owns malloc itself; under it the counter is not installed and the test skips.
-#if defined(__SANITIZE_ADDRESS__)
-#define STRIDE_COUNT_MALLOC 0
-#else
-#define STRIDE_COUNT_MALLOC 1
-#endif
-
-#if STRIDE_COUNT_MALLOC
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void __libc_free(void*);
-}
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-extern "C" {
-void* malloc(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t n, std::size_t m) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, m);
-}
-void* realloc(void* p, std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, n);
-}
-void free(void* p) { __libc_free(p); }
-}
-#else
-namespace {
-std::atomic<long> g_allocations{0};
-}
-#endif
+using stride::test_support::g_allocations;
 
 namespace stride::planners {
 namespace {
@@ -77,7 +40,7 @@ long allocationsOverCycles(LipPlanner& planner) {
 }
 
 TEST(PlannersNoAllocation, WmgCyclesDoNotAllocate) {
-  if (!STRIDE_COUNT_MALLOC)
+  if (!stride::test_support::kCountsAllocations)
     GTEST_SKIP() << "malloc counting is not possible under AddressSanitizer";
   wmg::WmgPlanner planner(wmg::WmgSettings{}, LipModel{});
   EXPECT_EQ(allocationsOverCycles(planner), 0);
@@ -85,7 +48,7 @@ TEST(PlannersNoAllocation, WmgCyclesDoNotAllocate) {
 }
 
 TEST(PlannersNoAllocation, HlipCyclesDoNotAllocate) {
-  if (!STRIDE_COUNT_MALLOC)
+  if (!stride::test_support::kCountsAllocations)
     GTEST_SKIP() << "malloc counting is not possible under AddressSanitizer";
   hlip::HlipPlanner planner(hlip::HlipSettings{}, LipModel{});
   EXPECT_EQ(allocationsOverCycles(planner), 0);

@@ -8,7 +8,8 @@ stride_add_test(NAME test_wbc_swing_and_plan SOURCES test_swing_and_plan.cpp LIB
                 KIND unit AREA wbc)
 stride_add_test(NAME test_wbc_tsc SOURCES test_tsc.cpp LIBS stride::wbc KIND unit AREA wbc)
 # a separate binary: it interposes malloc to prove the tick does not allocate
-stride_add_test(NAME test_wbc_no_allocation SOURCES test_no_allocation.cpp LIBS stride::wbc
+stride_add_test(NAME test_wbc_no_allocation SOURCES test_no_allocation.cpp
+                LIBS stride::wbc stride::test_support
                 KIND unit AREA wbc)
 stride_add_test(NAME test_wbc_node SOURCES test_node.cpp LIBS stride::wbc KIND unit AREA wbc)
 # closed loop over the in-process bus: the real plant service and the real wbc loop in one process
