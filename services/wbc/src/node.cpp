@@ -163,6 +163,14 @@ const msg::JointCommand& WbcNode::onRobotState(const msg::RobotState& state, std
     ++messages_out_;
     return command_;
   }
+  if (lockstep() && answered_ && state.tick == state_.tick) {
+    // the plant re-sends the state it waits on (DDS discovery, a lost sample): the same tick gets
+    // the same command, not a second controller tick (which would advance the gait, the observer
+    // and the QP's warm start, and make the run depend on how many copies arrived)
+    command_.state_seq = state.header.seq;
+    ++messages_out_;
+    return command_;
+  }
   ifc::readRobotState(state, state_);
   q_ = state_.q;
   v_ = state_.v;
@@ -287,6 +295,7 @@ const msg::JointCommand& WbcNode::onRobotState(const msg::RobotState& state, std
     wrench_observer_.predict(ifc::toSeconds(t), ws_.data.h_G, rate);
   }
   fillCommand(ws_.solution, state.header.seq, state.header.sim_time_ns);
+  answered_ = true;
   ++messages_out_;
   loop_time_us_ = static_cast<double>(steadyNowNs() - start) * 1e-3;
   return command_;

@@ -81,6 +81,24 @@ TEST(WbcNode, AnswersEveryStateWithItsSeqAndItsGaitState) {
   EXPECT_EQ(h.solver_failures, 0u);
 }
 
+TEST(WbcNode, InLockstepAReSentStateGetsTheSameCommandWithoutASecondTick) {
+  // the plant re-sends the state it waits on; how many copies arrive must not change the run
+  WbcNode node = makeNode();
+  node.onSimClock(clock(true));
+  const msg::JointCommand first = node.onRobotState(standingState(1), kMs);
+  const msg::GaitState gait = node.gaitState();
+  msg::RobotState copy = standingState(1);
+  copy.header.seq = 42;  // the same tick, re-sent under a new seq
+  const msg::JointCommand again = node.onRobotState(copy, 2 * kMs);
+  EXPECT_EQ(again.state_seq, 42u);
+  EXPECT_EQ(again.torque, first.torque);
+  EXPECT_EQ(node.gaitState().state_seq, gait.state_seq) << "the gait did not tick again";
+  EXPECT_EQ(node.commandsOut(), 2u);
+  // the next tick is a new controller tick
+  EXPECT_EQ(node.onRobotState(standingState(2), 3 * kMs).state_seq, 2u);
+  EXPECT_EQ(node.gaitState().tick, 1u);
+}
+
 TEST(WbcNode, StandingTorquesHoldTheNominalPose) {
   WbcNode service = makeNode();
   const msg::JointCommand& cmd = service.onRobotState(standingState(1), kMs);

@@ -138,6 +138,7 @@ class WbcNode {
   ServiceMode mode_{ServiceMode::kStarting};
   std::string reason_{"no RobotState yet"};
   msg::JointCommand command_{};
+  bool answered_{false};  // command_ answers the tick of state_ (lockstep repeats)
   msg::GaitState gait_msg_{};
   Eigen::VectorXd q_, v_;
   std::int64_t last_state_wall_ns_{0};
