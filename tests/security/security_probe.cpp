@@ -14,10 +14,12 @@
 //                                [--timeout S]
 //       RobotState, JointCommand or LocomotionPlan samples with a known field pattern (every
 //       double of one array is kCanaryValue, header.source_id is "STRIDE-CANARY"), for the
-//       encryption test to look for on the wire. pub waits for a reader, then writes N samples;
-//       sub counts the canaries it receives and prints {"received": N}.
+//       encryption test to look for on the wire. pub waits for a reader, then writes at least N
+//       samples and on until the reader has left (or --timeout after its first write); sub counts
+//       the canaries it receives, leaves at N and prints {"received": N}.
 //
 // Exit codes: 0 done, 1 BusError (one line on stderr), 2 usage error.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -154,14 +156,22 @@ int runCanary(const Args& a, const bus::Topic<T>& topic) {
     fillCanary(m);
     const auto period =
         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / a.rate_hz));
+    // Write at least N, then on until the reader leaves (it does once it has counted N): a
+    // loaded run can still lose the first best-effort samples to a reader whose side of the
+    // match (or, with security, whose crypto tokens) lags (a cyclone -> cyclone run counted 43
+    // of 100), and the test is about what crosses the wire, not about best-effort delivery.
     int written = 0;
-    for (auto next = Clock::now(); written < a.count; next += period) {
+    long long matched_max = 0;
+    const auto stop_by = Clock::now() + timeout;
+    for (auto next = Clock::now(); Clock::now() < stop_by; next += period) {
       written += out.write(m) ? 1 : 0;
+      const long long matched = out.status().matched;
+      matched_max = std::max(matched_max, matched);
+      if (written >= a.count && matched == 0) break;
       std::this_thread::sleep_until(next);
     }
     std::this_thread::sleep_for(300ms);  // let the last samples (and their repairs) go out
-    std::printf("{\"written\": %d, \"matched\": %lld}\n", written,
-                static_cast<long long>(out.status().matched));
+    std::printf("{\"written\": %d, \"matched_max\": %lld}\n", written, matched_max);
     return 0;
   }
   bus::Reader<T> in(*p, topic);

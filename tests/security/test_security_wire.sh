@@ -73,8 +73,8 @@ run() {
       --topic "$topic" --dds "$sub" --domain "$domain" --count 50 --timeout 15 \
       >"$SEC_WORK/$tag.sub$i" 2>&1 &
     pids+=($!)
-    in_ns env "${env_of[@]}" STRIDE_SECURITY_IDENTITY="$pub_id" timeout 30 "$probe" canary pub \
-      --topic "$topic" --dds "$pub" --domain "$domain" --count 100 --rate 200 --timeout 15 \
+    in_ns env "${env_of[@]}" STRIDE_SECURITY_IDENTITY="$pub_id" timeout 45 "$probe" canary pub \
+      --topic "$topic" --dds "$pub" --domain "$domain" --count 50 --rate 200 --timeout 15 \
       >"$SEC_WORK/$tag.pub$i" 2>&1 &
     pids+=($!)
     i=$((i + 1))
