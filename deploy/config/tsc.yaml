@@ -59,9 +59,21 @@ external_wrench_observer:
   max_force: 300             # N
   max_torque: 100            # N m
 
+# Not in the paper: the controller's own stepper when plans are lost while walking (the planner
+# died, the link is cut; safety.plan_stale_s): footholds at the capture point predicted for the
+# touchdown (lateral: plus the offset of in-place stepping at step_width), the CoM on the linear
+# inverted pendulum over the stance foot; after `steps` steps it stands (docs/reliability.md)
+fallback_stepper:
+  steps: 2
+  step_width: 0.16       # m between the feet's centre lines (the walk's)
+  max_step_length: 0.3   # m along the stance foot's heading
+  max_step_width: 0.35   # m
+
 safety:
   state_stale_s: 0.05    # RobotState older than this → joint damping
   damping_kd: 2.0        # Nm s/rad
+  plan_stale_s: 0.15     # no plan newer than this (sim time since its observation) → plans lost:
+                         # finish the step on the last plan's horizon, then stand (docs/reliability.md)
   qp_dump_dir: /tmp      # failed QPs are written here as stride-qp problem files
   max_qp_dumps: 5
 

@@ -147,15 +147,18 @@ int runPlantService(const ServiceOptions& options, const model::RobotModel& robo
         end_reason = "interrupted";
         break;
       }
+      if (!ready && node.commandReady()) {
+        // an acker is gone (killed, or its link cut): the plant steps on without it, and the
+        // controller, whose plans stopped, stands (docs/reliability.md "Plans lost")
+        node.dropAcker(node.waitingFor(), sc.lockstep.timeout_s);
+        continue;  // wait again: the others, if any, still owe this tick
+      }
       if (!ready) {
         const std::string who = node.waitingFor();
-        end_reason = node.commandReady()
-                         ? "timeout: no LockstepAck for tick " +
-                               std::to_string(node.run().state().tick) + " from '" + who + "'"
-                         : "timeout: no JointCommand answering RobotState seq " +
-                               std::to_string(out.state_msg.header.seq) + " (tick " +
-                               std::to_string(node.run().state().tick) + ") from '" + who +
-                               "' within " + std::to_string(sc.lockstep.timeout_s) + " s";
+        end_reason = "timeout: no JointCommand answering RobotState seq " +
+                     std::to_string(out.state_msg.header.seq) + " (tick " +
+                     std::to_string(node.run().state().tick) + ") from '" + who + "' within " +
+                     std::to_string(sc.lockstep.timeout_s) + " s";
         std::fprintf(stderr, "stride-plant: lockstep %s\n", end_reason.c_str());
         exit_code = app::kExitLockstepTimeout;
         break;

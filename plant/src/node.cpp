@@ -112,7 +112,21 @@ void PlantNode::onDisturbance(const msg::Disturbance& d) {
 
 void PlantNode::onLockstepAck(const msg::LockstepAck& ack) {
   ++messages_in_;
+  const bool was_dropped = acks_.dropped(ack.service.view());
   acks_.receive(ack.tick, ack.service.view(), ack.next_tick);
+  if (was_dropped)
+    say("lockstep: '" + std::string(ack.service.view()) + "' acks again (tick " +
+        std::to_string(ack.tick) + ", next " + std::to_string(ack.next_tick) +
+        "): waiting for it again from then");
+}
+
+void PlantNode::dropAcker(const std::string& service, double waited_s) {
+  if (!acks_.drop(service)) return;
+  ++acks_dropped_;
+  say("lockstep: no LockstepAck from '" + service + "' for tick " +
+      std::to_string(run_.state().tick) + " (t = " + std::to_string(run_.state().time) +
+      " s) within " + std::to_string(waited_s) +
+      " s: stepping on without it until it acks again (docs/reliability.md)");
 }
 
 void PlantNode::onGaitState(const msg::GaitState& gait) {
@@ -316,6 +330,7 @@ RunSummary PlantNode::finish(double wall_seconds, const std::string& end_reason,
   summary.on_time_touchdowns = gait_.on_time_touchdowns;
   summary.late_touchdowns = gait_.late_touchdowns;
   summary.forced_touchdowns = gait_.forced_touchdowns;
+  summary.lockstep_acks_dropped = acks_dropped_;
   path = run_.writeSummary(summary);
   return summary;
 }

@@ -356,6 +356,7 @@ std::string ScenarioRun::writeSummary(const RunSummary& r) const {
                               {"max_peak_force_body_weights", max / weight}};
   }
   j["slips"] = r.slips;
+  j["lockstep_acks_dropped"] = r.lockstep_acks_dropped;
   j["max_slip_distance_m"] = r.max_slip_distance;
   {
     std::vector<double> errors;

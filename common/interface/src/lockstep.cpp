@@ -28,6 +28,14 @@ void AckGate::receive(std::uint64_t tick, std::string_view service, std::uint64_
   for (int i = 0; i < count_; ++i) {
     Entry& e = entries_[static_cast<std::size_t>(i)];
     if (e.name != service) continue;
+    if (e.dropped) {
+      // back after a drop (a restarted service): waited for from the tick it announces
+      e.dropped = false;
+      e.acked = tick;
+      e.any = true;
+      e.next_required = next_tick > tick ? next_tick : tick + 1;
+      return;
+    }
     if (!e.any || tick >= e.acked) {
       e.acked = tick;
       e.any = true;
@@ -40,8 +48,27 @@ void AckGate::receive(std::uint64_t tick, std::string_view service, std::uint64_
 
 bool AckGate::owes(int i, std::uint64_t tick) const {
   const Entry& e = entries_[static_cast<std::size_t>(i)];
+  if (e.dropped) return false;
   if (!e.any) return true;  // nothing heard yet: it owes the first tick the plant waits on
   return e.next_required <= tick && e.acked < tick;
+}
+
+bool AckGate::drop(std::string_view service) {
+  for (int i = 0; i < count_; ++i) {
+    Entry& e = entries_[static_cast<std::size_t>(i)];
+    if (e.name != service) continue;
+    e.dropped = true;
+    return true;
+  }
+  return false;
+}
+
+bool AckGate::dropped(std::string_view service) const {
+  for (int i = 0; i < count_; ++i) {
+    const Entry& e = entries_[static_cast<std::size_t>(i)];
+    if (e.name == service) return e.dropped;
+  }
+  return false;
 }
 
 bool AckGate::satisfied(std::uint64_t tick) const { return missing(tick).empty(); }

@@ -4,7 +4,11 @@
 //
 //   stride-wbc [--dds fast|cyclone|inproc] [--domain N] [--config deploy/config/tsc.yaml]
 //              [--gait deploy/config/gait.yaml] [--model URDF] [--duration SECONDS]
-//              [--scenario FILE (accepted, unused)] [--quiet]
+//              [--scenario FILE] [--faults TEXT]... [--plan-wait-timeout S] [--quiet]
+//
+// --scenario and --faults (or $STRIDE_LINK_FAULTS) give link faults on the plans it reads
+// (docs/bus.md "Link faults"); --plan-wait-timeout bounds, in lockstep, the wait for a plan the
+// planner announced (default 5 s; then it stops waiting until a plan comes: docs/reliability.md).
 //
 // Exit codes (stride/app/exit_codes.hpp): 0 stopped, 2 bad configuration, model, argument or DDS
 // vendor (one line naming the file, key and value).
@@ -23,9 +27,11 @@ int main(int argc, char** argv) {
   using namespace stride;
   app::CommandLine cli("stride-wbc",
                        "[--dds fast|cyclone|inproc] [--domain N] [--config FILE] [--gait FILE]\n"
-                       "                  [--model URDF] [--duration S] [--quiet]");
+                       "                  [--model URDF] [--duration S] [--scenario FILE]\n"
+                       "                  [--faults TEXT] [--plan-wait-timeout S] [--quiet]");
   cli.option("dds").option("domain").option("config").option("gait").option("model");
-  cli.option("duration").option("scenario").flag("quiet");
+  cli.option("duration").option("scenario").option("faults").option("plan-wait-timeout");
+  cli.flag("quiet");
   if (!cli.parse(argc, argv)) return cli.exitCode();
   const app::StopFlag stop;
 
@@ -35,6 +41,8 @@ int main(int argc, char** argv) {
   const std::string config_path = cli.value("config", app::configPath("tsc.yaml"));
   try {
     options.duration_s = cli.seconds("duration", 0.0);
+    options.plan_wait_timeout_s = cli.seconds("plan-wait-timeout", options.plan_wait_timeout_s);
+    options.faults = bus::loadLinkFaults(argc, argv);
     options.settings = wbc::loadTscSettings(config_path);
     options.gait =
         interface::loadGaitSettings(cli.value("gait", interface::defaultGaitConfigPath()));

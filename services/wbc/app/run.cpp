@@ -3,6 +3,7 @@
 #include <chrono>
 #include <iostream>
 
+#include "stride/bus/faults.hpp"
 #include "stride/interface/time.hpp"
 #include "stride/wbc/node.hpp"
 
@@ -14,7 +15,14 @@ int runWbcService(const RunOptions& options, const model::RobotModel& robot,
   using interface::wallNowNs;
   WbcNode node(robot, options.settings, options.gait);
   bus::Reader<msg::RobotState> state_in(participant, topics::kRobotState);
-  bus::Reader<msg::LocomotionPlan> plan_in(participant, topics::kLocomotionPlan);
+  // a faulty link on the plans (docs/bus.md "Link faults"; the MPC on another host)
+  bus::FaultyReader<msg::LocomotionPlan> plan_in(
+      participant, topics::kLocomotionPlan,
+      options.faults.find(topics::kLocomotionPlan.spec.name, bus::FaultSide::kReader, "wbc"));
+  // in lockstep a delayed plan is not awaited at the tick it announced (it is due later, or
+  // lost): the controller takes what the link has released by each tick's sim time, so such a run
+  // depends on the DDS timing too (docs/reliability.md)
+  const bool await_plans = !plan_in.faulty();
   bus::Reader<msg::VelocityCommand> command_in(participant, topics::kVelocityCommand);
   bus::Reader<msg::SimClock> clock_in(participant, topics::kSimClock);
   bus::Writer<msg::JointCommand> command_out(participant, topics::kJointCommand);
@@ -44,8 +52,9 @@ int runWbcService(const RunOptions& options, const model::RobotModel& robot,
   while (!(options.stop && options.stop->load())) {
     takeInputs();
     if (state_in.waitFor(state, std::chrono::milliseconds(2))) {
+      plan_in.advance(state.header.sim_time_ns);  // the link's sim clock (lockstep faults)
       takeInputs();  // a plan or command published for this tick
-      if (node.planMissingFor(state)) {
+      if (await_plans && node.planMissingFor(state)) {
         // lockstep: the planner announced a plan for an earlier tick; it is on its way
         ++plan_waits;
         const auto deadline =
@@ -57,9 +66,12 @@ int runWbcService(const RunOptions& options, const model::RobotModel& robot,
         }
         if (node.planMissingFor(state)) {
           ++plan_wait_timeouts;
+          node.planWaitTimedOut();
           std::cerr << "stride-wbc: lockstep: the plan announced for tick "
                     << "before " << state.tick << " did not come within "
-                    << options.plan_wait_timeout_s << " s; answering with the plan held\n";
+                    << options.plan_wait_timeout_s
+                    << " s; not waiting for plans until one comes (the held plan, then "
+                       "standing)\n";
         }
       }
       const msg::JointCommand& command = node.onRobotState(state, wallNowNs());
@@ -83,6 +95,8 @@ int runWbcService(const RunOptions& options, const model::RobotModel& robot,
         static_cast<double>(now - start_ns) * 1e-9 >= options.duration_s)
       break;
   }
+  if (plan_in.faulty())
+    (void)bus::writeFaultReport("wbc", {{plan_in.spec(), plan_in.faultCounters()}});
   const auto h = node.health();
   if (!options.quiet) {
     std::cerr << "stride-wbc: stopped: " << h.messages_in << " in, " << h.messages_out << " out, "
@@ -90,7 +104,8 @@ int runWbcService(const RunOptions& options, const model::RobotModel& robot,
               << node.workspace().qp_fallbacks << " QP hand-overs (active set to interior point), "
               << h.rejected_invalid << " rejected, " << node.plansRejected()
               << " stale plans rejected, " << plan_waits << " lockstep plan waits, "
-              << plan_wait_timeouts << " plan-wait timeouts, " << node.gait().steps
+              << plan_wait_timeouts << " plan-wait timeouts, " << node.planLosses()
+              << " plan losses, " << node.gait().steps
               << " steps, mode " << toString(node.mode()) << "\n";
   }
   return 0;

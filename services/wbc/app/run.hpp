@@ -5,6 +5,7 @@
 #include <atomic>
 
 #include "stride/bus/bus.hpp"
+#include "stride/bus/fault_config.hpp"
 #include "stride/interface/gait.hpp"
 #include "stride/model/robot_model.hpp"
 #include "stride/wbc/settings.hpp"
@@ -15,6 +16,7 @@ struct RunOptions {
   TscSettings settings{TscSettings::paperDefaults()};
   interface::GaitSettings gait {};
   double plan_wait_timeout_s{5.0};         // lockstep: bound on waiting for an announced plan
+  bus::LinkFaultSet faults{};              // link faults (stride::bus::loadLinkFaults)
   const std::atomic<bool>* stop{nullptr};  // ends the loop when set
   double duration_s{0.0};                  // wall-clock limit, 0: none
   bool quiet{false};

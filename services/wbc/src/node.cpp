@@ -68,6 +68,7 @@ WbcNode::WbcNode(const model::RobotModel& model, const TscSettings& settings,
 void WbcNode::setMode(ServiceMode mode, const char* why) {
   if (mode != mode_) {
     std::cerr << "stride-" << name_ << ": mode " << toString(mode_) << " -> " << toString(mode)
+              << " at t = " << ifc::toSeconds(last_state_sim_ns_) << " s"
               << (why[0] ? ": " : "") << why << "\n";
   }
   mode_ = mode;
@@ -105,8 +106,99 @@ void WbcNode::onPlan(const msg::LocomotionPlan& plan) {
   plan_schedule_.received(plan.observation_tick, plan.next_observation_tick);
 }
 
+void WbcNode::buildFallbackPlan(const ifc::GaitState& gait, ifc::TimeNs t) {
+  // The linear inverted pendulum over the stance foot c at the CoM's height h above it
+  // (ω² = g/h): per horizontal axis x(τ) = c + (x₀ − c) cosh ωτ + (ẋ₀/ω) sinh ωτ. The swing foot
+  // lands at the capture point ξ = x + ẋ/ω predicted for the scheduled touchdown,
+  // ξ(τ) = c + (ξ₀ − c) e^{ωτ}, which takes the CoM's speed out; laterally it lands outward of it
+  // by (w/2)(1 − tanh(ωT/2)), the offset of the LIP's in-place stepping orbit at width w
+  // (the CoM then sways between the feet instead of coming to rest over one).
+  const FallbackStepperSettings& fb = controller_.settings().fallback_stepper;
+  const model::RobotModel& robot = controller_.model();
+  const int st = gait.stance_foot, sw = 1 - st;
+  const Eigen::Vector3d c = ws_.X_WF[static_cast<std::size_t>(st)].translation;
+  const double yaw = gait.stance_foot_yaw;
+  const Eigen::Vector3d p0 = ws_.data.com, v0 = ws_.data.com_velocity;
+  const double g = -robot.gravity().z();
+  const double h = std::max(0.3, standing_height_);
+  const double omega = std::sqrt(g / h);
+  const double m = robot.totalMass();
+  ifc::Plan& plan = fallback_plan_;
+  plan.observation_time = t;
+  plan.horizon_start = t;
+  plan.knot_dt = 0.02;
+  const double to_touchdown = std::max(0.0, ifc::toSeconds(gait.planned_touchdown - t));
+  plan.knot_count = std::clamp(static_cast<int>(std::ceil((to_touchdown + 0.2) / 0.02)) + 1, 2,
+                               ifc::kMaxKnots);
+  const Eigen::Vector3d rpy(0.0, 0.0, yaw);
+  for (int k = 0; k < plan.knot_count; ++k) {
+    const double tau = k * plan.knot_dt, ch = std::cosh(omega * tau), sh = std::sinh(omega * tau);
+    ifc::PlanKnot& knot = plan.knots[static_cast<std::size_t>(k)];
+    for (int i = 0; i < 2; ++i) {
+      knot.com_position(i) = c(i) + (p0(i) - c(i)) * ch + v0(i) / omega * sh;
+      knot.com_velocity(i) = (p0(i) - c(i)) * omega * sh + v0(i) * ch;
+    }
+    knot.com_position.z() = c.z() + h;
+    knot.com_velocity.z() = 0.0;
+    knot.rpy = rpy;
+    knot.rpy_rate.setZero();
+    knot.foot_position = c;
+    knot.force = Eigen::Vector3d(m * omega * omega * (knot.com_position.x() - c.x()),
+                                 m * omega * omega * (knot.com_position.y() - c.y()), m * g);
+    knot.moment.setZero();
+    knot.stance_foot = st;
+  }
+  // the foothold: the capture point at the touchdown, plus the lateral offset, within reach
+  const double grow = std::exp(omega * to_touchdown);
+  Eigen::Vector2d xi = c.head<2>() + (p0.head<2>() + v0.head<2>() / omega - c.head<2>()) * grow;
+  const double side = sw == 1 ? 1.0 : -1.0;  // the left foot lands to the left
+  const double cy = std::cos(yaw), sy = std::sin(yaw);
+  const Eigen::Vector2d d = xi - c.head<2>();
+  double along = cy * d.x() + sy * d.y(), across = -sy * d.x() + cy * d.y();
+  across += side * 0.5 * fb.step_width *
+            (1.0 - std::tanh(0.5 * omega * gait.stance_duration));
+  along = std::clamp(along, -fb.max_step_length, fb.max_step_length);
+  across = side * std::clamp(side * across, 0.5 * fb.step_width, fb.max_step_width);
+  ifc::Footstep& step = plan.footsteps[0];
+  step.foot = sw;
+  step.position = Eigen::Vector3d(c.x() + cy * along - sy * across,
+                                  c.y() + sy * along + cy * across, c.z());
+  step.yaw = yaw;
+  step.normal = gait.stance_surface_normal;
+  step.touchdown = gait.planned_touchdown;
+  step.liftoff = gait.stance_start;
+  plan.footstep_count = 1;
+  plan.stance_foot = st;
+  plan.stance_duration = gait.stance_duration;
+  plan.stance_start = gait.stance_start;
+  plan.stance_end = gait.planned_touchdown;
+  plan.degraded = true;
+}
+
 bool WbcNode::planMissingFor(const msg::RobotState& state) const {
   return lockstep() && plan_schedule_.missingFor(state.tick);
+}
+
+void WbcNode::planWaitTimedOut() { plan_schedule_.reset(); }
+
+bool WbcNode::updatePlanFreshness(ifc::TimeNs t) {
+  const bool current = has_plan_ && t <= plan_.horizonEnd();
+  const bool fresh =
+      current && t - plan_.observation_time <=
+                     ifc::toNanoseconds(controller_.settings().safety.plan_stale_s);
+  if (has_plan_ && !fresh && !plans_lost_) {
+    plans_lost_ = true;
+    plans_lost_since_ = t;
+    steps_at_loss_ = gait_.state().steps;
+    ++plan_losses_;
+  } else if (plans_lost_ && fresh) {
+    plans_lost_ = false;
+    const double gap = ifc::toSeconds(t - plans_lost_since_);
+    plans_lost_seconds_ += gap;
+    std::cerr << "stride-" << name_ << ": plans back at t = " << ifc::toSeconds(t) << " s after "
+              << gap << " s without: walking as commanded again\n";
+  }
+  return fresh;
 }
 
 TscReference WbcNode::doubleSupportReference(const ifc::GaitState& gait, ifc::TimeNs t) {
@@ -191,8 +283,13 @@ const msg::JointCommand& WbcNode::onRobotState(const msg::RobotState& state, std
     standing_latched_ = true;
   }
 
+  // the plans: fresh while t is in the last plan's horizon and that plan is younger than
+  // safety.plan_stale_s. Without a fresh plan (the planner died, the link is cut) the controller's
+  // fallback stepper takes over: capture-point steps in place (buildFallbackPlan), then standing
+  // at a touchdown until a fresh plan comes (docs/reliability.md "Plans lost").
+  const bool plan_fresh = updatePlanFreshness(t);
+
   // the gait: contact events and the operator's request
-  const bool plan_current = has_plan_ && t <= plan_.horizonEnd();
   ifc::GaitInputs in;
   in.state_seq = state_.seq;
   in.tick = state_.tick;
@@ -205,9 +302,16 @@ const msg::JointCommand& WbcNode::onRobotState(const msg::RobotState& state, std
     in.sole_rotation[static_cast<std::size_t>(f)] = ws_.X_WF[static_cast<std::size_t>(f)].rotation;
   }
   in.command = commands_.at(t);
-  // without a current plan the gait stops at the next touchdown
-  if (!plan_current) in.command.gait = ifc::GaitRequest::kStand;
-  in.planner_ready = plan_current;
+  // without a fresh plan the gait does not start; while walking, the fallback stepper takes
+  // fallback_stepper.steps steps in place, then the gait stops at a touchdown
+  if (!plan_fresh) {
+    const bool more = plans_lost_ && gait_.state().steps - steps_at_loss_ <
+                                         static_cast<std::uint64_t>(
+                                             controller_.settings().fallback_stepper.steps);
+    in.command.vx = in.command.vy = in.command.yaw_rate = 0.0;
+    in.command.gait = more ? ifc::GaitRequest::kStep : ifc::GaitRequest::kStand;
+  }
+  in.planner_ready = plan_fresh;
   in.swing_target = tracker_.swingTarget();
   const ifc::GaitState& gait = gait_.update(in);
   {
@@ -240,14 +344,20 @@ const msg::JointCommand& WbcNode::onRobotState(const msg::RobotState& state, std
   // references: the plan on the gait's stance, or standing balance in double support
   bool tracking = false, no_plan = false;
   if (gait.singleSupport()) {
-    const ifc::TimeNs t_eval = plan_current || !has_plan_ ? t : plan_.horizonEnd();
-    const PlanStatus ps = has_plan_
-                              ? tracker_.evaluate(plan_, gait, t_eval, ws_, swing_shape_, ref_)
+    // the planner's plan while fresh, else the fallback stepper's
+    const ifc::Plan* tracked = plan_fresh ? &plan_ : nullptr;
+    if (!plan_fresh && plans_lost_) {
+      buildFallbackPlan(gait, t);
+      tracked = &fallback_plan_;
+    }
+    const PlanStatus ps = tracked
+                              ? tracker_.evaluate(*tracked, gait, t, ws_, swing_shape_, ref_)
                               : PlanStatus::kEmpty;
-    tracking = ps == PlanStatus::kOk && plan_current;
+    const bool on_plan = ps == PlanStatus::kOk;
+    tracking = on_plan && plan_fresh;
     no_plan = !tracking;
     const Vector6d& u_d = ref_.foot_wrench[static_cast<std::size_t>(gait.stance_foot)];
-    if (tracking && u_d(2) > 0.0 &&
+    if (on_plan && u_d(2) > 0.0 &&
         controller_.settings().plan_feedforward == TscSettings::PlanFeedforward::kContactWrench) {
       // what the planned contact wrench does in the QP's own model (no external wrench): the
       // push the planner was told of brings its share of the planned motion by itself
@@ -279,6 +389,14 @@ const msg::JointCommand& WbcNode::onRobotState(const msg::RobotState& state, std
   if (status == TscStatus::kSolved) {
     if (tracking) {
       setMode(ServiceMode::kTracking, "");
+    } else if (plans_lost_) {
+      ++fallbacks_;
+      setMode(ServiceMode::kNoPlan,
+              gait.singleSupport()
+                  ? "plans lost (none fresh within safety.plan_stale_s): capture-point steps, "
+                    "then standing"
+                  : "plans lost (none fresh within safety.plan_stale_s): standing until they "
+                    "return");
     } else if (no_plan) {
       ++fallbacks_;
       setMode(ServiceMode::kNoPlan, has_plan_ ? "plan expired while walking: stopping"

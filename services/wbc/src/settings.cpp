@@ -67,9 +67,15 @@ TscSettings readTscSettings(const app::ConfigFile& file) {
   r.readEnum("plan_feedforward", s.plan_feedforward,
              {{"planned_states", TscSettings::PlanFeedforward::kPlannedStates},
               {"contact_wrench", TscSettings::PlanFeedforward::kContactWrench}});
+  const app::ConfigNode fb = r.child("fallback_stepper");
+  fb.read("steps", s.fallback_stepper.steps, 0, 100);
+  fb.read("step_width", s.fallback_stepper.step_width, app::Bounds::closed(0.05, 0.6));
+  fb.read("max_step_length", s.fallback_stepper.max_step_length, app::Bounds::closed(0.0, 1.0));
+  fb.read("max_step_width", s.fallback_stepper.max_step_width, app::Bounds::closed(0.05, 1.0));
   const app::ConfigNode safety = r.child("safety");
   safety.read("state_stale_s", s.safety.state_stale_s, app::Bounds::closed(1e-4, 60.0));
   safety.read("damping_kd", s.safety.damping_kd, app::Bounds::closed(0.0, 1e4));
+  safety.read("plan_stale_s", s.safety.plan_stale_s, app::Bounds::closed(1e-3, 60.0));
   safety.read("qp_dump_dir", s.safety.qp_dump_dir);
   safety.read("max_qp_dumps", s.safety.max_qp_dumps, 0, 1000000);
   if (r.has("q_nominal")) {

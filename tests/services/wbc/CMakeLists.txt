@@ -36,3 +36,9 @@ if(TARGET stride-wbc AND TARGET stride-plant)
                   TIMEOUT 240)
   add_dependencies(test_wbc_lockstep_determinism stride-wbc stride-plant)
 endif()
+# plans lost mid-walk and back: plant, MPC and controller nodes in one process, lockstep, no bus
+if(TARGET stride::mpc_node AND TARGET stride::plant)
+  stride_add_test(NAME test_wbc_plan_loss SOURCES test_plan_loss.cpp
+                  LIBS stride::wbc stride::mpc_node stride::plant nlohmann_json::nlohmann_json
+                  KIND integration AREA wbc TIMEOUT 240)
+endif()

@@ -57,6 +57,10 @@ class PlantNode {
   void onJointCommand(const msg::JointCommand& command, interface::TimeNs now_wall);
   void onDisturbance(const msg::Disturbance& disturbance);
   void onLockstepAck(const msg::LockstepAck& ack);
+  /// Lockstep: the app waited `waited_s` for `service`'s ack of this tick in vain (the service
+  /// died, or its link is cut): step on without it, logged once, until it acks again.
+  void dropAcker(const std::string& service, double waited_s);
+  [[nodiscard]] std::uint64_t acksDropped() const { return acks_dropped_; }
   void onGaitState(const msg::GaitState& gait);
   void onPlan(const msg::LocomotionPlan& plan);
 
@@ -95,6 +99,7 @@ class PlantNode {
   PlantModel model_;
   ScenarioRun run_;
   interface::AckGate acks_;
+  std::uint64_t acks_dropped_{0};
   PlantCommand command_, incoming_, damping_;
   // lockstep: the seqs of the copies of this tick's state
   std::uint64_t first_seq_{0}, last_seq_{0};

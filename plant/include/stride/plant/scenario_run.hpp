@@ -90,6 +90,7 @@ struct RunSummary {
   uint64_t steps{0}, early_touchdowns{0}, on_time_touchdowns{0}, late_touchdowns{0},
       forced_touchdowns{0};
   std::vector<PlanRecord> plans;
+  uint64_t lockstep_acks_dropped{0};  // lockstep: ackers stepped on without (docs/reliability.md)
 };
 
 class ScenarioRun {

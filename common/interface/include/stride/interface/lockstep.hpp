@@ -53,6 +53,10 @@ class AckGate {
   [[nodiscard]] std::string_view missing(std::uint64_t tick) const;
   /// Whether service i owes `tick` (its announced next tick is at or before it).
   [[nodiscard]] bool owes(int i, std::uint64_t tick) const;
+  /// The plant gave up waiting for `service` (it died, or its link is cut): it owes nothing until
+  /// its next ack, which brings it back (a restarted planner). False for a name not on the list.
+  bool drop(std::string_view service);
+  [[nodiscard]] bool dropped(std::string_view service) const;
 
  private:
   struct Entry {
@@ -60,6 +64,7 @@ class AckGate {
     std::uint64_t next_required{0};  // the tick it owes next (0: the first tick it sees)
     std::uint64_t acked{0};          // the newest tick acked
     bool any{false};                 // acked at least once
+    bool dropped{false};             // not waited for until it acks again
   };
   std::array<Entry, kMaxServices> entries_{};
   int count_{0};

@@ -6,8 +6,11 @@
 //   kTracking      walking: a plan is tracked on the gait's stance                HEALTH_OK
 //   kStanding      double support: standing balance (no walk requested, or       HEALTH_OK
 //                  weight shift before the first lift-off)
-//   kNoPlan        walking but the plan expired or never came: the swing is       HEALTH_DEGRADED
-//                  finished at its last foothold, the torso held; then standing
+//   kNoPlan        plans lost: no plan newer than safety.plan_stale_s (or past     HEALTH_DEGRADED
+//                  the last plan's horizon): the step is finished on what is left
+//                  of the last plan (frozen at its horizon's end), then standing
+//                  until a fresh plan comes; walking then resumes as commanded.
+//                  Also: walking without any plan yet (a swing with no plan)
 //   kQpFallback    the QP failed: gravity compensation + joint damping            HEALTH_DEGRADED
 //   kInvalidState  the RobotState held NaN/inf or a bad quaternion: damping       HEALTH_DEGRADED
 //   kStateStale    no RobotState for safety.state_stale_s (realtime only): damping HEALTH_SAFE_STOP
@@ -65,6 +68,9 @@ class WbcNode {
   /// Lockstep only: true while a plan the planner announced for a tick before this state's has
   /// not arrived (the app waits for it, bounded, before calling onRobotState).
   [[nodiscard]] bool planMissingFor(const msg::RobotState& state) const;
+  /// Lockstep only: the app waited its bound for an announced plan that did not come (the planner
+  /// died). No plan is awaited again until one arrives; the plans-lost path takes over.
+  void planWaitTimedOut();
 
   /// A RobotState arrived at wall time now_ns. Always produces the command that answers it
   /// (state_seq = state.header.seq), also when the state is rejected; gaitState() is the gait
@@ -89,6 +95,13 @@ class WbcNode {
   [[nodiscard]] bool lockstep() const { return time_mode_ == interface::TimeMode::kLockstep; }
   [[nodiscard]] std::uint64_t commandsOut() const { return messages_out_; }
   [[nodiscard]] std::uint64_t plansRejected() const { return plans_rejected_; }
+  /// Times the plans were lost (fresh → none fresh), whether they are lost now, and the sim
+  /// seconds spent without them in the gaps that ended.
+  [[nodiscard]] std::uint64_t planLosses() const { return plan_losses_; }
+  [[nodiscard]] bool plansLost() const { return plans_lost_; }
+  /// The fallback stepper's plan of the last single-support tick without plans.
+  [[nodiscard]] const interface::Plan& fallbackPlan() const { return fallback_plan_; }
+  [[nodiscard]] double plansLostSeconds() const { return plans_lost_seconds_; }
 
   /// Counters of the bus endpoints (messages dropped by the bus's finite check, deadline misses),
   /// reported in ServiceHealth next to the node's own.
@@ -99,6 +112,10 @@ class WbcNode {
 
  private:
   void setMode(ServiceMode mode, const char* why);
+  /// Whether the held plan is fresh at t; counts a loss and logs a return.
+  bool updatePlanFreshness(interface::TimeNs t);
+  /// The fallback stepper's plan for this single-support tick (fallback_plan_).
+  void buildFallbackPlan(const interface::GaitState& gait, interface::TimeNs t);
   void fillCommand(const TscSolution& solution, std::uint64_t state_seq, std::int64_t sim_time_ns);
   void dampingCommand(std::uint64_t state_seq, std::int64_t sim_time_ns, msg::JointCommand& cmd);
   TscReference doubleSupportReference(const interface::GaitState& gait, interface::TimeNs t);
@@ -121,6 +138,12 @@ class WbcNode {
   interface::Plan plan_ {};
   bool has_plan_{false};
   interface::ScheduledInput plan_schedule_ {};
+  bool plans_lost_{false};
+  std::uint64_t steps_at_loss_{0};
+  interface::Plan fallback_plan_{};
+  interface::TimeNs plans_lost_since_{0};
+  std::uint64_t plan_losses_{0};
+  double plans_lost_seconds_{0.0};
   interface::VelocityCommandSchedule commands_ {};
   // standing
   double standing_height_{0.0};

@@ -53,8 +53,20 @@ struct WeightShiftSettings {
 struct SafetySettings {
   double state_stale_s{0.05};       // RobotState older than this (wall clock) → joint damping
   double damping_kd{2.0};           // joint damping of the safe command (Nm s/rad)
+  // plans older than this (sim time since the plan's observation) are lost: the gait finishes
+  // the step on the last plan's horizon and stands until a fresh plan comes (docs/reliability.md)
+  double plan_stale_s{0.15};
   std::string qp_dump_dir{"/tmp"};  // failed QPs are written here (empty: no dump)
   int max_qp_dumps{5};              // keep the disk bounded under repeated failures
+};
+
+/// The controller's own stepper when plans are lost while walking (docs/reliability.md "Plans
+/// lost"): capture-point steps in place, then standing.
+struct FallbackStepperSettings {
+  int steps{2};                // steps after the loss before standing (at a touchdown)
+  double step_width{0.16};     // m between the feet's centre lines (the walk's is about 0.16)
+  double max_step_length{0.3}; // m, |foothold − stance| along the stance foot's heading
+  double max_step_width{0.35}; // m, lateral, at most (at least half step_width)
 };
 
 struct TscSettings {
@@ -82,6 +94,7 @@ struct TscSettings {
   WeightShiftSettings weight_shift{};
   WrenchObserverSettings wrench_observer{};
   SafetySettings safety{};
+  FallbackStepperSettings fallback_stepper{};
 
   // Feedforward of the torso and centroidal tasks while tracking a plan (docs/wbc.md "Plan
   // feedforward"). kPlannedStates: p̈ᵈ and ω̇ᵈ differenced from the plan's knots, k̇_Gᵈ = 0 (the
