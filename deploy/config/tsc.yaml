@@ -64,7 +64,7 @@ external_wrench_observer:
 # touchdown (lateral: plus the offset of in-place stepping at step_width), the CoM on the linear
 # inverted pendulum over the stance foot; after `steps` steps it stands (docs/reliability.md)
 fallback_stepper:
-  steps: 2
+  steps: 1
   step_width: 0.16       # m between the feet's centre lines (the walk's)
   max_step_length: 0.3   # m along the stance foot's heading
   max_step_width: 0.35   # m

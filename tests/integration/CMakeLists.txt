@@ -20,3 +20,21 @@ foreach(case IN ITEMS ForwardAtThePapersSpeedForTwentySeconds SidewaysBackwardAn
 endforeach()
 # realtime is paced by the wall clock: it runs alone
 set_tests_properties(walking.RealtimeModeWalksTwentySeconds PROPERTIES RUN_SERIAL TRUE)
+
+# plans lost mid-walk over DDS: the MPC killed and restarted, realtime and lockstep
+# (tests/integration/test_plan_loss.cpp, docs/reliability.md "Plans lost")
+add_executable(test_plan_loss test_plan_loss.cpp)
+target_link_libraries(test_plan_loss PRIVATE stride::bus stride::test_support GTest::gtest
+                                             GTest::gtest_main)
+target_compile_definitions(test_plan_loss PRIVATE STRIDE_SOURCE_DIR="${STRIDE_SOURCE_DIR}"
+                                                  STRIDE_BINARY_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(test_plan_loss stride-plant stride-mpc stride-wbc stride-link-faults)
+foreach(case IN ITEMS RealtimeMpcKilledMidWalkTheRobotStandsAndWalksAgainAfterItsRestart
+                      LockstepMpcKilledThePlantStepsOnWithoutItsAckAndTheRobotStands)
+  add_test(NAME plan_loss.${case} COMMAND test_plan_loss --gtest_filter=PlanLoss.${case})
+  stride_label_test(plan_loss.${case} integration mpc)
+  set_tests_properties(plan_loss.${case} PROPERTIES TIMEOUT 300)
+endforeach()
+# realtime is paced by the wall clock: it runs alone
+set_tests_properties(plan_loss.RealtimeMpcKilledMidWalkTheRobotStandsAndWalksAgainAfterItsRestart
+                     PROPERTIES RUN_SERIAL TRUE)

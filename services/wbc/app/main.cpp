@@ -8,7 +8,7 @@
 //
 // --scenario and --faults (or $STRIDE_LINK_FAULTS) give link faults on the plans it reads
 // (docs/bus.md "Link faults"); --plan-wait-timeout bounds, in lockstep, the wait for a plan the
-// planner announced (default 5 s; then it stops waiting until a plan comes: docs/reliability.md).
+// planner announced (default 2 s, below the plant's 5 s lockstep timeout; then it stops waiting until a plan comes: docs/reliability.md).
 //
 // Exit codes (stride/app/exit_codes.hpp): 0 stopped, 2 bad configuration, model, argument or DDS
 // vendor (one line naming the file, key and value).

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 
 namespace stride::wbc {
@@ -24,6 +25,7 @@ void minimumJerk(double tau, double T, double& s, double& ds, double& dds) {
 }
 
 constexpr double kStandBlendDuration = 1.0;  // s to bring the CoM over the support after walking
+constexpr double kRecentreDuration = 2.0;    // s back over the centre after a stand on lost plans
 
 }  // namespace
 
@@ -216,15 +218,42 @@ TscReference WbcNode::doubleSupportReference(const ifc::GaitState& gait, ifc::Ti
     Eigen::Vector3d d = Eigen::Vector3d::Zero();
     d.head<2>() =
         controller_.settings().weight_shift.fraction * (foot_center - ref.com_position).head<2>();
+    // from where a stand after lost plans left the CoM (stand_offset_), to the shift's target
+    d.head<2>() -= stand_offset_;
+    ref.com_position.head<2>() += stand_offset_;
     ref.com_position += s * d;
     ref.com_velocity = ds * d;
     ref.com_acceleration = dds * d;
-  } else if (stand_blend_) {
+    return ref;
+  }
+  stand_offset_.setZero();
+  if (stand_offset_latched_.norm() > 0.0) {
+    // standing after lost plans: over the capture point of the last touchdown (clamped into the
+    // middle of the support), not over the support's centre: the CoM comes to rest without
+    // overshooting towards one foot, whose line-foot partner would then unload. Once at rest,
+    // back over the centre (minimum jerk, kRecentreDuration), as at start-up, so that a walk
+    // that resumes starts its weight shift from there.
+    const double since =
+        ifc::toSeconds(t - stand_blend_start_) - 0.5 * kStandBlendDuration;
+    double s = 0, ds = 0, dds = 0;
+    minimumJerk(since / kRecentreDuration, kRecentreDuration, s, ds, dds);
+    stand_offset_ = (1.0 - s) * stand_offset_latched_;
+    ref.com_position.head<2>() += stand_offset_;
+    if (!stand_blend_) {
+      ref.com_velocity.head<2>() -= ds * stand_offset_latched_;
+      ref.com_acceleration.head<2>() -= dds * stand_offset_latched_;
+    }
+    if (since >= kRecentreDuration) stand_offset_latched_.setZero();
+  }
+  if (stand_blend_) {
     // after walking: bring the CoM from where it was, at the speed it had, to over the support
     // and at the standing height, at rest (a quintic in each axis). A reference that starts at
     // rest asked the feet to stop 0.19 m/s of lateral CoM speed at K_D: a roll moment only
     // ±400 N of normal-force split could give, which lifted one foot and slammed it down.
-    const double T = kStandBlendDuration;
+    // (after lost plans: half the time, towards the capture point, so that the quintic does not
+    // swing the CoM past its target towards one foot; measured over kill times, docs/reliability.md)
+    const double T = stand_offset_.norm() > 0.0 || plans_lost_ ? 0.5 * kStandBlendDuration
+                                                                : kStandBlendDuration;
     const double s = std::clamp(ifc::toSeconds(t - stand_blend_start_) / T, 0.0, 1.0);
     const double s2 = s * s, s3 = s2 * s, s4 = s3 * s, s5 = s4 * s;
     // quintic Hermite basis: position and velocity at s = 0, rest at the target at s = 1
@@ -331,6 +360,17 @@ const msg::JointCommand& WbcNode::onRobotState(const msg::RobotState& state, std
     stand_blend_start_ = t;
     stand_blend_from_ = ws_.data.com;
     stand_blend_from_velocity_ = ws_.data.com_velocity;
+    stand_offset_latched_.setZero();
+    if (plans_lost_) {
+      const double omega = std::sqrt(-controller_.model().gravity().z() /
+                                     std::max(0.3, standing_height_));
+      const Eigen::Vector2d centre =
+          controller_.standingReference(ws_, standing_height_).com_position.head<2>();
+      const Eigen::Vector2d xi =
+          ws_.data.com.head<2>() + ws_.data.com_velocity.head<2>() / omega;
+      const double r = 0.25 * controller_.settings().fallback_stepper.step_width;
+      stand_offset_latched_ = (xi - centre).cwiseMax(-r).cwiseMin(r);
+    }
   }
   last_gait_mode_ = gait.mode;
   ifc::writeGaitState(gait, gait_msg_);

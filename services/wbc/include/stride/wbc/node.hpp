@@ -157,6 +157,10 @@ class WbcNode {
   Eigen::Vector3d stand_blend_from_{Eigen::Vector3d::Zero()};
   Eigen::Vector3d stand_blend_from_velocity_{Eigen::Vector3d::Zero()};
   bool stand_blend_{false};
+  // standing after lost plans: the CoM's target offset from the support centre (latched at the
+  // stand's start; carried into the next weight shift), and the one in use this tick
+  Eigen::Vector2d stand_offset_latched_{Eigen::Vector2d::Zero()};
+  Eigen::Vector2d stand_offset_{Eigen::Vector2d::Zero()};
   // outputs
   ServiceMode mode_{ServiceMode::kStarting};
   std::string reason_{"no RobotState yet"};

@@ -1,0 +1,168 @@
+// Plans lost mid-walk, over DDS (issues #14 §4 and #16 §1): stride-plant, stride-mpc and
+// stride-wbc as processes started by deploy/launch.sh, the MPC killed with SIGKILL mid-walk at
+// 0.4 m/s and restarted by the launcher's restart policy after a back-off; and the walk with the
+// MPC's plans behind a faulty link (the fault layer on the controller's plan reader, wall clock).
+// Each case reads the plant's summary and CSV log and the services' logs (docs/reliability.md).
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <regex>
+#include <string>
+#include <thread>
+
+#include "stride/bus/test_domains.hpp"
+#include "stride/test_support/run_log.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace ts = stride::test_support;
+constexpr auto kDomains = stride::bus::test_domains::kRemote;
+
+struct LaunchResult {
+  ts::LaunchRun launch;
+  std::string wbc_log, plant_log, launch_log;
+  ts::CsvTable csv;
+};
+
+// deploy/launch.sh with the given arguments in the background; after kill_after_s of wall time
+// (0: never) the MPC's current process gets SIGKILL.
+LaunchResult launchAndKill(const std::string& tag, int domain, const std::string& scenario_path,
+                  const std::string& args, double kill_after_s) {
+  LaunchResult r;
+  r.launch.scenario = fs::path(scenario_path).stem().string();
+  r.launch.folder = fs::temp_directory_path() / ("stride_" + tag);
+  fs::remove_all(r.launch.folder);
+  fs::create_directories(r.launch.folder);
+  const std::string src = STRIDE_SOURCE_DIR, bin = std::string(STRIDE_BINARY_DIR) + "/bin";
+  const fs::path logs = r.launch.folder / "logs";
+  std::string cmd = src + "/deploy/launch.sh --services plant,mpc,wbc --dds fast --domain " +
+                    std::to_string(domain) + " --bin " + bin + " --logs " + logs.string() +
+                    " --scenario " + scenario_path + " --arg plant=--log-dir=" +
+                    (r.launch.folder / "run").string() + " " + args + " > " +
+                    (r.launch.folder / "launch.out").string() + " 2>&1";
+  if (kill_after_s > 0.0) {
+    // the launcher in the background, the kill by the pid it recorded, then wait for the launcher
+    char kill_part[512];
+    std::snprintf(kill_part, sizeof kill_part,
+                  " & L=$!; sleep %.1f; P=$(awk '$1==\"mpc\" {p=$2} END {print p}' %s); "
+                  "[ -n \"$P\" ] && kill -KILL \"$P\"; wait $L",
+                  kill_after_s, (logs / "launch.pids").c_str());
+    cmd = "bash -c '" + std::regex_replace(cmd + kill_part, std::regex("'"), "'\\''") + "'";
+  }
+  r.launch.exit_status = std::system(cmd.c_str());
+  r.launch_log = ts::readFile((logs / "launch.log").string());
+  EXPECT_EQ(r.launch.exit_status, 0) << cmd << "\n" << r.launch_log;
+  r.wbc_log = ts::readFile((logs / "wbc.log").string());
+  r.plant_log = ts::readFile((logs / "plant.log").string());
+  const fs::path summary = r.launch.runFile("_summary.json");
+  EXPECT_TRUE(fs::exists(summary)) << summary;
+  r.launch.summary = ts::readJson(summary.string());
+  if (!r.launch.summary.is_null()) r.csv = ts::readCsv(r.launch.summary["csv"].get<std::string>());
+  return r;
+}
+
+// The sim time (s) in the first line of `log` that matches `pattern` with one captured number.
+double timeOf(const std::string& log, const std::string& pattern) {
+  std::smatch m;
+  if (!std::regex_search(log, m, std::regex(pattern))) return -1.0;
+  return std::stod(m[1].str());
+}
+
+int countOf(const std::string& log, const std::string& what) {
+  int n = 0;
+  for (auto at = log.find(what); at != std::string::npos; at = log.find(what, at + 1)) ++n;
+  return n;
+}
+
+// Standing in [t0, t1]: both feet loaded at every tick, the CoM at rest on average.
+void expectStanding(const ts::CsvTable& csv, double t0, double t1) {
+  const auto r = csv.values("right_fn", t0, t1), l = csv.values("left_fn", t0, t1);
+  ASSERT_FALSE(r.empty()) << "no rows in [" << t0 << ", " << t1 << "]";
+  int unloaded = 0;
+  for (std::size_t i = 0; i < r.size(); ++i) unloaded += r[i] < 30.0 || l[i] < 30.0;
+  EXPECT_EQ(unloaded, 0) << "ticks with a foot under 30 N in [" << t0 << ", " << t1 << "]";
+  EXPECT_LT(std::abs(ts::mean(csv.values("com_vx", t0, t1))), 0.03) << "at rest";
+}
+
+std::string scenarioWithLockstepTimeout(const std::string& tag, double timeout_s) {
+  const fs::path dir = fs::temp_directory_path() / ("stride_" + tag + "_scenario");
+  fs::create_directories(dir);
+  const fs::path out = dir / "walk_forward.yaml";
+  std::ofstream(out) << ts::readFile(std::string(STRIDE_SOURCE_DIR) +
+                                     "/deploy/scenarios/walk_forward.yaml")
+                     << "lockstep:\n  timeout_s: " << timeout_s << "\n";
+  return out.string();
+}
+
+TEST(PlanLoss, RealtimeMpcKilledMidWalkTheRobotStandsAndWalksAgainAfterItsRestart) {
+  // realtime, 24 s of sim time at 0.4 m/s; SIGKILL to the MPC after 6 s of wall time (the plant
+  // starts after discovery, so at about 5 s of sim time); the launcher restarts it after 6 s
+  const std::string scenario = std::string(STRIDE_SOURCE_DIR) + "/deploy/scenarios/walk_forward.yaml";
+  const LaunchResult r = launchAndKill(
+      "plan_loss_realtime", kDomains.first, scenario,
+      "--arg plant=--mode=realtime --arg plant=--duration=24 --restart mpc=on-failure:1 "
+      "--restart-backoff 6:6",
+      6.0);
+  const auto& s = r.launch.summary;
+  ASSERT_FALSE(s.is_null());
+  EXPECT_EQ(s["mode"].get<std::string>(), "realtime");
+  EXPECT_FALSE(s["fell"].get<bool>()) << s.dump(2);
+  EXPECT_EQ(s["end_reason"].get<std::string>(), "duration");
+  // the launcher saw the kill and restarted the MPC once
+  EXPECT_NE(r.launch_log.find("killed by SIGKILL"), std::string::npos) << r.launch_log;
+  EXPECT_NE(r.launch_log.find("restarted mpc"), std::string::npos) << r.launch_log;
+  // the controller: one loss, logged with its sim time, and the plans back
+  EXPECT_EQ(countOf(r.wbc_log, "plans lost (none fresh"), 1) << r.wbc_log;
+  EXPECT_EQ(countOf(r.wbc_log, "-> no_plan at t = "), 1) << r.wbc_log;
+  const double lost = timeOf(r.wbc_log, "-> no_plan at t = ([0-9.]+) s");
+  const double back = timeOf(r.wbc_log, "plans back at t = ([0-9.]+) s");
+  std::cout << "plans lost at " << lost << " s, back at " << back << " s (sim)\n";
+  ASSERT_GT(lost, 2.0) << "it walked before the kill";
+  ASSERT_GT(back, lost + 3.0) << r.wbc_log;
+  ASSERT_LT(back, 24.0 - 6.0) << "the restart came too late to see the walk again";
+  EXPECT_NE(r.wbc_log.find("1 plan losses"), std::string::npos) << r.wbc_log;
+  // standing within 2 s of the loss (measured: 1.2 s, the fallback stepper's steps), until the
+  // plans come back
+  expectStanding(r.csv, lost + 2.0, back);
+  // walking again, at the command within 15 %, from 3 s after the plans came back
+  const double vx = ts::mean(r.csv.values("com_vx", back + 3.0, 24.0));
+  EXPECT_NEAR(vx, 0.4, 0.06) << "forward speed after the restart";
+  std::cout << "forward speed after the restart: " << vx << " m/s\n";
+}
+
+TEST(PlanLoss, LockstepMpcKilledThePlantStepsOnWithoutItsAckAndTheRobotStands) {
+  // lockstep: the plant waits for the MPC's ack every 20 ticks. With the MPC dead it waits its
+  // lockstep.timeout_s (here 3 s), then steps on without it (logged, counted); the controller
+  // waits its plan-wait bound (1 s, below the plant's) for the plan announced, then stops waiting; the fallback
+  // stepper stands the robot. The restarted MPC acks again and the plant waits for it again.
+  const std::string scenario = scenarioWithLockstepTimeout("plan_loss_lockstep", 3.0);
+  const LaunchResult r = launchAndKill("plan_loss_lockstep", kDomains.first + 1, scenario,
+                              "--arg plant=--duration=16 --arg wbc=--plan-wait-timeout=1 "
+                              "--restart mpc=on-failure:1 --restart-backoff 8:8",
+                              3.0);
+  const auto& s = r.launch.summary;
+  ASSERT_FALSE(s.is_null());
+  EXPECT_FALSE(s["fell"].get<bool>()) << s.dump(2);
+  EXPECT_EQ(s["end_reason"].get<std::string>(), "duration");
+  EXPECT_EQ(s["lockstep_acks_dropped"].get<int>(), 1) << r.plant_log;
+  EXPECT_EQ(countOf(r.plant_log, "no LockstepAck from 'mpc'"), 1) << r.plant_log;
+  EXPECT_EQ(countOf(r.wbc_log, "plans lost (none fresh"), 1) << r.wbc_log;
+  const double lost = timeOf(r.wbc_log, "-> no_plan at t = ([0-9.]+) s");
+  const double back = timeOf(r.wbc_log, "plans back at t = ([0-9.]+) s");
+  std::cout << "plans lost at " << lost << " s, back at " << back << " s (sim)\n";
+  ASSERT_GT(lost, 1.0) << r.wbc_log;
+  if (back < 0) {
+    // the restart came after the run's end (a slow machine): it must still have stood
+    expectStanding(r.csv, lost + 2.0, 16.0);
+  } else {
+    EXPECT_NE(r.plant_log.find("'mpc' acks again"), std::string::npos) << r.plant_log;
+    expectStanding(r.csv, lost + 2.0, back);
+    if (back < 16.0 - 4.0) {
+      EXPECT_GT(ts::mean(r.csv.values("com_vx", back + 3.0, 16.0)), 0.3) << "walking again";
+    }
+  }
+}
+
+}  // namespace
