@@ -13,8 +13,11 @@ the service that owns the plan reader or writer, stride::bus::loadLinkFaults). W
 sweep is a cross: every delay at zero loss, every loss (of each kind) at zero delay, and every loss
 at 20 ms; with --grid every delay x loss pair. With --compensation-arg (e.g.
 "mpc=--delay-compensation") each point runs again with that argument. A point survives when the
-plant's summary says the run reached its duration without a fall. Costs: the mean forward speed's
-error against --vx, and the minimum torso height. The faults each service applied are read from
+plant's summary says the run reached its duration without a fall. A point *walks* when it
+survived, the whole-body controller never lost its plans (its "N plan losses" exit line: a stop on
+its fallback stepper survives without walking, docs/reliability.md) and, with --vx, the mean
+forward speed from 3 s on is within 15 % of it. Costs: the mean forward speed's error against --vx,
+and the minimum torso height. The faults each service applied are read from
 its $STRIDE_LOG_DIR/faults-<service>.json; a point whose faults no service reported is marked
 "not applied" (the services do not wire the layer yet), so the table never claims a tolerance that
 was not tested.
@@ -28,6 +31,7 @@ import datetime
 import glob
 import json
 import os
+import re
 import subprocess
 import sys
 
@@ -126,7 +130,7 @@ def fault_text(a, delay_ms, kind, loss):
     return f"{TOPIC}: {{{', '.join(parts)}}}"
 
 
-def mean_forward_speed(csv_path, t_from=1.0):
+def mean_forward_speed(csv_path, t_from=3.0):
     try:
         with open(csv_path) as f:
             rows = csv.DictReader(f)
@@ -179,17 +183,29 @@ def run_point(a, index, delay_ms, kind, loss, compensation):
             applied["delivered"] += c.get("delivered", 0)
             applied["dropped"] += c.get("dropped_loss", 0) + c.get("dropped_burst", 0) + c.get("dropped_overflow", 0)
     row["faults_applied"] = "yes" if applied["offered"] > 0 else "not applied"
+    losses = ""
+    try:
+        with open(os.path.join(logs, "wbc.log")) as f:
+            m = re.findall(r"(\d+) plan losses", f.read())
+            losses = int(m[-1]) if m else ""
+    except OSError:
+        pass
+    row["plan_losses"] = losses
     row["plans_offered"] = applied["offered"]
     row["plans_dropped"] = applied["dropped"]
     if summary is None:
-        row.update(judged="no", survived="", end_reason="no plant summary", fell="", sim_time_s="",
+        row.update(judged="no", survived="", walked="", end_reason="no plant summary", fell="",
+                   sim_time_s="",
                    min_torso_height_m="", vx_mean="", vx_error="")
         tail = "\n".join(proc.stdout.strip().splitlines()[-3:])
         print(f"  {name}: no plant summary (launch exit {proc.returncode}): {tail}", file=sys.stderr)
         return row
     vx = mean_forward_speed(summary.get("csv", ""))
     ended_ok = summary.get("end_reason") == "duration"
-    row.update(judged="yes", survived="yes" if ended_ok and not summary.get("fell") else "no",
+    survived = ended_ok and not summary.get("fell")
+    tracks = a.vx == 0 or (vx is not None and abs(vx - a.vx) <= 0.15 * abs(a.vx))
+    row.update(judged="yes", survived="yes" if survived else "no",
+               walked="yes" if survived and losses == 0 and tracks else "no",
                end_reason=summary.get("end_reason"), fell=summary.get("fell"),
                sim_time_s=round(summary.get("sim_time_s", 0.0), 3),
                min_torso_height_m=round(summary.get("min_torso_height_m", 0.0), 4),
@@ -198,9 +214,10 @@ def run_point(a, index, delay_ms, kind, loss, compensation):
     return row
 
 
-def largest(rows, key, where):
-    """The largest value up to which every run survived (the first failure ends the curve)."""
-    pts = sorted((r[key], r["survived"]) for r in rows if where(r) and r["judged"] == "yes")
+def largest(rows, key, where, col="survived"):
+    """The largest value up to which every run survived (or walked: col; the first failure ends
+    the curve)."""
+    pts = sorted((r[key], r[col]) for r in rows if where(r) and r["judged"] == "yes")
     if not pts:
         return "no point with its faults applied"
     best = None
@@ -217,23 +234,27 @@ def write_outputs(a, rows):
         w = csv.DictWriter(f, fieldnames=fields)
         w.writeheader()
         w.writerows(rows)
-    lines = ["| delay ms | loss | kind | compensation | faults | survived | end | min torso m | vx error m/s |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| delay ms | loss | kind | compensation | faults | plans dropped | survived | plan losses | walked | end | min torso m | vx m/s |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['delay_ms']:g} | {r['loss']:g} | {r['loss_kind']} | {r['compensation']} | "
-                     f"{r['faults_applied']} | {r['survived']} | {r['end_reason']} | "
-                     f"{r['min_torso_height_m']} | {r['vx_error']} |")
+                     f"{r['faults_applied']} | {r['plans_dropped']} of {r['plans_offered']} | {r['survived']} | "
+                     f"{r['plan_losses']} | {r['walked']} | {r['end_reason']} | "
+                     f"{r['min_torso_height_m']} | {r['vx_mean']} |")
     lines.append("")
     for comp in sorted({r["compensation"] for r in rows}):
         sub = [r for r in rows if r["compensation"] == comp and r["faults_applied"] == "yes"]
-        lines.append(f"compensation {comp}: largest delay survived at zero loss: "
-                     f"{largest(sub, 'delay_ms', lambda r: r['loss'] == 0)} (ms)")
-        for k in a.kinds:
-            lines.append(f"compensation {comp}: largest {k} loss survived at zero delay: "
-                         f"{largest(sub, 'loss', lambda r, k=k: r['loss_kind'] == k and r['delay_ms'] == 0)}")
+        for col in ("survived", "walked"):
+            lines.append(f"compensation {comp}: largest delay {col} at zero loss: "
+                         f"{largest(sub, 'delay_ms', lambda r: r['loss'] == 0, col)} (ms)")
+            for k in a.kinds:
+                for base in (0.0, 20.0):
+                    lines.append(f"compensation {comp}: largest {k} loss {col} at {base:g} ms: "
+                                 f"{largest(sub, 'loss', lambda r, k=k, b=base: r['loss_kind'] in (k, 'none') and r['delay_ms'] == b, col)}")
         goal = [r for r in sub if r["delay_ms"] == 20 and r["loss"] == 0.1 and r["loss_kind"] == "bernoulli"]
         lines.append(f"compensation {comp}: goal 20 ms one-way with 10 % loss: "
-                     f"{goal[0]['survived'] if goal else 'not run, or faults not applied'}")
+                     + (f"survived {goal[0]['survived']}, walked {goal[0]['walked']}" if goal
+                        else "not run, or faults not applied"))
     not_applied = sum(r["faults_applied"] != "yes" for r in rows)
     if not_applied:
         lines.append(f"{not_applied} of {len(rows)} points had no fault report: their faults were not applied, "

@@ -29,11 +29,15 @@ target_link_libraries(test_plan_loss PRIVATE stride::bus stride::test_support GT
 target_compile_definitions(test_plan_loss PRIVATE STRIDE_SOURCE_DIR="${STRIDE_SOURCE_DIR}"
                                                   STRIDE_BINARY_DIR="${CMAKE_BINARY_DIR}")
 add_dependencies(test_plan_loss stride-plant stride-mpc stride-wbc stride-link-faults)
-foreach(case IN ITEMS RealtimeMpcKilledMidWalkTheRobotStandsAndWalksAgainAfterItsRestart
-                      LockstepMpcKilledThePlantStepsOnWithoutItsAckAndTheRobotStands)
-  add_test(NAME plan_loss.${case} COMMAND test_plan_loss --gtest_filter=PlanLoss.${case})
-  stride_label_test(plan_loss.${case} integration mpc)
-  set_tests_properties(plan_loss.${case} PROPERTIES TIMEOUT 300)
+foreach(case IN ITEMS PlanLoss.RealtimeMpcKilledMidWalkTheRobotStandsAndWalksAgainAfterItsRestart
+                      PlanLoss.LockstepMpcKilledThePlantStepsOnWithoutItsAckAndTheRobotStands
+                      PlanLink.WalksWithTheMpcBehindTwentyMillisecondsAndTenPercentLoss
+                      PlanLink.BeyondThePlanTimeoutTheRobotStandsAndSaysWhy)
+  string(REPLACE "PlanLoss." "plan_loss." test_name ${case})
+  string(REPLACE "PlanLink." "plan_link." test_name ${test_name})
+  add_test(NAME ${test_name} COMMAND test_plan_loss --gtest_filter=${case})
+  stride_label_test(${test_name} integration mpc)
+  set_tests_properties(${test_name} PROPERTIES TIMEOUT 300)
 endforeach()
 # realtime is paced by the wall clock: it runs alone
 set_tests_properties(plan_loss.RealtimeMpcKilledMidWalkTheRobotStandsAndWalksAgainAfterItsRestart

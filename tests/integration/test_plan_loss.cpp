@@ -180,4 +180,54 @@ TEST(PlanLoss, LockstepMpcKilledThePlantStepsOnWithoutItsAckAndTheRobotStands) {
   }
 }
 
+TEST(PlanLink, WalksWithTheMpcBehindTwentyMillisecondsAndTenPercentLoss) {
+  // issue #14's goal point, inside the measured tolerance (docs/reliability.md "The plan link"):
+  // the fault layer on the controller's plan reader, in lockstep (sim-clock delays: the same
+  // plans are lost and delayed whatever the machine's load)
+  const std::string scenario =
+      std::string(STRIDE_SOURCE_DIR) + "/deploy/scenarios/walk_forward.yaml";
+  const LaunchResult r = launchAndKill(
+      "plan_link_inside", kDomains.first + 2, scenario,
+      "--arg plant=--duration=8 --faults 'stride/locomotion_plan: {delay_ms: 20, loss: 0.1, "
+      "seed: 1}'",
+      0.0);
+  const auto& s = r.launch.summary;
+  ASSERT_FALSE(s.is_null());
+  EXPECT_FALSE(s["fell"].get<bool>()) << s.dump(2);
+  EXPECT_EQ(s["end_reason"].get<std::string>(), "duration");
+  // the layer did its work: about a tenth of the plans dropped
+  const auto report = ts::readJson((r.launch.folder / "logs" / "faults-wbc.json").string());
+  ASSERT_FALSE(report.is_null()) << "no fault report from the controller";
+  const auto& c = report["links"][0]["counters"];
+  const double offered = c["offered"].get<double>(), dropped = c["dropped_loss"].get<double>();
+  EXPECT_GT(offered, 300.0) << c.dump();
+  EXPECT_NEAR(dropped / offered, 0.1, 0.05) << c.dump();
+  // it walked: no plan loss, the command's speed within 10 % from 3 s on (measured: see the doc)
+  EXPECT_NE(r.wbc_log.find(" 0 plan losses"), std::string::npos) << r.wbc_log;
+  const double vx = ts::mean(r.csv.values("com_vx", 3.0, 8.0));
+  EXPECT_NEAR(vx, 0.4, 0.04) << "forward speed behind the faulty link";
+  std::cout << "forward speed behind 20 ms and 10 % loss: " << vx << " m/s; dropped " << dropped
+            << " of " << offered << " plans\n";
+}
+
+TEST(PlanLink, BeyondThePlanTimeoutTheRobotStandsAndSaysWhy) {
+  // outside the tolerance: every plan arrives 200 ms old, past safety.plan_stale_s (0.15 s), so no
+  // plan is ever fresh: the walk never starts, the controller stands and reports the loss
+  const std::string scenario =
+      std::string(STRIDE_SOURCE_DIR) + "/deploy/scenarios/walk_forward.yaml";
+  const LaunchResult r = launchAndKill(
+      "plan_link_outside", kDomains.first + 3, scenario,
+      "--arg plant=--duration=8 --faults 'stride/locomotion_plan: {delay_ms: 200}'", 0.0);
+  const auto& s = r.launch.summary;
+  ASSERT_FALSE(s.is_null());
+  EXPECT_FALSE(s["fell"].get<bool>()) << s.dump(2);
+  EXPECT_EQ(s["end_reason"].get<std::string>(), "duration");
+  EXPECT_NE(r.wbc_log.find("plans lost (none fresh within safety.plan_stale_s): standing until "
+                           "they return"),
+            std::string::npos)
+      << r.wbc_log;
+  EXPECT_EQ(s["gait"]["steps"].get<int>(), 0) << s["gait"].dump();
+  expectStanding(r.csv, 1.0, 8.0);
+}
+
 }  // namespace

@@ -235,6 +235,28 @@ TEST(AckGate, WaitsForAServiceOnlyAtTheTicksItAnnounced) {
   EXPECT_THROW(gate.setServices(std::vector<std::string>(9, "x")), std::invalid_argument);
 }
 
+TEST(AckGate, ADroppedServiceOwesNothingUntilItAcksAgain) {
+  ifc::AckGate gate;
+  gate.setServices({"mpc", "wmg"});
+  gate.receive(0, "mpc", 20);
+  gate.receive(0, "wmg", 20);
+  EXPECT_FALSE(gate.satisfied(20));
+  EXPECT_FALSE(gate.drop("nobody"));
+  EXPECT_TRUE(gate.drop("mpc"));  // the plant gave up waiting for it (it died)
+  EXPECT_TRUE(gate.dropped("mpc"));
+  EXPECT_EQ(gate.missing(20), "wmg");  // the others are still waited for
+  gate.receive(20, "wmg", 40);
+  for (std::uint64_t t = 20; t < 40; ++t) EXPECT_TRUE(gate.satisfied(t)) << t;
+  // a restarted mpc acks the tick it saw: waited for again from the tick it announces
+  gate.receive(33, "mpc", 53);
+  EXPECT_FALSE(gate.dropped("mpc"));
+  EXPECT_FALSE(gate.satisfied(40));  // wmg
+  gate.receive(40, "wmg", 60);
+  EXPECT_TRUE(gate.satisfied(52));
+  EXPECT_FALSE(gate.satisfied(53));
+  EXPECT_EQ(gate.missing(53), "mpc");
+}
+
 TEST(ScheduledInput, ReportsAnAnnouncedMessageThatHasNotArrived) {
   ifc::ScheduledInput in;
   EXPECT_FALSE(in.missingFor(5));  // nothing announced yet
