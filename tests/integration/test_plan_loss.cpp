@@ -26,8 +26,8 @@ struct LaunchResult {
   ts::CsvTable csv;
 };
 
-// deploy/launch.sh with the given arguments in the background; after kill_after_s of wall time
-// (0: never) the MPC's current process gets SIGKILL.
+// deploy/launch.sh with the given arguments in the background; kill_after_s of wall time after the
+// controller started tracking plans (the walk began; 0: never) the MPC's process gets SIGKILL.
 LaunchResult launchAndKill(const std::string& tag, int domain, const std::string& scenario_path,
                   const std::string& args, double kill_after_s) {
   LaunchResult r;
@@ -44,11 +44,12 @@ LaunchResult launchAndKill(const std::string& tag, int domain, const std::string
                     (r.launch.folder / "launch.out").string() + " 2>&1";
   if (kill_after_s > 0.0) {
     // the launcher in the background, the kill by the pid it recorded, then wait for the launcher
-    char kill_part[512];
+    char kill_part[1024];
     std::snprintf(kill_part, sizeof kill_part,
-                  " & L=$!; sleep %.1f; P=$(awk '$1==\"mpc\" {p=$2} END {print p}' %s); "
+                  " & L=$!; for i in $(seq 1200); do grep -qs -- '-> tracking' %s && break; "
+                  "sleep 0.1; done; sleep %.1f; P=$(awk '$1==\"mpc\" {p=$2} END {print p}' %s); "
                   "[ -n \"$P\" ] && kill -KILL \"$P\"; wait $L",
-                  kill_after_s, (logs / "launch.pids").c_str());
+                  (logs / "wbc.log").c_str(), kill_after_s, (logs / "launch.pids").c_str());
     cmd = "bash -c '" + std::regex_replace(cmd + kill_part, std::regex("'"), "'\\''") + "'";
   }
   r.launch.exit_status = std::system(cmd.c_str());
@@ -108,14 +109,14 @@ std::string scenarioWithLockstepTimeout(const std::string& tag, double timeout_s
 }
 
 TEST(PlanLoss, RealtimeMpcKilledMidWalkTheRobotStandsAndWalksAgainAfterItsRestart) {
-  // realtime, 24 s of sim time at 0.4 m/s; SIGKILL to the MPC after 6 s of wall time (the plant
-  // starts after discovery, so at about 5 s of sim time); the launcher restarts it after 6 s
+  // realtime, 24 s of sim time at 0.4 m/s; SIGKILL to the MPC 4 s of wall time into the walk
+  // (at about 4.8 s of sim time); the launcher restarts it after 6 s
   const std::string scenario = std::string(STRIDE_SOURCE_DIR) + "/deploy/scenarios/walk_forward.yaml";
   const LaunchResult r = launchAndKill(
       "plan_loss_realtime", kDomains.first, scenario,
       "--arg plant=--mode=realtime --arg plant=--duration=24 --restart mpc=on-failure:1 "
       "--restart-backoff 6:6",
-      6.0);
+      4.0);
   const auto& s = r.launch.summary;
   ASSERT_FALSE(s.is_null());
   EXPECT_EQ(s["mode"].get<std::string>(), "realtime");
@@ -156,7 +157,7 @@ TEST(PlanLoss, LockstepMpcKilledThePlantStepsOnWithoutItsAckAndTheRobotStands) {
   const LaunchResult r = launchAndKill("plan_loss_lockstep", kDomains.first + 1, scenario,
                               "--arg plant=--duration=16 --arg wbc=--plan-wait-timeout=1 "
                               "--restart mpc=on-failure:1 --restart-backoff 8:8",
-                              3.0);
+                              2.0);
   const auto& s = r.launch.summary;
   ASSERT_FALSE(s.is_null());
   EXPECT_FALSE(s["fell"].get<bool>()) << s.dump(2);
