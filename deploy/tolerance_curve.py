@@ -5,7 +5,7 @@ compensation) and reports the largest delay and loss survived, as a table and a 
 
 usage: deploy/tolerance_curve.py [--scenario FILE] [--services plant,mpc,wbc] [--place SPEC]
            [--dds SPEC] [--domain ID] [--duration S] [--sim-duration S] [--delays MS,...] [--losses P,...]
-           [--kinds bernoulli,bursty] [--burst-length N] [--grid] [--vx M/S]
+           [--kinds bernoulli,bursty] [--burst-length N] [--grid] [--vx M/S] [--vx-from S]
            [--compensation-arg NAME=ARG] [--at reader|writer] [--seed N] [--out DIR] [--bin DIR]
 
 Every point is one launch (the faults go in as --faults 'stride/locomotion_plan: {...}', read by
@@ -16,7 +16,7 @@ at 20 ms; with --grid every delay x loss pair. With --compensation-arg (e.g.
 plant's summary says the run reached its duration without a fall. A point *walks* when it
 survived, the whole-body controller never lost its plans (its "N plan losses" exit line: a stop on
 its fallback stepper survives without walking, docs/reliability.md) and, with --vx, the mean
-forward speed from 3 s on is within 15 % of it. Costs: the mean forward speed's error against --vx,
+forward speed (from --vx-from s on) is within 15 % of it. Costs: the mean forward speed's error against --vx,
 and the minimum torso height. The faults each service applied are read from
 its $STRIDE_LOG_DIR/faults-<service>.json; a point whose faults no service reported is marked
 "not applied" (the services do not wire the layer yet), so the table never claims a tolerance that
@@ -69,6 +69,7 @@ def parse_args():
     p.add_argument("--burst-length", type=float, default=4.0, help="mean burst (samples) of bursty loss")
     p.add_argument("--grid", action="store_true")
     p.add_argument("--vx", type=float, default=0.0, help="commanded forward speed, m/s")
+    p.add_argument("--vx-from", type=float, default=1.0, help="sim time from which the speed is averaged, s")
     p.add_argument("--compensation-arg", default="", help="NAME=ARG that turns delay compensation on")
     p.add_argument("--at", default="reader", choices=["reader", "writer"])
     p.add_argument("--seed", type=int, default=1)
@@ -130,7 +131,7 @@ def fault_text(a, delay_ms, kind, loss):
     return f"{TOPIC}: {{{', '.join(parts)}}}"
 
 
-def mean_forward_speed(csv_path, t_from=3.0):
+def mean_forward_speed(csv_path, t_from=1.0):
     try:
         with open(csv_path) as f:
             rows = csv.DictReader(f)
@@ -200,7 +201,7 @@ def run_point(a, index, delay_ms, kind, loss, compensation):
         tail = "\n".join(proc.stdout.strip().splitlines()[-3:])
         print(f"  {name}: no plant summary (launch exit {proc.returncode}): {tail}", file=sys.stderr)
         return row
-    vx = mean_forward_speed(summary.get("csv", ""))
+    vx = mean_forward_speed(summary.get("csv", ""), a.vx_from)
     ended_ok = summary.get("end_reason") == "duration"
     survived = ended_ok and not summary.get("fell")
     tracks = a.vx == 0 or (vx is not None and abs(vx - a.vx) <= 0.15 * abs(a.vx))
@@ -234,13 +235,14 @@ def write_outputs(a, rows):
         w = csv.DictWriter(f, fieldnames=fields)
         w.writeheader()
         w.writerows(rows)
-    lines = ["| delay ms | loss | kind | compensation | faults | plans dropped | survived | plan losses | walked | end | min torso m | vx m/s |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| delay ms | loss | kind | compensation | faults | survived | end | min torso m | vx error m/s "
+             "| plans dropped | plan losses | walked | vx m/s |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['delay_ms']:g} | {r['loss']:g} | {r['loss_kind']} | {r['compensation']} | "
-                     f"{r['faults_applied']} | {r['plans_dropped']} of {r['plans_offered']} | {r['survived']} | "
-                     f"{r['plan_losses']} | {r['walked']} | {r['end_reason']} | "
-                     f"{r['min_torso_height_m']} | {r['vx_mean']} |")
+                     f"{r['faults_applied']} | {r['survived']} | {r['end_reason']} | "
+                     f"{r['min_torso_height_m']} | {r['vx_error']} | {r['plans_dropped']} of {r['plans_offered']} | "
+                     f"{r['plan_losses']} | {r['walked']} | {r['vx_mean']} |")
     lines.append("")
     for comp in sorted({r["compensation"] for r in rows}):
         sub = [r for r in rows if r["compensation"] == comp and r["faults_applied"] == "yes"]
@@ -248,12 +250,12 @@ def write_outputs(a, rows):
             lines.append(f"compensation {comp}: largest delay {col} at zero loss: "
                          f"{largest(sub, 'delay_ms', lambda r: r['loss'] == 0, col)} (ms)")
             for k in a.kinds:
-                for base in (0.0, 20.0):
-                    lines.append(f"compensation {comp}: largest {k} loss {col} at {base:g} ms: "
-                                 f"{largest(sub, 'loss', lambda r, k=k, b=base: r['loss_kind'] in (k, 'none') and r['delay_ms'] == b, col)}")
+                for base, at in ((0.0, "zero delay"), (20.0, "20 ms")):
+                    lines.append(f"compensation {comp}: largest {k} loss {col} at {at}: "
+                                 f"{largest(sub, 'loss', lambda r, k=k, b=base: r['loss_kind'] == k and r['delay_ms'] == b, col)}")
         goal = [r for r in sub if r["delay_ms"] == 20 and r["loss"] == 0.1 and r["loss_kind"] == "bernoulli"]
         lines.append(f"compensation {comp}: goal 20 ms one-way with 10 % loss: "
-                     + (f"survived {goal[0]['survived']}, walked {goal[0]['walked']}" if goal
+                     + (f"{goal[0]['survived']} (walked: {goal[0]['walked']})" if goal
                         else "not run, or faults not applied"))
     not_applied = sum(r["faults_applied"] != "yes" for r in rows)
     if not_applied:
