@@ -150,10 +150,10 @@ TEST(PlanLoss, RealtimeMpcKilledMidWalkTheRobotStandsAndWalksAgainAfterItsRestar
 
 TEST(PlanLoss, LockstepMpcKilledThePlantStepsOnWithoutItsAckAndTheRobotStands) {
   // lockstep: the plant waits for the MPC's ack every 20 ticks. With the MPC dead it waits its
-  // lockstep.timeout_s (here 3 s), then steps on without it (logged, counted); the controller
+  // lockstep.timeout_s (here 4 s), then steps on without it (logged, counted); the controller
   // waits its plan-wait bound (1 s, below the plant's) for the plan announced, then stops waiting; the fallback
   // stepper stands the robot. The restarted MPC acks again and the plant waits for it again.
-  const std::string scenario = scenarioWithLockstepTimeout("plan_loss_lockstep", 3.0);
+  const std::string scenario = scenarioWithLockstepTimeout("plan_loss_lockstep", 4.0);
   const LaunchResult r = launchAndKill("plan_loss_lockstep", kDomains.first + 1, scenario,
                               "--arg plant=--duration=16 --arg wbc=--plan-wait-timeout=1 "
                               "--restart mpc=on-failure:1 --restart-backoff 8:8",
@@ -169,12 +169,13 @@ TEST(PlanLoss, LockstepMpcKilledThePlantStepsOnWithoutItsAckAndTheRobotStands) {
   const double back = timeAfter(r.wbc_log, "plans back at t = ([0-9.]+) s", lost);
   std::cout << "plans lost at " << lost << " s, back at " << back << " s (sim)\n";
   ASSERT_GT(lost, 1.0) << r.wbc_log;
+  // the restart's back-off is wall time: where it lands in sim time depends on the machine
+  // (at a load of 26 the plant ran at 0.15 of real time and the plans were back 1 s after the loss)
   if (back < 0) {
-    // the restart came after the run's end (a slow machine): it must still have stood
-    expectStanding(r.csv, lost + 2.0, 16.0);
+    expectStanding(r.csv, lost + 2.0, 16.0);  // the restart came after the run's end
   } else {
     EXPECT_NE(r.plant_log.find("'mpc' acks again"), std::string::npos) << r.plant_log;
-    expectStanding(r.csv, lost + 2.0, back);
+    if (back > lost + 2.5) expectStanding(r.csv, lost + 2.0, back);
     if (back < 16.0 - 4.0) {
       EXPECT_GT(ts::mean(r.csv.values("com_vx", back + 3.0, 16.0)), 0.3) << "walking again";
     }
@@ -185,8 +186,8 @@ TEST(PlanLink, WalksWithTheMpcBehindTwentyMillisecondsAndTenPercentLoss) {
   // issue #14's goal point, inside the measured tolerance (docs/reliability.md "The plan link"):
   // the fault layer on the controller's plan reader, in lockstep (sim-clock delays: the same
   // plans are lost and delayed whatever the machine's load)
-  const std::string scenario =
-      std::string(STRIDE_SOURCE_DIR) + "/deploy/scenarios/walk_forward.yaml";
+  // (a 10 s lockstep bound: at a load of 26 the first RobotState took over 5 s to be answered)
+  const std::string scenario = scenarioWithLockstepTimeout("plan_link_inside", 10.0);
   const LaunchResult r = launchAndKill(
       "plan_link_inside", kDomains.first + 2, scenario,
       "--arg plant=--duration=8 --faults 'stride/locomotion_plan: {delay_ms: 20, loss: 0.1, "
@@ -214,8 +215,7 @@ TEST(PlanLink, WalksWithTheMpcBehindTwentyMillisecondsAndTenPercentLoss) {
 TEST(PlanLink, BeyondThePlanTimeoutTheRobotStandsAndSaysWhy) {
   // outside the tolerance: every plan arrives 200 ms old, past safety.plan_stale_s (0.15 s), so no
   // plan is ever fresh: the walk never starts, the controller stands and reports the loss
-  const std::string scenario =
-      std::string(STRIDE_SOURCE_DIR) + "/deploy/scenarios/walk_forward.yaml";
+  const std::string scenario = scenarioWithLockstepTimeout("plan_link_outside", 10.0);
   const LaunchResult r = launchAndKill(
       "plan_link_outside", kDomains.first + 3, scenario,
       "--arg plant=--duration=8 --faults 'stride/locomotion_plan: {delay_ms: 200}'", 0.0);
