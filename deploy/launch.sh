@@ -360,10 +360,9 @@ stop_all() {
 }
 
 # The services that take part in the plant's lockstep handshake with a LockstepAck (docs/gait.md
-# "Lockstep"): the plant waits for those of them that run. Only the MPC acks today; the baseline
-# planners (stride-wmg, stride-hlip) still plan on their own gait clock and send no ack (issue #13),
-# so waiting for them would stall every run at tick 0.
-LOCKSTEP_ACKERS=(mpc)
+# "Lockstep"): the plant waits for those of them that run. The planners: the MPC and the two
+# baselines (they share the MPC's planning protocol, stride/interface/planner_cycle.hpp).
+LOCKSTEP_ACKERS=(mpc wmg hlip)
 plant_ack_from() {
   local svc list=""
   for svc in "${LOCKSTEP_ACKERS[@]}"; do

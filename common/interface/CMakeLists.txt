@@ -8,7 +8,8 @@ add_library(stride_interface
   src/plan.cpp
   src/gait.cpp
   src/terrain.cpp
-  src/lockstep.cpp)
+  src/lockstep.cpp
+  src/planner_cycle.cpp)
 add_library(stride::interface ALIAS stride_interface)
 target_include_directories(stride_interface PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(stride_interface PUBLIC stride::msg stride::model Eigen3::Eigen

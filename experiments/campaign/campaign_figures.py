@@ -52,9 +52,13 @@ def body_z(w, x, y, z):
 
 
 def fig2(out, runs):
-    fig, axes = plt.subplots(1, len(runs), figsize=(max(6.5, 4.2 * len(runs)), 4.0), squeeze=False)
-    for ax, r in zip(axes[0], runs):
-        d = read_csv(r["csv"])
+    fig, axes = plt.subplots(1, len(runs), figsize=(max(6.5, 3.6 * len(runs) + 1.0), 3.6),
+                             squeeze=False, sharey=True, constrained_layout=True)
+    data = [read_csv(r["csv"]) for r in runs]
+    # one scale for every panel: the widest excursion of any run
+    x_lo = min(min(d["base_x"]) for d in data) - 0.4
+    x_hi = max(max(d["base_x"]) for d in data) + 0.4
+    for ax, r, d in zip(axes[0], runs, data):
         t = d["time"]
         last = -1.0
         cmap = plt.get_cmap("viridis")
@@ -68,16 +72,17 @@ def fig2(out, runs):
                     lw=2.5 if r["push_start"] <= ti < r["push_start"] + r["push_duration"] else 1.2)
             ax.plot([x0], [z0], "o", ms=2, color="k")
         ax.axhline(r["fall_height"], color="k", ls=":", lw=0.8)
-        ax.set_aspect("equal")
+        ax.set_xlim(x_lo, x_hi)
+        ax.set_ylim(0.0, 1.05)
+        ax.set_aspect("equal", adjustable="box")
         ax.set_xlabel("x (m)")
-        ax.set_ylabel("z (m)")
         verdict = "survives" if r.get("survived") else f"falls at {r.get('fall_time_s') or 0:.2f} s"
         ax.set_title(f"{LABELS.get(r['controller'], r['controller'])}: {verdict}", fontsize=10)
+    axes[0][0].set_ylabel("z (m)")
     sm = plt.cm.ScalarMappable(cmap="viridis", norm=plt.Normalize(0, runs[0]["end"]))
     fig.colorbar(sm, ax=axes[0].tolist(), label="t (s)", shrink=0.8)
     fig.suptitle("Fig. 2: the torso every 0.25 s under F_x = -50 N, tau_y = 20 N m\n"
                  "(side view; bold while the push acts; dotted: the 0.3 m fall height)", fontsize=9)
-    fig.subplots_adjust(top=0.80)
     path = os.path.join(out, "fig2_push_snapshots.png")
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -92,6 +97,8 @@ def fig4(out, runs):
         lab = LABELS.get(r["controller"], r["controller"])
         a.plot(d["time"], d["pitch"], color=c, label=lab)
         b.plot(d["time"], d["torso_height"], color=c, label=lab + " torso")
+        if "com_z" in d:
+            b.plot(d["time"], d["com_z"], color=c, ls="--", lw=0.9)
     shade_push(a, runs[0])
     shade_push(b, runs[0])
     a.axhline(1.3, color="k", ls=":", lw=0.8)
@@ -99,7 +106,7 @@ def fig4(out, runs):
     b.axhline(runs[0]["fall_height"], color="k", ls="--", lw=0.8)
     b.text(0.05, runs[0]["fall_height"] + 0.01, "fall: torso below 0.3 m", fontsize=8)
     a.set_ylabel("torso pitch (rad)")
-    b.set_ylabel("torso height (m)")
+    b.set_ylabel("torso (solid) and CoM (dashed) height (m)")
     b.set_xlabel("t (s)")
     a.legend(fontsize=8)
     a.set_title("Fig. 4: F_x = -50 N, tau_y = 20 N m from 1.0 s for 2.5 s (shaded)", fontsize=10)

@@ -1,9 +1,11 @@
 #!/usr/bin/python3
 """stride-campaign: the disturbance campaign of the paper's Sec. IV-C (issue #13).
 
-Runs scenarios over controllers in lockstep (the plant, the whole-body controller and, for the
-planners, the planner, as separate processes over DDS, started by deploy/launch.sh) and writes one
-results table. Every run is a persistent wrench at the robot, F_x along x and tau_y about y (the
+Runs scenarios over controllers in lockstep and writes one results table. A run is either the
+services as separate processes over DDS, started by deploy/launch.sh (--runner launch), or the same
+nodes in one process, stride-sim (--runner sim, the default: no discovery, no handshake latency,
+about twice the real-time factor); both run the plant, the whole-body controller and the planner
+in the same lockstep order. Every run is a persistent wrench at the robot, F_x along x and tau_y about y (the
 plant decides where it acts: see docs/plant.md), from --push-start for --push-duration while
 stepping in place (standing for "tsc"); the run ends at --end and survives when the torso height
 never drops below --fall-height.
@@ -45,16 +47,16 @@ if SOURCE_DIR.startswith("@"):  # run from the source tree, not the configured c
 
 CAMPAIGN_DOMAINS = (210, 214)  # stride/bus/test_domains.hpp: kCampaign
 
-# Each controller is the set of services launch.sh starts. "ready": False until full-body walking
-# lands (issue #11): the planners publish plans, but the whole-body controller does not walk them yet.
+# Each controller is the set of services launch.sh starts, or stride-sim's --planner. The planners
+# step in place (gait: step, the paper's push protocol); the TSC alone stands.
 CONTROLLERS = {
-    "tsc": {"services": ["plant", "wbc"], "ready": True,
+    "tsc": {"services": ["plant", "wbc"], "planner": "none", "gait": "auto",
             "label": "TSC alone (no planner)", "color": "tab:gray"},
-    "mpc": {"services": ["plant", "wbc", "mpc"], "ready": False,
+    "mpc": {"services": ["plant", "wbc", "mpc"], "planner": "mpc", "gait": "step",
             "label": "MPC (proposed)", "color": "tab:red"},
-    "wmg": {"services": ["plant", "wbc", "wmg"], "ready": False,
+    "wmg": {"services": ["plant", "wbc", "wmg"], "planner": "wmg", "gait": "step",
             "label": "WMG (Herdt 2010)", "color": "tab:green"},
-    "hlip": {"services": ["plant", "wbc", "hlip"], "ready": False,
+    "hlip": {"services": ["plant", "wbc", "hlip"], "planner": "hlip", "gait": "step",
              "label": "H-LIP (Xiong & Ames 2022)", "color": "tab:blue"},
 }
 
@@ -99,7 +101,7 @@ def run_key(fx, tau):
     return f"fx{fx:+09.3f}_tau{tau:+09.3f}"
 
 
-def scenario_text(args, fx, tau, stop_on_fall, log_decimation):
+def scenario_text(args, controller, fx, tau, stop_on_fall, log_decimation):
     return f"""# written by stride-campaign
 name: run
 duration: {args.end}
@@ -108,7 +110,7 @@ terrain: {{type: flat}}
 disturbances:
   - {{start: {args.push_start}, duration: {args.push_duration}, force: [{fx!r}, 0.0, 0.0], torque: [0.0, {tau!r}, 0.0]}}
 velocity_commands:
-  - {{time: 0.0, vx: 0.0, vy: 0.0, yaw_rate: 0.0}}
+  - {{time: 0.0, vx: 0.0, vy: 0.0, yaw_rate: 0.0, gait: {CONTROLLERS[controller]["gait"]}}}
 failure: {{torso_height_below: {args.fall_height}, stop_on_fall: {str(stop_on_fall).lower()}}}
 height_scan: {{enabled: false}}
 lockstep: {{timeout_s: 20.0, command_source: wbc}}
@@ -170,20 +172,26 @@ def execute_run(args, controller, fx, tau, domain, isolation, full_log=False):
     os.makedirs(folder)
     scenario = os.path.join(folder, "scenario.yaml")
     with open(scenario, "w") as f:
-        f.write(scenario_text(args, fx, tau, stop_on_fall=not full_log,
+        f.write(scenario_text(args, controller, fx, tau, stop_on_fall=not full_log,
                               log_decimation=args.log_decimation))
     wall_limit = max(60.0, 20.0 * args.end)
-    cmd = [os.path.join(SOURCE_DIR, "deploy", "launch.sh"),
-           "--services", ",".join(spec["services"]), "--dds", args.dds, "--domain", str(domain),
-           "--bin", BIN_DIR, "--logs", os.path.join(folder, "logs"), "--scenario", scenario,
-           "--arg", f"plant=--duration={args.end}",
-           "--arg", "plant=--log-dir=" + os.path.join(folder, "run"),
-           "--duration", str(wall_limit)]
+    if args.runner == "sim":
+        cmd = [os.path.join(BIN_DIR, "stride-sim"), "--scenario", scenario,
+               "--planner", spec["planner"], "--log-dir", os.path.join(folder, "run"),
+               "--duration", str(args.end), "--quiet"]
+    else:
+        cmd = [os.path.join(SOURCE_DIR, "deploy", "launch.sh"),
+               "--services", ",".join(spec["services"]), "--dds", args.dds, "--domain", str(domain),
+               "--bin", BIN_DIR, "--logs", os.path.join(folder, "logs"), "--scenario", scenario,
+               "--arg", f"plant=--duration={args.end}",
+               "--arg", "plant=--log-dir=" + os.path.join(folder, "run"),
+               "--duration", str(wall_limit)]
     if STOP.is_set():
         raise Interrupted()
     t0 = time.monotonic()
     with open(os.path.join(folder, "launch.out"), "w") as out:
-        proc = subprocess.Popen(isolation.wrap(cmd), stdout=out, stderr=subprocess.STDOUT)
+        wrapped = isolation.wrap(cmd) if args.runner == "launch" else cmd
+        proc = subprocess.Popen(wrapped, stdout=out, stderr=subprocess.STDOUT)
         PROCS.add(proc)
         if STOP.is_set():
             proc.terminate()
@@ -194,6 +202,7 @@ def execute_run(args, controller, fx, tau, domain, isolation, full_log=False):
         shutil.rmtree(folder, ignore_errors=True)
         raise Interrupted()
     result = {"controller": controller, "fx": fx, "tau": tau, "wall_s": round(wall, 3),
+              "runner": args.runner,
               "exit_status": proc.returncode, "full_log": full_log,
               "push_start": args.push_start, "push_duration": args.push_duration, "end": args.end,
               "fall_height": args.fall_height}
@@ -412,9 +421,6 @@ def controllers_of(args):
     for c in names:
         if c not in CONTROLLERS:
             raise CampaignError(f"--controllers: unknown controller '{c}' (known: {', '.join(CONTROLLERS)})")
-        if not CONTROLLERS[c]["ready"] and not args.allow_unready:
-            raise CampaignError(f"--controllers: '{c}' needs full-body walking (issue #11), which has "
-                                f"not landed; --allow-unready runs it anyway")
     if not names:
         raise CampaignError("--controllers: none given")
     return names
@@ -448,7 +454,7 @@ def save_json(path, data):
 
 
 def cmd_run(args):
-    controllers_of(argparse.Namespace(controllers=args.controller, allow_unready=args.allow_unready))
+    controllers_of(argparse.Namespace(controllers=args.controller))
     runner = Runner(args, 1)
     r = runner.run(args.controller, args.fx, args.tau, full_log=args.full_log)
     write_table(args.out)
@@ -464,8 +470,27 @@ def cmd_push(args):
     save_json(os.path.join(args.out, "push_paper.json"), results)
     for r in results:
         print(f"{r['controller']}: {'survived' if r.get('survived') else 'fell'} under (-50 N, 20 N m)"
-              f"; min torso height {r.get('min_torso_height_m')}")
+              f"; min torso height {r.get('min_torso_height_m')}, max |pitch| "
+              f"{r.get('max_abs_pitch_rad')} rad")
+    for line in push_claims(results):
+        print(line)
     return 0 if not runner.errors else 1
+
+
+def push_claims(results):
+    """The paper's cheap claims at (-50 N, 20 N m): the MPC survives, the baselines and the TSC
+    alone fall."""
+    lines = []
+    for r in results:
+        if r.get("status") != "ok":
+            continue
+        c = r["controller"]
+        want_survive = c == "mpc"
+        ok = bool(r["survived"]) == want_survive
+        what = "survives" if want_survive else "falls"
+        got = "survived" if r["survived"] else f"fell at {r['fall_time_s']:.2f} s"
+        lines.append(f"{'PASS' if ok else 'FAIL'}: {c} {what} under (-50 N, 20 N m) ({got})")
+    return lines
 
 
 def grid_points(args):
@@ -555,7 +580,7 @@ def cmd_jobs(args):
     common = [f"--out={args.out}", f"--push-start={args.push_start}", f"--push-duration={args.push_duration}",
               f"--end={args.end}", f"--fall-height={args.fall_height}", f"--dds={args.dds}",
               f"--domain={args.domain}", "--jobs=1", f"--isolate={args.isolate}",
-              f"--log-decimation={args.log_decimation}"] + (["--allow-unready"] if args.allow_unready else [])
+              f"--log-decimation={args.log_decimation}", f"--runner={args.runner}"]
     if args.keep_logs:
         common.append("--keep-logs")
     lines = []
@@ -576,7 +601,7 @@ def cmd_jobs(args):
 
 
 def cmd_ray(args):
-    controllers_of(argparse.Namespace(controllers=args.controller, allow_unready=args.allow_unready))
+    controllers_of(argparse.Namespace(controllers=args.controller))
     runner = Runner(args, 1 + math.ceil(math.log2(1.0 / args.resolution)))
     r = bisect_ray(args, runner.run, args.controller, ray_angles(args.rays)[args.ray])
     print(json.dumps(r))
@@ -615,6 +640,8 @@ def main(argv=None):
         sp.add_argument("--push-duration", type=float, default=2.5, help="s (default 2.5)")
         sp.add_argument("--end", type=float, default=6.5, help="s of sim time (default 6.5)")
         sp.add_argument("--fall-height", type=float, default=0.3, help="m: torso height of a fall (default 0.3)")
+        sp.add_argument("--runner", choices=["sim", "launch"], default="sim",
+                        help="stride-sim in one process (default) or the services over DDS (launch.sh)")
         sp.add_argument("--dds", default="cyclone", help="launch.sh --dds spec (default cyclone)")
         sp.add_argument("--domain", type=int, default=CAMPAIGN_DOMAINS[0], help="first DDS domain (default 210)")
         sp.add_argument("--jobs", type=int, default=2, help="runs at once (default 2)")
@@ -622,7 +649,6 @@ def main(argv=None):
                         help="each run in its own network namespace (default: when possible)")
         sp.add_argument("--log-decimation", type=int, default=10, help="plant CSV rows every N ticks")
         sp.add_argument("--keep-logs", action="store_true", help="keep every run's CSV log")
-        sp.add_argument("--allow-unready", action="store_true", help="run controllers that cannot walk yet")
 
     def box(sp):
         sp.add_argument("--rays", type=int, default=16, help="rays from the origin (default 16)")

@@ -1,7 +1,8 @@
 // stride-sim: the plant, the planner and the whole-body controller in one process, no bus, in
 // lockstep (stride/sim/loop.hpp). Writes the plant's CSV log, its events and its JSON summary.
 //
-//   stride-sim --scenario FILE [--planner mpc|none] [--log-dir DIR] [--duration S]
+//   stride-sim --scenario FILE [--planner mpc|wmg|hlip|none] [--planner-config FILE]
+//              [--log-dir DIR] [--duration S]
 //              [--tsc FILE] [--mpc FILE] [--gait FILE] [--model URDF] [--trace CSV]
 //              [--oracle-disturbance] [--oracle-disturbance-wbc] [--quiet]
 // --trace writes one row per control tick (references, wrenches, the observer's estimate and the
@@ -21,10 +22,16 @@ int main(int argc, char** argv) {
   using namespace stride;
   app::CommandLine cli(
       "stride-sim",
-      "--scenario FILE [--planner mpc|none] [--log-dir DIR] [--duration S]\n"
+      "--scenario FILE [--planner mpc|wmg|hlip|none] [--planner-config FILE]\n"
+      "                  [--log-dir DIR] [--duration S]\n"
       "                  [--tsc FILE] [--mpc FILE] [--gait FILE] [--model URDF] [--trace CSV]\n"
       "                  [--oracle-disturbance] [--oracle-disturbance-wbc] [--quiet]");
-  cli.option("scenario").option("planner").option("log-dir").option("duration").option("tsc");
+  cli.option("scenario")
+      .option("planner")
+      .option("planner-config")
+      .option("log-dir")
+      .option("duration")
+      .option("tsc");
   cli.option("mpc").option("gait").option("model").option("trace").flag("quiet").flag(
       "oracle-disturbance");
   cli.flag("oracle-disturbance-wbc");
@@ -37,13 +44,18 @@ int main(int argc, char** argv) {
     if (cli.has("log-dir")) options.scenario.log.folder = *cli.value("log-dir");
     if (cli.has("duration")) options.scenario.duration = cli.seconds("duration", 0.0, true);
     const std::string planner = cli.value("planner", "mpc");
-    if (planner == "mpc") {
-      options.planner = sim::Planner::kMpc;
-    } else if (planner == "none") {
-      options.planner = sim::Planner::kNone;
-    } else {
-      throw app::ConfigError("stride-sim: --planner = '" + planner + "': expected mpc or none");
+    bool known = false;
+    for (const sim::Planner p :
+         {sim::Planner::kMpc, sim::Planner::kWmg, sim::Planner::kHlip, sim::Planner::kNone}) {
+      if (planner == sim::toString(p)) {
+        options.planner = p;
+        known = true;
+      }
     }
+    if (!known)
+      throw app::ConfigError("stride-sim: --planner = '" + planner +
+                             "': expected mpc, wmg, hlip or none");
+    options.baseline_config = cli.value("planner-config", "");
     options.tsc = wbc::loadTscSettings(cli.value("tsc", app::configPath("tsc.yaml")));
     options.mpc = mpc::loadMpcSettings(cli.value("mpc", app::configPath("mpc.yaml")));
     options.gait =
@@ -62,7 +74,7 @@ int main(int argc, char** argv) {
     const sim::LoopResult r = sim::runLoop(options, *robot);
     std::fprintf(stderr,
                  "stride-sim: %s: sim %.3f s in %.3f s wall (x%.2f), fell %s, steps %llu, "
-                 "wbc QP failures %llu, mpc failures %llu, summary %s\n",
+                 "wbc QP failures %llu, planner failures %llu, summary %s\n",
                  options.scenario.name.c_str(), r.summary.sim_time, r.wall_seconds,
                  r.summary.sim_time / std::max(1e-9, r.wall_seconds), r.summary.fell ? "yes" : "no",
                  static_cast<unsigned long long>(r.summary.steps),

@@ -8,20 +8,65 @@
 #include "stride/interface/time.hpp"
 #include "stride/math/rotation.hpp"
 #include "stride/mpc/node.hpp"
+#include "stride/planners/baselines.hpp"
+#include "stride/planners/node.hpp"
 #include "stride/plant/node.hpp"
 #include "stride/wbc/node.hpp"
 
 namespace stride::sim {
 
+const char* toString(Planner planner) {
+  switch (planner) {
+    case Planner::kNone:
+      return "none";
+    case Planner::kMpc:
+      return "mpc";
+    case Planner::kWmg:
+      return "wmg";
+    case Planner::kHlip:
+      return "hlip";
+  }
+  return "none";
+}
+
+namespace {
+
+// The planner node of the run, whichever it is: the MPC and the LIP baselines have the same
+// message interface (stride/interface/planner_cycle.hpp).
+struct AnyPlanner {
+  std::optional<mpc::MpcNode> mpc;
+  std::unique_ptr<planners::LipPlanner> lip_planner;
+  std::optional<planners::LipPlannerNode> lip;
+  [[nodiscard]] bool any() const { return mpc || lip; }
+  template <class F>
+  decltype(auto) with(F&& f) {
+    return mpc ? f(*mpc) : f(*lip);
+  }
+};
+
+}  // namespace
+
 LoopResult runLoop(const LoopOptions& options, const model::RobotModel& robot) {
   plant::Scenario scenario = options.scenario;
   scenario.mode = plant::RunMode::kLockstep;
   scenario.lockstep.ack_from.clear();
-  if (options.planner == Planner::kMpc) scenario.lockstep.ack_from.push_back("mpc");
+  if (options.planner != Planner::kNone)
+    scenario.lockstep.ack_from.emplace_back(toString(options.planner));
   plant::PlantNode plant(scenario, robot);
   wbc::WbcNode wbc(robot, options.tsc, options.gait);
-  std::optional<mpc::MpcNode> planner;
-  if (options.planner == Planner::kMpc) planner.emplace(options.mpc, options.gait, robot);
+  AnyPlanner planner;
+  if (options.planner == Planner::kMpc) {
+    planner.mpc.emplace(options.mpc, options.gait, robot);
+  } else if (options.planner != Planner::kNone) {
+    const std::string name = toString(options.planner);
+    double rate_hz = 50.0;
+    planner.lip_planner = planners::makeBaseline(name,
+                                                 options.baseline_config.empty()
+                                                     ? planners::defaultBaselineConfig(name)
+                                                     : options.baseline_config,
+                                                 robot, rate_hz);
+    planner.lip.emplace(robot, *planner.lip_planner, options.gait, rate_hz);
+  }
 
   const auto t0 = std::chrono::steady_clock::now();
   const interface::TimeNs wall = 0;  // no wall clock: everything is lockstep
@@ -34,12 +79,12 @@ LoopResult runLoop(const LoopOptions& options, const model::RobotModel& robot) {
     plant.collectOutputs(force_state, 0.0, out);
     if (out.clock && !clock_sent) {
       wbc.onSimClock(out.clock_msg);
-      if (planner) planner->onSimClock(out.clock_msg);
+      if (planner.any()) planner.with([&](auto& p) { p.onSimClock(out.clock_msg); });
       clock_sent = true;
     }
     if (out.velocity) {
       wbc.onVelocityCommand(out.velocity_msg);
-      if (planner) planner->onVelocityCommand(out.velocity_msg);
+      if (planner.any()) planner.with([&](auto& p) { p.onVelocityCommand(out.velocity_msg); });
     }
     if (out.state) {
       out.state_msg.header.seq = ++seq;
@@ -98,19 +143,21 @@ LoopResult runLoop(const LoopOptions& options, const model::RobotModel& robot) {
     }
     plant.onGaitState(gait);
     // the planner, when it owes this tick
-    if (planner) {
-      if (options.oracle_disturbance) {
+    if (planner.any()) {
+      if (options.oracle_disturbance && planner.mpc) {
         const plant::Wrench w = plant.run().disturbanceAt(plant.run().state().time);
-        planner->setExternalWrench(w.force, w.torque);
+        planner.mpc->setExternalWrench(w.force, w.torque);
       }
-      planner->onRobotState(state, wall);
-      planner->onGaitState(gait);
-      if (planner->step(wall)) {
-        plan = planner->planMessage();
-        plan.header.seq = ++plan_seq;
-        plan_pending = true;
-        plant.onLockstepAck(planner->ackMessage());
-      }
+      planner.with([&](auto& p) {
+        p.onRobotState(state, wall);
+        p.onGaitState(gait);
+        if (p.step(wall)) {
+          plan = p.planMessage();
+          plan.header.seq = ++plan_seq;
+          plan_pending = true;
+          plant.onLockstepAck(p.ackMessage());
+        }
+      });
     }
     plant.onJointCommand(command, wall);
     if (!plant.commandReady() || !plant.acksReady()) {
@@ -130,9 +177,13 @@ LoopResult runLoop(const LoopOptions& options, const model::RobotModel& robot) {
                                 result.summary_path);
   result.wbc_qp_failures = wbc.workspace().qp_failures;
   result.wbc_fallbacks = wbc.health().fallbacks;
-  if (planner) {
-    result.mpc_solver_failures = static_cast<std::uint64_t>(planner->workspace().solver_failures);
-    result.mpc_fallbacks = planner->health().fallbacks;
+  if (planner.mpc) {
+    result.mpc_solver_failures =
+        static_cast<std::uint64_t>(planner.mpc->workspace().solver_failures);
+    result.mpc_fallbacks = planner.mpc->health().fallbacks;
+  } else if (planner.lip) {
+    result.mpc_solver_failures = planner.lip->counters().failed_plans;
+    result.mpc_fallbacks = planner.lip->health().fallbacks;
   }
   return result;
 }

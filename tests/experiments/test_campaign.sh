@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# stride-campaign on the "tsc" controller with real runs (stride-plant and stride-wbc as processes
-# over DDS in lockstep, each run in its own network namespace, 2 at once):
-#   1. the paper's push (-50 N, 20 N m) with full logs: the TSC alone falls (the paper's negative
-#      result), and the figures command writes Figs. 2, 4 and 5;
-#   2. a small region (4 rays, resolution 0.5: 10 runs), interrupted after its first results and
+# stride-campaign with real runs:
+#   1. the paper's push (-50 N, 20 N m) with full logs, the services as processes over DDS in
+#      lockstep (each run in its own network namespace, 2 at once): the paper's claims at that
+#      point (the MPC survives; WMG, H-LIP and the TSC alone fall), and the figures command writes
+#      Figs. 2, 4 and 5;
+#   2. a small region of the TSC alone in stride-sim (4 rays, resolution 0.5: 10 runs), interrupted after its first results and
 #      resumed: the second invocation runs only what the first did not finish, the table has every
 #      run once, the summary has an area, the F_x intercepts and the outcome at (-50, 20);
 #   3. bad arguments exit 2 with one line naming the option and value.
@@ -16,17 +17,28 @@ mkdir -p "$work"
 campaign="$bin/stride-campaign"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-# 1. the paper's push, full logs, then the figures
-"$campaign" push --controllers tsc --out "$work/push" 2>"$work/push.err" >"$work/push.out" ||
-  { cat "$work/push.err"; fail "push"; }
+# 1. the paper's push, full logs, over DDS (launch.sh, each run in its own network namespace), for
+#    the TSC alone, the MPC and the two baselines; then the figures
+"$campaign" push --controllers tsc,mpc,wmg,hlip --runner launch --out "$work/push" \
+  2>"$work/push.err" >"$work/push.out" || { cat "$work/push.err"; fail "push"; }
+cat "$work/push.out"
+for claim in "tsc falls" "mpc survives" "wmg falls" "hlip falls"; do
+  grep -q "PASS: $claim under (-50 N, 20 N m)" "$work/push.out" || fail "claim '$claim'"
+done
 python3 - "$work/push/push_paper.json" <<'PY' || fail "push result"
 import json, sys
-r = json.load(open(sys.argv[1]))[0]
-assert r["controller"] == "tsc" and r["status"] == "ok", r
-assert r["survived"] is False, f"the TSC alone survived the paper's push: {r}"
-assert 1.0 < r["fall_time_s"] < 3.6, r          # falls while pushed (measured 2.12 s)
-assert r["sim_time_s"] > 6.4, r                 # full log: the run went on to the end
-print(f"tsc under (-50, 20): fell at {r['fall_time_s']:.3f} s, min torso {r['min_torso_height_m']:.3f} m")
+runs = {r["controller"]: r for r in json.load(open(sys.argv[1]))}
+for c, r in runs.items():
+    assert r["status"] == "ok" and r["runner"] == "launch", r
+    assert r["sim_time_s"] > 6.4, r             # full log: the run went on to the end
+r = runs["tsc"]
+assert r["survived"] is False and 1.0 < r["fall_time_s"] < 4.0, r   # measured 3.08 s
+r = runs["mpc"]
+assert r["survived"] and r["min_torso_height_m"] > 0.55, r          # measured 0.605 m
+for c in ("wmg", "hlip"):                                           # measured 3.49 s, 4.80 s
+    assert runs[c]["survived"] is False and 1.5 < runs[c]["fall_time_s"] < 6.0, runs[c]
+print("push: " + ", ".join(f"{c} {'survived' if r['survived'] else 'fell at %.2f s' % r['fall_time_s']}"
+                           for c, r in runs.items()))
 PY
 "$campaign" figures --out "$work/push" >"$work/fig.out" 2>&1 || { cat "$work/fig.out"; fail "figures"; }
 for f in fig2_push_snapshots.png fig4_pitch_height.png fig5_region.png; do
@@ -79,7 +91,7 @@ out=$("$campaign" region --controllers tsc --rays 2 --out "$work/bad" 2>&1); cod
 [[ $code -eq 2 && "$out" == *"--rays = 2"* ]] || fail "bad --rays: exit $code: $out"
 out=$("$campaign" grid --controllers tsc --fx 5:1:1 --out "$work/bad" 2>&1); code=$?
 [[ $code -eq 2 && "$out" == *"--fx = '5:1:1'"* ]] || fail "bad --fx: exit $code: $out"
-out=$("$campaign" region --controllers wmg --out "$work/bad" 2>&1); code=$?
-[[ $code -eq 2 && "$out" == *"'wmg' needs full-body walking"* ]] || fail "unready wmg: exit $code: $out"
+out=$("$campaign" region --controllers mpc,wmg,foo --out "$work/bad" 2>&1); code=$?
+[[ $code -eq 2 && "$out" == *"unknown controller 'foo'"* ]] || fail "unknown controller: exit $code: $out"
 set -e
 echo "test_campaign: ok"

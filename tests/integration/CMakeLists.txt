@@ -42,3 +42,19 @@ endforeach()
 # realtime is paced by the wall clock: it runs alone
 set_tests_properties(plan_loss.RealtimeMpcKilledMidWalkTheRobotStandsAndWalksAgainAfterItsRestart
                      PROPERTIES RUN_SERIAL TRUE)
+
+# The baselines on the full robot (issue #13): plant, WMG or H-LIP, and the whole-body controller.
+if(TARGET stride-wmg AND TARGET stride-hlip)
+  add_executable(test_baselines test_baselines.cpp)
+  target_link_libraries(test_baselines PRIVATE stride::bus stride::test_support GTest::gtest
+                                               GTest::gtest_main)
+  target_compile_definitions(test_baselines PRIVATE STRIDE_SOURCE_DIR="${STRIDE_SOURCE_DIR}"
+                                                    STRIDE_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  add_dependencies(test_baselines stride-plant stride-wmg stride-hlip stride-wbc)
+  foreach(case IN ITEMS WmgWalksThePapersSpeedForTwentySeconds
+                        HlipWalksThePapersSpeedForTwentySeconds BothFallUnderThePapersPushWhileStepping)
+    add_test(NAME baselines.${case} COMMAND test_baselines --gtest_filter=Baselines.${case})
+    stride_label_test(baselines.${case} integration planners)
+    set_tests_properties(baselines.${case} PROPERTIES TIMEOUT 600)
+  endforeach()
+endif()

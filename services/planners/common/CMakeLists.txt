@@ -16,12 +16,12 @@ if(TARGET stride::model AND TARGET stride::msg)
   add_library(stride_planners_node src/robot.cpp src/plan_message.cpp src/node.cpp)
   add_library(stride::planners_node ALIAS stride_planners_node)
   target_link_libraries(stride_planners_node PUBLIC stride::planners stride::model stride::msg
-                                                    stride::math)
+                                                    stride::math stride::interface)
 endif()
 
 # the app: the bus loop and main shared by stride-wmg and stride-hlip
 if(TARGET stride::planners_node AND TARGET stride::bus)
   add_library(stride_planners_app src/app.cpp)
   add_library(stride::planners_app ALIAS stride_planners_app)
-  target_link_libraries(stride_planners_app PUBLIC stride::planners_node stride::bus)
+  target_link_libraries(stride_planners_app PUBLIC stride::planners_node stride::bus stride::app)
 endif()

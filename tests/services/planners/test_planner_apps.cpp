@@ -39,14 +39,31 @@ msg::RobotState standingState(std::int64_t sim_time_ns) {
   for (int i = 0; i < 4; ++i) s.base_orientation[static_cast<std::size_t>(i)] = q(3 + i);
   for (int j = 0; j < 18; ++j) s.joint_position[static_cast<std::size_t>(j)] = q(7 + j);
   s.foot_contact = {true, true};
+  s.tick = static_cast<std::uint64_t>(sim_time_ns / 1'000'000);
   return s;
 }
 
+// What the controller publishes with each state it answers: here standing (the planner plans
+// from the first lift-off of the weight shift to come).
+msg::GaitState standingGait(const msg::RobotState& state) {
+  msg::GaitState g;
+  g.header.sim_time_ns = state.header.sim_time_ns;
+  g.tick = state.tick;
+  g.mode = msg::GaitMode::GAIT_STANDING;
+  g.stance_duration = 0.38;
+  g.stance_surface_normal = {0.0, 0.0, 1.0};
+  return g;
+}
+
+// In realtime (this test): its LockstepAck writer is there but sends nothing, so it is not checked
+// here; the lockstep walks (tests/integration) wait on its acks.
 sc::ServiceContract plannerContract(const std::string& name) {
   return {name,
           {{"stride/locomotion_plan", sc::Direction::kPublishes},
            {"stride/service_health", sc::Direction::kPublishes},
            {"stride/robot_state", sc::Direction::kSubscribes},
+           {"stride/gait_state", sc::Direction::kSubscribes},
+           {"stride/sim_clock", sc::Direction::kSubscribes},
            {"stride/velocity_command", sc::Direction::kSubscribes}}};
 }
 
@@ -69,6 +86,8 @@ TEST_P(PlannerApp, KeepsItsContractAndPlansForEachRobotState) {
       {.vendor = c.vendor, .domain_id = c.domain, .name = c.planner + "-app-test"});
   bus::Writer<msg::RobotState> state_out(*participant, bus::topics::kRobotState);
   bus::Writer<msg::VelocityCommand> command_out(*participant, bus::topics::kVelocityCommand);
+  bus::Writer<msg::GaitState> gait_out(*participant, bus::topics::kGaitState);
+  bus::Writer<msg::SimClock> clock_out(*participant, bus::topics::kSimClock);
   bus::Reader<msg::LocomotionPlan> plan_in(*participant, bus::topics::kLocomotionPlan);
   std::mutex mutex;
   std::vector<msg::LocomotionPlan> plans;
@@ -85,6 +104,10 @@ TEST_P(PlannerApp, KeepsItsContractAndPlansForEachRobotState) {
   ASSERT_GE(state_out.status().matched, 1) << "never subscribed, see " << logFile();
   ASSERT_GE(plan_in.status().matched, 1) << "never published, see " << logFile();
 
+  msg::SimClock clock;  // realtime: the planner runs at its rate of wall time
+  clock.lockstep = false;
+  clock.step_s = 0.001;
+  ASSERT_TRUE(clock_out.write(clock));
   msg::VelocityCommand cmd;
   cmd.vx = 0.4;
   ASSERT_TRUE(command_out.write(cmd));
@@ -96,7 +119,9 @@ TEST_P(PlannerApp, KeepsItsContractAndPlansForEachRobotState) {
   const auto start = std::chrono::steady_clock::now();
   std::thread feeder([&] {
     for (int i = 0; feeding; ++i) {
-      if (!state_out.write(standingState(static_cast<std::int64_t>(i) * 5'000'000))) break;
+      const msg::RobotState s = standingState(static_cast<std::int64_t>(i) * 5'000'000);
+      if (i % 20 == 0) (void)clock_out.write(clock);  // a late-matched reader gets it too
+      if (!gait_out.write(standingGait(s)) || !state_out.write(s)) break;
       if (i == 0) first_seq = state_out.lastSeq();
       ++states;
       std::this_thread::sleep_until(start + (i + 1) * 5ms);
@@ -163,7 +188,7 @@ TEST_P(PlannerApp, BadInputExitsTwoNamingFileKeyAndValue) {
   EXPECT_NE(text.find("--rate = '-3'"), std::string::npos) << text;
   std::tie(code, text) = run("--bogus 1");
   EXPECT_EQ(code, 2) << text;
-  EXPECT_NE(text.find("'--bogus': unknown option"), std::string::npos) << text;
+  EXPECT_NE(text.find("unknown argument '--bogus'"), std::string::npos) << text;
   std::tie(code, text) = run("--config /nonexistent/x.yaml");
   EXPECT_EQ(code, 2) << text;
   EXPECT_NE(text.find("/nonexistent/x.yaml"), std::string::npos) << text;

@@ -26,30 +26,19 @@ LipModel lipModelFromRobot(const model::RobotModel& robot) {
 LipObserver::LipObserver(const model::RobotModel& r)
     : robot(r), data(r), q(Eigen::VectorXd::Zero(r.nq())), v(Eigen::VectorXd::Zero(r.nv())) {}
 
-LipState observeLipState(LipObserver& o, const msg::RobotState& s, const GaitClock& gait,
+LipState observeLipState(LipObserver& o, const interface::MeasuredState& s, int stance_foot,
                          double yaw_hint) {
-  for (int i = 0; i < 3; ++i) {
-    o.q(i) = s.base_position[static_cast<std::size_t>(i)];
-    o.v(i) = s.base_linear_velocity[static_cast<std::size_t>(i)];
-    o.v(3 + i) = s.base_angular_velocity[static_cast<std::size_t>(i)];
-  }
-  for (int i = 0; i < 4; ++i) o.q(3 + i) = s.base_orientation[static_cast<std::size_t>(i)];
-  const int nj = std::min<int>(o.robot.numJoints(), static_cast<int>(s.joint_position.size()));
-  for (int j = 0; j < nj; ++j) {
-    o.q(7 + j) = s.joint_position[static_cast<std::size_t>(j)];
-    o.v(6 + j) = s.joint_velocity[static_cast<std::size_t>(j)];
-  }
+  o.q = s.q;
+  o.v = s.v;
   LipState x;
-  x.time = static_cast<double>(s.header.sim_time_ns) * 1e-9;
+  x.time = interface::toSeconds(s.t);
   x.com = model::centerOfMass(o.robot, o.data, o.q);
   x.com_velocity = model::comJacobian(o.robot, o.data, o.q) * o.v;
-  const Eigen::Quaterniond quat(o.q(3), o.q(4), o.q(5), o.q(6));
-  const Eigen::Matrix3d R_WB = quat.normalized().toRotationMatrix();
+  const Eigen::Matrix3d R_WB = model::layout::baseQuaternion(o.q).normalized().toRotationMatrix();
   x.heading = math::unwrapNear(math::rotationToRpy(R_WB).z(), yaw_hint);
   const model::Placement& sole = model::framePlacement(
-      o.robot, o.data, o.robot.footFrame(static_cast<model::Foot>(gait.stance_foot)));
-  x.stance_foot = gait.stance_foot;
-  x.stance_start = gait.stance_start;
+      o.robot, o.data, o.robot.footFrame(static_cast<model::Foot>(stance_foot)));
+  x.stance_foot = stance_foot;
   x.stance_position = sole.translation;
   x.stance_yaw = math::unwrapNear(std::atan2(sole.rotation(1, 0), sole.rotation(0, 0)), x.heading);
   return x;

@@ -1,21 +1,17 @@
 // stride-hlip: the H-LIP stepping baseline (Xiong & Ames 2022) as a bus service.
 //
-//   stride-hlip [--config deploy/config/hlip.yaml] [--rate HZ] [--duration S]
-//               [--dds fast|cyclone|inproc] [--domain N] [--model URDF]
-#include "stride/hlip/hlip.hpp"
+//   stride-hlip [--config deploy/config/hlip.yaml] [--gait deploy/config/gait.yaml] [--rate HZ]
+//              [--duration S] [--dds fast|cyclone|inproc] [--domain N] [--model URDF]
 #include "stride/planners/app.hpp"
-#include "stride/planners/robot.hpp"
+#include "stride/planners/baselines.hpp"
 
 int main(int argc, char** argv) {
   stride::planners::PlannerAppSpec spec;
   spec.name = "hlip";
-  spec.default_config = STRIDE_PLANNERS_CONFIG_DIR "/hlip.yaml";
+  spec.default_config = stride::planners::defaultBaselineConfig(spec.name);
   spec.make = [](const std::string& config, const stride::model::RobotModel& robot,
-                 double& rate_hz) -> std::unique_ptr<stride::planners::LipPlanner> {
-    const stride::hlip::HlipSettings s = stride::hlip::loadHlipSettings(config);
-    rate_hz = s.rate_hz;
-    return std::make_unique<stride::hlip::HlipPlanner>(s,
-                                                       stride::planners::lipModelFromRobot(robot));
+                 double& rate_hz) {
+    return stride::planners::makeBaseline("hlip", config, robot, rate_hz);
   };
   return stride::planners::runLipPlannerApp(argc, argv, spec);
 }

@@ -21,13 +21,16 @@
 
 namespace stride::sim {
 
-enum class Planner { kNone, kMpc };
+enum class Planner { kNone, kMpc, kWmg, kHlip };
+/// "none", "mpc", "wmg", "hlip": also the planner's lockstep ack name and plan source_id.
+[[nodiscard]] const char* toString(Planner planner);
 
 struct LoopOptions {
   plant::Scenario scenario;
   Planner planner{Planner::kMpc};
   wbc::TscSettings tsc{wbc::TscSettings::paperDefaults()};
   mpc::MpcSettings mpc{};
+  std::string baseline_config;  // wmg / hlip: its config file (empty: deploy/config/<name>.yaml)
   interface::GaitSettings gait {};
   bool quiet{false};
   std::string trace_path;  // non-empty: a CSV of the controller's references and solution per tick
@@ -40,7 +43,8 @@ struct LoopResult {
   plant::RunSummary summary;
   std::string summary_path;
   double wall_seconds{0.0};
-  std::uint64_t wbc_qp_failures{0}, wbc_fallbacks{0}, mpc_solver_failures{0}, mpc_fallbacks{0};
+  std::uint64_t wbc_qp_failures{0}, wbc_fallbacks{0};
+  std::uint64_t mpc_solver_failures{0}, mpc_fallbacks{0};  // of the planner, whichever it is
 };
 
 /// Runs the scenario to its end (or the fall) and writes the plant's logs and summary.

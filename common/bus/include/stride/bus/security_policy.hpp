@@ -54,10 +54,12 @@ inline constexpr std::string_view kMpcOut[] = {
 inline constexpr std::string_view kMpcIn[] = {t::kRobotState.spec.name, t::kGaitState.spec.name,
                                               t::kSimClock.spec.name, t::kTerrainEstimate.spec.name,
                                               t::kVelocityCommand.spec.name};
-// the baseline planners (issue #13): the same plan out, from the state and the command
-inline constexpr std::string_view kPlannerOut[] = {t::kLocomotionPlan.spec.name,
-                                                   t::kServiceHealth.spec.name};
-inline constexpr std::string_view kPlannerIn[] = {t::kRobotState.spec.name,
+// the baseline planners (issue #13): the MPC's planning protocol (plan and lockstep ack out, from
+// the state, the controller's gait, the clock and the command), no terrain
+inline constexpr std::string_view kPlannerOut[] = {
+    t::kLocomotionPlan.spec.name, t::kLockstepAck.spec.name, t::kServiceHealth.spec.name};
+inline constexpr std::string_view kPlannerIn[] = {t::kRobotState.spec.name, t::kGaitState.spec.name,
+                                                  t::kSimClock.spec.name,
                                                   t::kVelocityCommand.spec.name};
 // issue #12: HeightScan and RobotState in, TerrainEstimate out
 inline constexpr std::string_view kPerceptionOut[] = {t::kTerrainEstimate.spec.name,

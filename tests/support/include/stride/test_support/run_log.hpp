@@ -103,7 +103,15 @@ struct LaunchOptions {
   double sim_seconds{0.0};         // 0: the scenario's duration
   std::string tag;                 // folder under $TMPDIR: stride_<tag>
   std::vector<std::string> extra;  // further launch.sh arguments
+  // run launch.sh in a network namespace of its own (unshare -n, root only; otherwise on
+  // `domain`): for tests beyond the fixed domains of their range
+  bool own_network{false};
 };
+
+/// Whether this process may make network namespaces (root and unshare -n work).
+inline bool canMakeNetworkNamespace() {
+  return std::system("unshare --net true > /dev/null 2>&1") == 0;
+}
 
 inline LaunchRun launch(const LaunchOptions& o) {
   namespace fs = std::filesystem;
@@ -119,6 +127,8 @@ inline LaunchRun launch(const LaunchOptions& o) {
                     o.scenario + ".yaml --arg plant=--log-dir=" + (run.folder / "run").string();
   if (o.sim_seconds > 0.0) cmd += " --arg plant=--duration=" + std::to_string(o.sim_seconds);
   for (const std::string& e : o.extra) cmd += " " + e;
+  if (o.own_network && canMakeNetworkNamespace())
+    cmd = "unshare --net sh -c 'ip link set lo up && exec \"$0\" \"$@\"' " + cmd;
   cmd += " > " + (run.folder / "launch.out").string() + " 2>&1";
   run.exit_status = std::system(cmd.c_str());
   EXPECT_EQ(run.exit_status, 0) << cmd << "\nsee " << run.folder.string() << "\n"

@@ -1,5 +1,5 @@
 // The reduced-model layer the two baseline planners share: the linear inverted pendulum (LIP) at a
-// constant CoM height z0 above the stance sole, the fixed-timing single-support gait, and the plan
+// constant CoM height z0 above the stance sole, and the plan
 // both planners fill (knots of the pendulum CoM, its stance foot and centre of pressure).
 //
 // Conventions are the project's (docs/mpc.md): world frame W, z up; foot 0 = right, 1 = left; the
@@ -45,28 +45,6 @@ struct VelocityCommand {
   double vx{0.0};        // m/s
   double vy{0.0};        // m/s
   double yaw_rate{0.0};  // rad/s
-};
-
-/// The fixed-timing single-support schedule (the paper's Sec. III-C, as stride-mpc runs it):
-/// stances of T_st alternate between the feet.
-struct GaitClock {
-  int stance_foot{kRightFoot};
-  double stance_start{0.0};  // s, sim time of the touchdown that began this stance
-  bool started{false};
-
-  /// Starts on the foot in contact (the right one when both or neither are) at time t.
-  void start(double t, bool right_contact, bool left_contact) {
-    stance_foot = right_contact || !left_contact ? kRightFoot : kLeftFoot;
-    stance_start = t;
-    started = true;
-  }
-  /// Switches stance at every T_st that has elapsed by t.
-  void advance(double t, double T_st) {
-    while (t >= stance_start + T_st - 1e-9) {
-      stance_foot = otherFoot(stance_foot);
-      stance_start += T_st;
-    }
-  }
 };
 
 /// What a planner plans from: the measured CoM and the current stance.

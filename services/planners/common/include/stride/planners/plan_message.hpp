@@ -1,5 +1,6 @@
-// A LipPlan as the LocomotionPlan that stride-mpc publishes, so that the whole-body controller
-// tracks a baseline's plan unchanged (the fields services/mpc/src/msg_conversion.cpp fills).
+// A LipPlan as the neutral plan every planner publishes (stride/interface/plan.hpp; the protocol's
+// one conversion then makes the LocomotionPlan), so that the whole-body controller tracks a
+// baseline's plan unchanged.
 //
 // Each knot holds the pendulum CoM (p, ṗ), a level torso Θ = (0, 0, ψ), Θ̇ = (0, 0, ψ̇), the stance
 // foot c and the wrench on the robot at c: F = M (p̈ − a_g), a_g = (0, 0, −g), and the moment of F
@@ -9,7 +10,7 @@
 
 #include <cstdint>
 
-#include "stride/msg/messages.hpp"
+#include "stride/interface/plan.hpp"
 #include "stride/planners/lip.hpp"
 
 namespace stride::planners {
@@ -17,13 +18,8 @@ namespace stride::planners {
 /// The knot's wrench [F; m] on the robot at the knot's stance foot, W.
 [[nodiscard]] Eigen::Matrix<double, 6, 1> knotWrench(const LipKnot& knot, const LipModel& model);
 
-/// Fills everything but the header (the caller sets sim_time_ns and source_id).
-void writePlanMessage(const LipPlan& plan, const LipModel& model, double T_st,
-                      std::uint64_t observation_seq, msg::LocomotionPlan& out);
-
-/// The contact mode of a stance on `foot`.
-[[nodiscard]] msg::ContactMode stanceContactMode(int foot);
-
-[[nodiscard]] std::int64_t toNanoseconds(double seconds);
+/// Fills everything but the provenance (observation_seq, _tick, _time, next_observation_tick),
+/// which the node sets from the state it planned from.
+void toPlan(const LipPlan& plan, const LipModel& model, double T_st, interface::Plan& out);
 
 }  // namespace stride::planners

@@ -5,8 +5,8 @@
 
 #include <Eigen/Core>
 
+#include "stride/interface/state.hpp"
 #include "stride/model/model.hpp"
-#include "stride/msg/messages.hpp"
 #include "stride/planners/lip.hpp"
 
 namespace stride::planners {
@@ -21,9 +21,10 @@ struct LipObserver {
   Eigen::VectorXd q, v;  // (nq), (nv)
 };
 
-/// The LipState of a RobotState: CoM and its velocity, the stance foot's sole position and yaw
-/// (unwrapped near the torso yaw), the torso yaw (unwrapped near `yaw_hint`), and the gait.
-[[nodiscard]] LipState observeLipState(LipObserver& observer, const msg::RobotState& state,
-                                       const GaitClock& gait, double yaw_hint);
+/// The LipState of a measured state: CoM and its velocity, the sole position and yaw of
+/// `stance_foot` (unwrapped near the torso yaw), the torso yaw (unwrapped near `yaw_hint`); the
+/// stance start is the caller's.
+[[nodiscard]] LipState observeLipState(LipObserver& observer, const interface::MeasuredState& state,
+                                       int stance_foot, double yaw_hint);
 
 }  // namespace stride::planners
