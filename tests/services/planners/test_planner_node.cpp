@@ -289,6 +289,41 @@ TEST_P(PlannerNodeTest, RejectsANonFiniteStateAndCountsIt) {
   EXPECT_TRUE(c.plan(0, 3, interface::GaitMode::kStanding, 0, 0));
 }
 
+// With use_external_force_estimate, the pendulum is planned with the controller's estimate of
+// the push (GaitState.external_force): p̈ = λ² (p − c) + F/M. In H-LIP's first stance the knots are
+// the closed-form pendulum about the current foot, so against the plan without it the CoM moves
+// by (cosh λt − 1) F/(M λ²) and the contact force by (cosh λt − 1) F.
+TEST(LipPlannerNode, PlansWithTheControllersForceEstimateWhenAsked) {
+  const LipModel m = lipModelFromRobot(robot());
+  hlip::HlipSettings with;
+  with.use_external_force_estimate = true;
+  hlip::HlipPlanner plain_planner(hlip::HlipSettings{}, m), pushed_planner(with, m);
+  LipPlannerNode plain(robot(), plain_planner, gaitSettings(), 50.0);
+  LipPlannerNode pushed(robot(), pushed_planner, gaitSettings(), 50.0);
+  const msg::RobotState s = nominalState(1000 * kMs, 1);
+  msg::GaitState g = gaitMessage(s, interface::GaitMode::kWalking, 0, 1000 * kMs);
+  g.external_force_estimate = {-50.0, 0.0, 0.0};
+  for (LipPlannerNode* node : {&plain, &pushed}) {
+    node->onSimClock(lockstepClock());
+    node->onRobotState(s, 0);
+    node->onGaitState(g);
+    ASSERT_TRUE(node->step(0));
+  }
+  const msg::LocomotionPlan &a = plain.planMessage(), &b = pushed.planMessage();
+  const double lambda = m.lambda(), F = -50.0;
+  for (int k = 0; k < 19; ++k) {  // the first stance: 0.38 s of 0.02 s knots
+    const double t = k * a.knot_dt, c = std::cosh(lambda * t) - 1.0;
+    const auto K = static_cast<std::size_t>(k);
+    EXPECT_NEAR(b.knots[K].com_position[0] - a.knots[K].com_position[0],
+                c * F / (m.mass * lambda * lambda), 1e-9)
+        << "knot " << k;
+    EXPECT_NEAR(b.knots[K].force[0] - a.knots[K].force[0], c * F, 1e-6) << "knot " << k;
+    EXPECT_NEAR(b.knots[K].com_position[1], a.knots[K].com_position[1], 1e-12);
+  }
+  // and it steps back further, against the push
+  EXPECT_LT(b.next_footsteps[0].position[0], a.next_footsteps[0].position[0] - 0.02);
+}
+
 TEST(LipPlannerNode, RefusesAPlannerWhoseStanceDurationIsNotTheGaits) {
   hlip::HlipSettings s;
   s.T_SSP = 0.4;

@@ -130,14 +130,28 @@ void LipPlannerNode::solve() {
     ++counters_.late_stances;
     x.stance_start = now - (T_st - kLateStanceRemaining);
   }
+  // A constant horizontal force a·M on the pendulum, p̈ = λ² (p − c) + a, is the pendulum of
+  // p' = p + a/λ² about the same foot: plan for p', then move the CoM back (the footholds and
+  // the CoP stay where they are planned).
+  Vec3 f_ext = Vec3::Zero();
+  Vec3 shift = Vec3::Zero();
+  if (planner_.usesExternalForceEstimate()) {
+    f_ext.head<2>() = cycle_.gait().external_force.head<2>();
+    shift.head<2>() = f_ext.head<2>() / (lip_.mass * lip_.lambda() * lip_.lambda());
+    x.com += shift;
+  }
   const ifc::VelocityCommand& c = cycle_.command();
   const bool fresh = planner_.plan(x, {c.vx, c.vy, c.yaw_rate}, plan_);
+  if (fresh && planner_.usesExternalForceEstimate()) {
+    x.com -= shift;
+    for (int k = 0; k < plan_.knot_count; ++k) plan_.knots[static_cast<std::size_t>(k)].com -= shift;
+  }
   if (!fresh) ++counters_.failed_plans;
   cycle_.planned();
   msg::ServiceHealth& h = health_.message();
   if (plan_.valid) {
     if (fresh) addHeightReturn(x, lip_, plan_);
-    toPlan(plan_, lip_, T_st, plan_out_);
+    toPlan(plan_, lip_, T_st, f_ext, plan_out_);
   } else {
     // nothing to track: an empty plan still carries the provenance the controller waits for
     plan_out_ = ifc::Plan{};

@@ -41,15 +41,18 @@ ifc::Footstep footstep(int foot, const Vec3& position, double yaw, double touchd
 
 }  // namespace
 
-Eigen::Matrix<double, 6, 1> knotWrench(const LipKnot& knot, const LipModel& model) {
+Eigen::Matrix<double, 6, 1> knotWrench(const LipKnot& knot, const LipModel& model,
+                                       const Vec3& external_force) {
   Eigen::Matrix<double, 6, 1> u;
-  const Vec3 F = model.mass * (knot.com_acceleration + Vec3(0.0, 0.0, model.gravity));
+  const Vec3 F =
+      model.mass * (knot.com_acceleration + Vec3(0.0, 0.0, model.gravity)) - external_force;
   u.head<3>() = F;
   u.tail<3>() = (knot.cop - knot.foot).cross(F);
   return u;
 }
 
-void toPlan(const LipPlan& plan, const LipModel& model, double T_st, ifc::Plan& out) {
+void toPlan(const LipPlan& plan, const LipModel& model, double T_st, const Vec3& external_force,
+            ifc::Plan& out) {
   out.horizon_start = ifc::toNanoseconds(plan.start_time);
   out.knot_dt = plan.knot_dt;
   const int n = std::clamp(plan.knot_count, 0, ifc::kMaxKnots);
@@ -66,7 +69,7 @@ void toPlan(const LipPlan& plan, const LipModel& model, double T_st, ifc::Plan& 
     m.rpy = Vec3(0.0, 0.0, knot.yaw);
     m.rpy_rate = Vec3(0.0, 0.0, knot.yaw_rate);
     m.foot_position = knot.foot;
-    const Eigen::Matrix<double, 6, 1> u = knotWrench(knot, model);
+    const Eigen::Matrix<double, 6, 1> u = knotWrench(knot, model, external_force);
     m.force = u.head<3>();
     m.moment = u.tail<3>();
     m.stance_foot = knot.stance_foot;

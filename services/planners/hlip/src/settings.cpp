@@ -51,7 +51,9 @@ HlipSettings loadHlipSettings(const std::filesystem::path& path) {
         }},
        {"dc_max", vec2Key(file, s.dc_max)},
        {"w_min", planners::numberKey(file, s.w_min)},
-       {"rate_hz", planners::numberKey(file, s.rate_hz)}},
+       {"rate_hz", planners::numberKey(file, s.rate_hz)},
+       {"use_external_force_estimate",
+        planners::boolKey(file, s.use_external_force_estimate)}},
       "H-LIP");
   if (have_K) {
     s.deadbeat = false;

@@ -34,7 +34,8 @@ WmgSettings loadWmgSettings(const std::filesystem::path& path) {
        {"min_first_sample", numberKey(file, s.min_first_sample)},
        {"qp_max_iterations", integerKey(file, s.qp_max_iterations)},
        {"qp_tolerance", numberKey(file, s.qp_tolerance)},
-       {"rate_hz", numberKey(file, s.rate_hz)}},
+       {"rate_hz", numberKey(file, s.rate_hz)},
+       {"use_external_force_estimate", planners::boolKey(file, s.use_external_force_estimate)}},
       "WMG");
   validateWmgSettings(s, file);
   return s;

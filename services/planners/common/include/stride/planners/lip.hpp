@@ -166,6 +166,8 @@ class LipPlanner {
   /// "wmg" or "hlip": the LocomotionPlan's header.source_id.
   [[nodiscard]] virtual std::string_view name() const = 0;
   [[nodiscard]] virtual double stanceDuration() const = 0;
+  /// Whether the node plans with the controller's estimate of the external force.
+  [[nodiscard]] virtual bool usesExternalForceEstimate() const { return false; }
   /// Plans; false when no plan could be made (out is then left as it was, or marked degraded).
   [[nodiscard]] virtual bool plan(const LipState& state, const VelocityCommand& command,
                                   LipPlan& out) = 0;

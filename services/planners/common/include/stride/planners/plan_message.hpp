@@ -15,11 +15,14 @@
 
 namespace stride::planners {
 
-/// The knot's wrench [F; m] on the robot at the knot's stance foot, W.
-[[nodiscard]] Eigen::Matrix<double, 6, 1> knotWrench(const LipKnot& knot, const LipModel& model);
+/// The knot's contact wrench [F; m] on the robot at the knot's stance foot, W: F = M (p̈ − a_g)
+/// less the external force the plan was made with, m = (p_CoP − c) × F.
+[[nodiscard]] Eigen::Matrix<double, 6, 1> knotWrench(const LipKnot& knot, const LipModel& model,
+                                                     const Vec3& external_force = Vec3::Zero());
 
 /// Fills everything but the provenance (observation_seq, _tick, _time, next_observation_tick),
 /// which the node sets from the state it planned from.
-void toPlan(const LipPlan& plan, const LipModel& model, double T_st, interface::Plan& out);
+void toPlan(const LipPlan& plan, const LipModel& model, double T_st, const Vec3& external_force,
+            interface::Plan& out);
 
 }  // namespace stride::planners

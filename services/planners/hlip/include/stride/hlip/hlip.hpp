@@ -39,6 +39,9 @@ struct HlipSettings {
   Vec2 dc_max{0.5, 0.4};    // |step| bounds (sagittal, lateral) in the heading frame, m
   double w_min{0.08};       // the landing foot stays this far on its own side, m
   double rate_hz{50.0};     // stride-hlip's planning rate
+  // not in Xiong & Ames: plan with the controller's estimate of the external force (GaitState),
+  // as the MPC does with its wrench (docs/experiments.md)
+  bool use_external_force_estimate{false};
 };
 
 [[nodiscard]] HlipSettings loadHlipSettings(const std::filesystem::path& path);
@@ -65,6 +68,9 @@ class HlipPlanner final : public planners::LipPlanner {
 
   [[nodiscard]] std::string_view name() const override { return "hlip"; }
   [[nodiscard]] double stanceDuration() const override { return settings_.T_SSP; }
+  [[nodiscard]] bool usesExternalForceEstimate() const override {
+    return settings_.use_external_force_estimate;
+  }
   [[nodiscard]] bool plan(const planners::LipState& state, const planners::VelocityCommand& command,
                           planners::LipPlan& out) override;
 

@@ -60,6 +60,9 @@ struct WmgSettings {
   int qp_max_iterations{100};
   double qp_tolerance{1.0e-9};
   double rate_hz{50.0};  // stride-wmg's planning rate
+  // not in Herdt et al.: plan with the controller's estimate of the external force (GaitState), as
+  // the MPC does with its wrench (docs/experiments.md)
+  bool use_external_force_estimate{false};
 };
 
 [[nodiscard]] WmgSettings loadWmgSettings(const std::filesystem::path& path);
@@ -80,6 +83,9 @@ class WmgPlanner final : public planners::LipPlanner {
 
   [[nodiscard]] std::string_view name() const override { return "wmg"; }
   [[nodiscard]] double stanceDuration() const override { return settings_.T_st; }
+  [[nodiscard]] bool usesExternalForceEstimate() const override {
+    return settings_.use_external_force_estimate;
+  }
   [[nodiscard]] bool plan(const planners::LipState& state, const planners::VelocityCommand& command,
                           planners::LipPlan& out) override;
   void reset() override { previous_.valid = false; }
