@@ -2,7 +2,7 @@
 add_library(stride_planners src/lip.cpp src/config.cpp)
 add_library(stride::planners ALIAS stride_planners)
 target_include_directories(stride_planners PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(stride_planners PUBLIC stride::qp Eigen3::Eigen PRIVATE yaml-cpp)
+target_link_libraries(stride_planners PUBLIC stride::qp stride::app Eigen3::Eigen)
 target_compile_definitions(stride_planners PUBLIC
   STRIDE_PLANNERS_CONFIG_DIR="${STRIDE_SOURCE_DIR}/deploy/config")
 

@@ -2,5 +2,5 @@
 add_library(stride_hlip src/hlip.cpp src/settings.cpp)
 add_library(stride::hlip ALIAS stride_hlip)
 target_include_directories(stride_hlip PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(stride_hlip PUBLIC stride::planners PRIVATE yaml-cpp)
+target_link_libraries(stride_hlip PUBLIC stride::planners)
 # stride-hlip: services/planners/CMakeLists.txt (it needs both baselines by name)

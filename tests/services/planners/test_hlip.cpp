@@ -198,11 +198,12 @@ TEST(HlipSettingsFile, DeployedConfigIsTheDefaultsAndErrorsNameFileKeyValue) {
       EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
     }
   };
-  bad("T_SSP: fast\n", "key 'T_SSP' = 'fast'");
-  bad("T_DSP: 0.1\n", "key 'T_DSP' = '0.1'");
-  bad("lambda: 3\n", "key 'lambda' = '3': unknown key");
-  bad("w_min: 0.5\n", "key 'w_min' = '0.5'");
+  bad("T_SSP: fast\n", ":1: T_SSP = 'fast': not a number");
+  bad("T_DSP: 0.1\n", ":1: T_DSP = '0.1': only T_DSP = 0");
+  bad("lambda: 3\n", ":1: lambda: unknown key (known: K,");
+  bad("w_min: 0.5\n", "w_min = '0.5': must be in [0, dc_max[1])");
   bad("K: [1, x]\n", "K[1]");
+  bad("K: fast\n", "K = 'fast': expected deadbeat or a list");
 }
 
 }  // namespace

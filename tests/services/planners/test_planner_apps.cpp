@@ -182,7 +182,8 @@ TEST_P(PlannerApp, BadInputExitsTwoNamingFileKeyAndValue) {
   };
   auto [code, text] = run("--config " + config.string());
   EXPECT_EQ(code, 2) << text;
-  EXPECT_NE(text.find(config.string() + ": key 'rate_hz' = 'lots'"), std::string::npos) << text;
+  EXPECT_NE(text.find(config.string() + ":1: rate_hz = 'lots': not a number"), std::string::npos)
+      << text;
   std::tie(code, text) = run("--rate -3");
   EXPECT_EQ(code, 2) << text;
   EXPECT_NE(text.find("--rate = '-3'"), std::string::npos) << text;

@@ -145,11 +145,12 @@ TEST(WmgSettingsFile, DeployedConfigIsTheDefaultsAndErrorsNameFileKeyValue) {
       EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
     }
   };
-  bad("N: 100\n", "key 'N' = '100'");
-  bad("N: 2.5\n", "key 'N' = '2.5': expected an integer");
-  bad("gamma: 0\n", "key 'gamma' = '0'");
-  bad("T: 0.1\n", "key 'T' = '0.1': unknown key");
-  bad("dc_max: 0.5\n", "key 'dc_max'");
+  bad("N: 100\n", ":1: N = '100': expected an integer in [1, 64]");
+  bad("N: 2.5\n", ":1: N = '2.5': expected an integer");
+  bad("N: 21\n", "N = '21': must cover one stance and at most 4");
+  bad("gamma: 0\n", "gamma = '0': must be > 0");
+  bad("alpha: 1\nlambda: 3\n", ":2: lambda: unknown key (known: N, T_st,");
+  bad("dc_max: 0.5\n", ":1: dc_max = '0.5': expected a list of 2 numbers");
 }
 
 }  // namespace

@@ -1,65 +1,45 @@
-#include <yaml-cpp/yaml.h>
-
+#include "stride/app/config.hpp"
 #include "stride/hlip/hlip.hpp"
 #include "stride/planners/config.hpp"
 
 namespace stride::hlip {
 
-namespace {
-
-planners::KeyReader vec2Key(const std::string& file, Vec2& out) {
-  return [&out, file](const YAML::Node& n, const std::string& k) {
-    if (!n.IsSequence() || n.size() != 2) {
-      throw planners::ConfigError(file + ": key '" + k + "': expected a list of 2 numbers");
-    }
-    for (std::size_t i = 0; i < 2; ++i) {
-      double v = 0.0;
-      planners::numberKey(file, v)(n[i], k + "[" + std::to_string(i) + "]");
-      out(static_cast<int>(i)) = v;
-    }
-  };
-}
-
-}  // namespace
-
 HlipSettings loadHlipSettings(const std::filesystem::path& path) {
   HlipSettings s;
-  const std::string file = path.string();
-  Vec2 K = s.K_manual.transpose();
-  bool have_K = false;
-  planners::readConfigFile(
-      path,
-      {{"T_SSP", planners::numberKey(file, s.T_SSP)},
-       {"T_DSP",
-        [&file](const YAML::Node& n, const std::string& k) {
-          double v = 0.0;
-          planners::numberKey(file, v)(n, k);
-          planners::requireSetting(
-              v == 0.0, file, k, v,
-              "only T_DSP = 0 (single support, the paper's gait) is supported");
-        }},
-       {"z0", planners::numberKey(file, s.z0)},
-       {"step_width", planners::numberKey(file, s.step_width)},
-       {"K",
-        [&](const YAML::Node& n, const std::string& k) {
-          if (n.IsScalar() && n.as<std::string>() == "deadbeat") {
-            s.deadbeat = true;
-            return;
-          }
-          vec2Key(file, K)(n, k);
-          have_K = true;
-        }},
-       {"dc_max", vec2Key(file, s.dc_max)},
-       {"w_min", planners::numberKey(file, s.w_min)},
-       {"rate_hz", planners::numberKey(file, s.rate_hz)},
-       {"use_external_force_estimate",
-        planners::boolKey(file, s.use_external_force_estimate)}},
-      "H-LIP");
-  if (have_K) {
-    s.deadbeat = false;
-    s.K_manual = K.transpose();
+  const app::ConfigFile file(path.string());
+  const app::ConfigNode c = file.root();
+  c.read("T_SSP", s.T_SSP);
+  double T_DSP = 0.0;
+  c.read("T_DSP", T_DSP);
+  if (T_DSP != 0.0)
+    c.fail("T_DSP", "only T_DSP = 0 (single support, the paper's gait) is supported");
+  c.read("z0", s.z0);
+  c.read("step_width", s.step_width);
+  if (c.has("K")) {
+    // "deadbeat", or a list [K_p, K_v]
+    std::string name;
+    bool named = true;
+    try {
+      c.read("K", name);
+    } catch (const app::ConfigError&) {
+      named = false;
+    }
+    if (named) {
+      if (name != "deadbeat") c.fail("K", "expected deadbeat or a list [K_p, K_v]");
+      s.deadbeat = true;
+    } else {
+      Vec2 K = s.K_manual.transpose();
+      c.read("K", K);
+      s.deadbeat = false;
+      s.K_manual = K.transpose();
+    }
   }
-  validateHlipSettings(s, file);
+  c.read("dc_max", s.dc_max);
+  c.read("w_min", s.w_min);
+  c.read("rate_hz", s.rate_hz);
+  c.read("use_external_force_estimate", s.use_external_force_estimate);
+  file.finish();
+  validateHlipSettings(s, path.string());
   return s;
 }
 

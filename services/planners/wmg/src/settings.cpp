@@ -1,5 +1,4 @@
-#include <yaml-cpp/yaml.h>
-
+#include "stride/app/config.hpp"
 #include "stride/planners/config.hpp"
 #include "stride/wmg/wmg.hpp"
 
@@ -7,37 +6,27 @@ namespace stride::wmg {
 
 WmgSettings loadWmgSettings(const std::filesystem::path& path) {
   WmgSettings s;
-  const std::string file = path.string();
-  using planners::integerKey;
-  using planners::numberKey;
-  planners::readConfigFile(
-      path,
-      {{"T_st", numberKey(file, s.T_st)},
-       {"T_tr", numberKey(file, s.T_tr)},
-       {"samples_per_step", integerKey(file, s.samples_per_step)},
-       {"N", integerKey(file, s.N)},
-       {"h", numberKey(file, s.h)},
-       {"alpha", numberKey(file, s.alpha)},
-       {"beta", numberKey(file, s.beta)},
-       {"gamma", numberKey(file, s.gamma)},
-       {"cop_half_width", numberKey(file, s.cop_half_width)},
-       {"dc_max",
-        [&](const YAML::Node& n, const std::string& k) {
-          if (!n.IsSequence() || n.size() != 2) {
-            throw planners::ConfigError(file + ": key '" + k + "': expected a list of 2 numbers");
-          }
-          numberKey(file, s.dc_max.x())(n[0], k + "[0]");
-          numberKey(file, s.dc_max.y())(n[1], k + "[1]");
-        }},
-       {"w_min", numberKey(file, s.w_min)},
-       {"step_width", numberKey(file, s.step_width)},
-       {"min_first_sample", numberKey(file, s.min_first_sample)},
-       {"qp_max_iterations", integerKey(file, s.qp_max_iterations)},
-       {"qp_tolerance", numberKey(file, s.qp_tolerance)},
-       {"rate_hz", numberKey(file, s.rate_hz)},
-       {"use_external_force_estimate", planners::boolKey(file, s.use_external_force_estimate)}},
-      "WMG");
-  validateWmgSettings(s, file);
+  const app::ConfigFile file(path.string());
+  const app::ConfigNode c = file.root();
+  c.read("T_st", s.T_st);
+  c.read("T_tr", s.T_tr);
+  c.read("samples_per_step", s.samples_per_step, 1, 16);
+  c.read("N", s.N, 1, kMaxSamples);
+  c.read("h", s.h);
+  c.read("alpha", s.alpha);
+  c.read("beta", s.beta);
+  c.read("gamma", s.gamma);
+  c.read("cop_half_width", s.cop_half_width);
+  c.read("dc_max", s.dc_max);
+  c.read("w_min", s.w_min);
+  c.read("step_width", s.step_width);
+  c.read("min_first_sample", s.min_first_sample);
+  c.read("qp_max_iterations", s.qp_max_iterations, 1, 100000);
+  c.read("qp_tolerance", s.qp_tolerance);
+  c.read("rate_hz", s.rate_hz);
+  c.read("use_external_force_estimate", s.use_external_force_estimate);
+  file.finish();
+  validateWmgSettings(s, path.string());
   return s;
 }
 
