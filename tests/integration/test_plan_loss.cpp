@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <iostream>
 #include <regex>
 #include <string>
 #include <thread>
@@ -29,7 +30,7 @@ struct LaunchResult {
 // deploy/launch.sh with the given arguments in the background; kill_after_s of wall time after the
 // controller started tracking plans (the walk began; 0: never) the MPC's process gets SIGKILL.
 LaunchResult launchAndKill(const std::string& tag, int domain, const std::string& scenario_path,
-                  const std::string& args, double kill_after_s) {
+                           const std::string& args, double kill_after_s) {
   LaunchResult r;
   r.launch.scenario = fs::path(scenario_path).stem().string();
   r.launch.folder = fs::temp_directory_path() / ("stride_" + tag);
@@ -39,9 +40,9 @@ LaunchResult launchAndKill(const std::string& tag, int domain, const std::string
   const fs::path logs = r.launch.folder / "logs";
   std::string cmd = src + "/deploy/launch.sh --services plant,mpc,wbc --dds fast --domain " +
                     std::to_string(domain) + " --bin " + bin + " --logs " + logs.string() +
-                    " --scenario " + scenario_path + " --arg plant=--log-dir=" +
-                    (r.launch.folder / "run").string() + " " + args + " > " +
-                    (r.launch.folder / "launch.out").string() + " 2>&1";
+                    " --scenario " + scenario_path +
+                    " --arg plant=--log-dir=" + (r.launch.folder / "run").string() + " " + args +
+                    " > " + (r.launch.folder / "launch.out").string() + " 2>&1";
   if (kill_after_s > 0.0) {
     // the launcher in the background, the kill by the pid it recorded, then wait for the launcher
     char kill_part[1024];
@@ -111,12 +112,25 @@ std::string scenarioWithLockstepTimeout(const std::string& tag, double timeout_s
 TEST(PlanLoss, RealtimeMpcKilledMidWalkTheRobotStandsAndWalksAgainAfterItsRestart) {
   // realtime, 24 s of sim time at 0.4 m/s; SIGKILL to the MPC 4 s of wall time into the walk
   // (at about 4.8 s of sim time); the launcher restarts it after 6 s
-  const std::string scenario = std::string(STRIDE_SOURCE_DIR) + "/deploy/scenarios/walk_forward.yaml";
-  const LaunchResult r = launchAndKill(
-      "plan_loss_realtime", kDomains.first, scenario,
-      "--arg plant=--mode=realtime --arg plant=--duration=24 --restart mpc=on-failure:1 "
-      "--restart-backoff 6:6",
-      4.0);
+  const std::string scenario =
+      std::string(STRIDE_SOURCE_DIR) + "/deploy/scenarios/walk_forward.yaml";
+  const auto attempt = [&] {
+    return launchAndKill("plan_loss_realtime", kDomains.first, scenario,
+                         "--arg plant=--mode=realtime --arg plant=--duration=24 "
+                         "--restart mpc=on-failure:1 --restart-backoff 6:6",
+                         4.0);
+  };
+  LaunchResult r = attempt();
+  ASSERT_FALSE(r.launch.summary.is_null());
+  // a realtime walk can fall before any kill when the shared machine makes the controller late
+  // (docs/walking.md: 1 run in 6 at load; here at 2.5 s with 63 late commands): that says nothing
+  // of the fallback, so such a run is reported and made once more
+  if (r.launch.summary["fell"].get<bool>() && r.launch.summary["fall_time_s"].get<double>() < 4.0) {
+    std::cout << "realtime run 1 fell at " << r.launch.summary["fall_time_s"].dump()
+              << " s, before the kill; deadline misses "
+              << r.launch.summary["deadline_misses"].dump() << "; running it once more\n";
+    r = attempt();
+  }
   const auto& s = r.launch.summary;
   ASSERT_FALSE(s.is_null());
   EXPECT_EQ(s["mode"].get<std::string>(), "realtime");
@@ -151,13 +165,14 @@ TEST(PlanLoss, RealtimeMpcKilledMidWalkTheRobotStandsAndWalksAgainAfterItsRestar
 TEST(PlanLoss, LockstepMpcKilledThePlantStepsOnWithoutItsAckAndTheRobotStands) {
   // lockstep: the plant waits for the MPC's ack every 20 ticks. With the MPC dead it waits its
   // lockstep.timeout_s (here 4 s), then steps on without it (logged, counted); the controller
-  // waits its plan-wait bound (1 s, below the plant's) for the plan announced, then stops waiting; the fallback
-  // stepper stands the robot. The restarted MPC acks again and the plant waits for it again.
+  // waits its plan-wait bound (1 s, below the plant's) for the plan announced, then stops waiting;
+  // the fallback stepper stands the robot. The restarted MPC acks again and the plant waits for it
+  // again.
   const std::string scenario = scenarioWithLockstepTimeout("plan_loss_lockstep", 4.0);
   const LaunchResult r = launchAndKill("plan_loss_lockstep", kDomains.first + 1, scenario,
-                              "--arg plant=--duration=16 --arg wbc=--plan-wait-timeout=1 "
-                              "--restart mpc=on-failure:1 --restart-backoff 8:8",
-                              2.0);
+                                       "--arg plant=--duration=16 --arg wbc=--plan-wait-timeout=1 "
+                                       "--restart mpc=on-failure:1 --restart-backoff 8:8",
+                                       2.0);
   const auto& s = r.launch.summary;
   ASSERT_FALSE(s.is_null());
   EXPECT_FALSE(s["fell"].get<bool>()) << s.dump(2);

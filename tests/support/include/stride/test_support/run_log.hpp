@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -101,7 +102,7 @@ struct LaunchOptions {
   int domain{0};
   std::string scenario;            // deploy/scenarios/<scenario>.yaml
   double sim_seconds{0.0};         // 0: the scenario's duration
-  std::string tag;                 // folder under $TMPDIR: stride_<tag>
+  std::string tag;                 // folder under $TMPDIR: stride_<tag>_<build tree hash>
   std::vector<std::string> extra;  // further launch.sh arguments
   // run launch.sh in a network namespace of its own (unshare -n, root only; otherwise on
   // `domain`): for tests beyond the fixed domains of their range
@@ -117,7 +118,9 @@ inline LaunchRun launch(const LaunchOptions& o) {
   namespace fs = std::filesystem;
   LaunchRun run;
   run.scenario = o.scenario;
-  run.folder = fs::temp_directory_path() / ("stride_" + o.tag);
+  // one folder per build tree: two trees' tests (or agents) running at once never share it
+  const std::size_t tree = std::hash<std::string>{}(STRIDE_BINARY_DIR) % 1000000;
+  run.folder = fs::temp_directory_path() / ("stride_" + o.tag + "_" + std::to_string(tree));
   fs::remove_all(run.folder);
   fs::create_directories(run.folder);
   const std::string src = STRIDE_SOURCE_DIR, bin = std::string(STRIDE_BINARY_DIR) + "/bin";
