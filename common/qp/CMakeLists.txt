@@ -3,6 +3,7 @@ add_library(stride_qp
   src/dense_solver.cpp
   src/sparse_solver.cpp
   src/sparse_ldl.cpp
+  src/riccati.cpp
   src/problem_file.cpp
   src/active_set_solver.cpp)
 add_library(stride::qp ALIAS stride_qp)

@@ -47,6 +47,7 @@ disturbance_gain: 0.0   # off on the full robot (docs/mpc.md): the estimate belo
 # centroidal-momentum observer, sent in GaitState) enters d as a known force and torque.
 use_external_wrench_estimate: true
 
+qp_solver: riccati   # Newton systems by a Riccati recursion over the stages; sparse_ldl: the earlier sparse LDLᵀ (docs/qp.md)
 qp_max_iterations: 50
 qp_tolerance: 1.0e-6
 warm_start: false    # true: start the IPM from the previous solution (better median, worse tail; docs/mpc.md)

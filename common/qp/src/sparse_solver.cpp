@@ -14,6 +14,7 @@
 
 #include "interior_point.hpp"
 #include "problem_products.hpp"
+#include "riccati.hpp"
 #include "scaling.hpp"
 #include "sparse_ldl.hpp"
 #include "stride/qp/solver.hpp"
@@ -476,14 +477,44 @@ class SparseBackend : public detail::ProblemProducts<SparseQpProblem> {
   detail::SparseLdl p_ldl_;
 };
 
+// The Newton systems of the interior point go to the sparse LDLᵀ or, when the problem has a stage
+// structure (SparseQpSolver::setStageStructure), to the Riccati recursion; the sparse backend also
+// keeps the pattern and the symmetry and convexity checks of P either way.
+class KktBackend : public detail::ProblemProducts<SparseQpProblem> {
+ public:
+  SparseBackend sparse;
+  detail::RiccatiBackend riccati;
+  bool use_riccati{false};
+
+  void bind(const SparseQpProblem& p) {
+    p_ = &p;
+    if (use_riccati)
+      riccati.bind(p);
+    else
+      sparse.bind(p);
+  }
+  bool factor(ConstVecRef d_ineq, ConstVecRef d_bound, double rho, double delta) {
+    return use_riccati ? riccati.factor(d_ineq, d_bound, rho, delta)
+                       : sparse.factor(d_ineq, d_bound, rho, delta);
+  }
+  void solve(VecRef rx, VecRef ry) {
+    if (use_riccati)
+      riccati.solve(rx, ry);
+    else
+      sparse.solve(rx, ry);
+  }
+};
+
 }  // namespace
 
 struct SparseQpSolver::Impl {
   QpSettings settings;
   QpDimensions dims;
   bool is_setup{false};
-  SparseBackend backend;
-  detail::InteriorPoint<SparseBackend> ipm;
+  KktBackend backend;
+  detail::InteriorPoint<KktBackend> ipm;
+  bool has_structure{false};
+  StageStructure structure;
   detail::Equilibration<SparseQpProblem> equilibration;
   SparseQpProblem scaled;  // the problem after equilibration, on the analyzed pattern
   QpResult result;
@@ -500,7 +531,9 @@ struct SparseQpSolver::Impl {
       return;
     }
     dims = pattern.dimensions();
-    backend.setup(pattern);
+    backend.sparse.setup(pattern);
+    backend.use_riccati = false;
+    if (has_structure) backend.use_riccati = backend.riccati.setup(pattern, structure).empty();
     ipm.resize(dims);
     equilibration.resize(dims);
     scaled = pattern;
@@ -544,11 +577,11 @@ QpStatus SparseQpSolver::solve(const SparseQpProblem& problem) {
   if (!problem.P.isCompressed() || !problem.A.isCompressed() || !problem.G.isCompressed()) {
     return invalid("P, A and G must be compressed (call makeCompressed())");
   }
-  if (!s.is_setup || !s.backend.matches(problem)) s.setup(problem);
-  s.backend.bindForChecks(problem);
-  if (std::string error = s.backend.symmetryError(); !error.empty()) return invalid(error);
+  if (!s.is_setup || !s.backend.sparse.matches(problem)) s.setup(problem);
+  s.backend.sparse.bindForChecks(problem);
+  if (std::string error = s.backend.sparse.symmetryError(); !error.empty()) return invalid(error);
   if (s.settings.check_convexity) {
-    const int pivot = s.backend.convexityFailure();
+    const int pivot = s.backend.sparse.convexityFailure();
     if (pivot >= 0) {
       return invalid(
           "P is not positive semidefinite (LDLT of P + eps I has a non-positive pivot at "
@@ -567,6 +600,21 @@ void SparseQpSolver::setWarmStart(const Eigen::VectorXd& x, const Eigen::VectorX
                                   const Eigen::VectorXd& z_ineq, const Eigen::VectorXd& z_bound) {
   impl_->ipm.setWarmStart(x, y_eq, z_ineq, z_bound);
 }
+std::string SparseQpSolver::setStageStructure(const StageStructure& structure) {
+  Impl& s = *impl_;
+  if (!s.is_setup) return "the solver has no pattern yet (construct it with one or call setup())";
+  s.structure = structure;
+  s.has_structure = true;
+  std::string error = s.backend.riccati.setup(s.scaled, structure);
+  s.backend.use_riccati = error.empty();
+  if (!error.empty()) s.has_structure = false;
+  return error;
+}
+void SparseQpSolver::clearStageStructure() {
+  impl_->has_structure = false;
+  impl_->backend.use_riccati = false;
+}
+bool SparseQpSolver::usesRiccati() const { return impl_->backend.use_riccati; }
 const QpResult& SparseQpSolver::result() const { return impl_->result; }
 const QpSettings& SparseQpSolver::settings() const { return impl_->settings; }
 QpSettings& SparseQpSolver::settings() { return impl_->settings; }

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 #include "stride/math/rotation.hpp"
@@ -321,6 +322,21 @@ MpcWorkspace::MpcWorkspace(const MpcSettings& settings, const MpcModel& model) {
   qs.warm_start = settings.warm_start;
   qs.check_convexity = false;  // P is diagonal plus PSD 3x3 foot blocks by construction
   solver = qp::SparseQpSolver(qp, qs);
+  if (settings.qp_solver == QpSolverKind::kRiccati) {
+    // z = [u_0, x_1, u_1, x_2, …, u_{N−1}, x_N, δc_1, δc_2]: the δc are the parameters
+    qp::StageStructure stages;
+    stages.nx = kNx;
+    stages.nu = kNu;
+    stages.np = 3 * kMaxFootsteps;
+    for (int k = 0; k < layout.N; ++k) {
+      stages.u_start.push_back(layout.u(k));
+      stages.x_start.push_back(layout.x(k + 1));
+    }
+    stages.p_start = layout.dc(0);
+    if (const std::string error = solver.setStageStructure(stages); !error.empty()) {
+      throw std::logic_error("MPC QP: the Riccati path does not fit its pattern: " + error);
+    }
+  }
   previous.valid = false;
 }
 

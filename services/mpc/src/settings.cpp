@@ -48,6 +48,8 @@ MpcSettings loadMpcSettings(const std::filesystem::path& path) {
               {"zero_order_hold", Discretization::kZeroOrderHold}});
   r.read("disturbance_gain", s.disturbance_gain);
   r.read("use_external_wrench_estimate", s.use_external_wrench_estimate);
+  r.readEnum("qp_solver", s.qp_solver,
+             {{"riccati", QpSolverKind::kRiccati}, {"sparse_ldl", QpSolverKind::kSparseLdl}});
   r.read("qp_max_iterations", s.qp_max_iterations, 1, 100000);
   r.read("qp_tolerance", s.qp_tolerance);
   r.read("warm_start", s.warm_start);

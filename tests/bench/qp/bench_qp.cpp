@@ -124,6 +124,32 @@ BENCHMARK(BM_MpcSparseOrdering)
     ->ArgNames({"planner_problem", "stagewise"})
     ->Unit(benchmark::kMicrosecond);
 
+// the MPC's stage structure: z = [u_0, x_1, …, u_13, x_14, δc_1, δc_2]
+StageStructure mpcStructure() {
+  StageStructure s;
+  s.nx = 15;
+  s.nu = 6;
+  s.np = 6;
+  for (int k = 0; k < 14; ++k) {
+    s.u_start.push_back(21 * k);
+    s.x_start.push_back(21 * k + 6);
+  }
+  s.p_start = 14 * 21;
+  return s;
+}
+
+// the two MPC QPs (0: qp_mpc_midstance, 1: qp_mpc_from_planner) with the Newton systems solved by
+// the Riccati recursion over the stages (SparseQpSolver::setStageStructure), against
+// BM_MpcSparseOrdering (the sparse LDLᵀ) as the baseline
+void BM_MpcRiccati(benchmark::State& state) {
+  const SparseQpProblem& problem = (state.range(0) == 0 ? mpcFile() : plannerFile()).problem;
+  SparseQpSolver solver(problem);
+  if (!solver.setStageStructure(mpcStructure()).empty()) state.SkipWithError("no stage structure");
+  solver.settings().check_convexity = false;
+  run(state, solver, problem);
+}
+BENCHMARK(BM_MpcRiccati)->Arg(0)->Arg(1)->ArgName("planner_problem")->Unit(benchmark::kMicrosecond);
+
 // baseline: the same MPC QP on the dense Schur-complement path
 void BM_MpcDense(benchmark::State& state) {
   const DenseQpProblem p = toDense(mpcFile().problem);

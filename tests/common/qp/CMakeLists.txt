@@ -36,3 +36,6 @@ set_tests_properties(test_qp_tool_bad_file PROPERTIES WILL_FAIL TRUE)
 stride_label_test(test_qp_tool_bad_file unit qp)
 stride_add_test(NAME test_qp_warm_start SOURCES test_qp_warm_start.cpp LIBS stride::qp KIND unit AREA qp)
 stride_add_test(NAME test_qp_scaling SOURCES test_qp_scaling.cpp LIBS stride::qp KIND unit AREA qp)
+stride_add_test(NAME test_qp_riccati SOURCES test_qp_riccati.cpp LIBS stride_qp_nomalloc
+                KIND unit AREA qp)
+target_compile_options(test_qp_riccati PRIVATE -UNDEBUG)

@@ -23,3 +23,9 @@ stride_add_test(NAME test_mpc_no_alloc
   SOURCES test_no_alloc.cpp
   LIBS stride::mpc_sim stride::test_support
   KIND unit AREA mpc TIMEOUT 60)
+
+stride_add_test(NAME test_mpc_riccati
+  SOURCES test_mpc_riccati.cpp
+  LIBS stride::mpc_sim
+  KIND unit AREA mpc TIMEOUT 120)
+target_include_directories(test_mpc_riccati PRIVATE ${STRIDE_SOURCE_DIR}/tests/bench/mpc)

@@ -368,6 +368,7 @@ TEST(MpcSettingsFile, BadValuesNameFileKeyAndValue) {
   expectError("discretization: rk4\n", "rk4");
   expectError("disturbance_gain: 2\n", "disturbance_gain");
   expectError("warm_start: maybe\n", "maybe");
+  expectError("qp_solver: qr\n", "qr");
   EXPECT_THROW((void)loadMpcSettings(dir / "does_not_exist.yaml"), MpcConfigError);
 }
 

@@ -70,6 +70,17 @@ class SparseQpSolver {
   void setWarmStart(const Eigen::VectorXd& x, const Eigen::VectorXd& y_eq = {},
                     const Eigen::VectorXd& z_ineq = {}, const Eigen::VectorXd& z_bound = {});
 
+  /// Solves each Newton system by a Riccati recursion over the stages of `structure` (dense stage
+  /// blocks, the parameters carried as constant states) instead of the sparse LDLᵀ; the interior
+  /// point itself is unchanged. Checked against the pattern analyzed (call after the constructor or
+  /// setup()); returns "" or why the pattern does not have that structure, in which case the
+  /// solver stays on the sparse LDLᵀ. A later re-analysis (new pattern) checks it again.
+  std::string setStageStructure(const StageStructure& structure);
+  /// Back to the sparse LDLᵀ.
+  void clearStageStructure();
+  /// True while the Riccati recursion solves the Newton systems.
+  [[nodiscard]] bool usesRiccati() const;
+
   [[nodiscard]] const QpResult& result() const;
   [[nodiscard]] const QpSettings& settings() const;
   [[nodiscard]] QpSettings& settings();

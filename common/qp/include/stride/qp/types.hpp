@@ -22,6 +22,7 @@
 #include <limits>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace stride::qp {
 
@@ -34,6 +35,21 @@ struct QpDimensions {
   int n_eq{};
   int n_ineq{};
   bool operator==(const QpDimensions&) const = default;
+};
+
+/// The stage structure of an optimal-control QP, for SparseQpSolver::setStageStructure: controls
+/// u_k (nu columns from u_start[k]) and states x_{k+1} (nx columns from x_start[k]), k = 0..N−1,
+/// and np parameters shared by every stage (p_start; the MPC's footstep adjustments δc). Every
+/// equality row must be a dynamics row of one stage (E_k x_{k+1} + F_k x_k + B_k u_k + C_k p, E_k
+/// diagonal), a stage row (u_k, x_k, p) or a parameter row (p only); P and every row of G may
+/// couple only x_k, u_k, p and x_{k+1} of one stage.
+struct StageStructure {
+  int nx{0};
+  int nu{0};
+  int np{0};
+  std::vector<int> u_start;  // (N)
+  std::vector<int> x_start;  // (N) first column of x_{k+1}
+  int p_start{0};
 };
 
 /// A QP with dense matrices, for small problems such as the ~48-variable task-space QP.

@@ -35,6 +35,13 @@ enum class Discretization {
   kZeroOrderHold,  // exact for a held control: A = e^{T_s ∂f/∂x}, ...
 };
 
+/// How the interior point solves its Newton systems (both give the same answers to the QP
+/// tolerance; docs/qp.md, "Riccati path").
+enum class QpSolverKind {
+  kRiccati,    // Riccati recursion over the horizon's stages, δc carried as constant states
+  kSparseLdl,  // sparse LDLᵀ of the whole KKT matrix (AMD order): the earlier path, kept as baseline
+};
+
 struct MpcSettings {
   // horizon and gait (Table I)
   double T_s{0.04};  // prediction time step, s
@@ -87,6 +94,7 @@ struct MpcSettings {
   bool use_external_wrench_estimate{true};
 
   // solver
+  QpSolverKind qp_solver{QpSolverKind::kRiccati};
   int qp_max_iterations{50};
   double qp_tolerance{1e-6};
   bool warm_start{false};  // off: saves 7–42 % of the median solve but costs 5–8 iterations at
