@@ -90,6 +90,9 @@ class Kernel final : public RiccatiKernelBase {
     MatMP Lp;
     bool has_p{false};      // p enters this stage's recursion
     bool has_cross{false};  // N^u or N^x is nonzero
+    // the structural nonzeros (row, column) of F (diagonal included) and of B: Ā − I and B̄ are
+    // applied entry by entry, as columns of length nx (forward Euler leaves them mostly zero)
+    std::vector<std::pair<int, int>> f_entries, b_entries;
     // solve-time vectors
     VecU gu;
     VecX r;
@@ -239,14 +242,20 @@ class Kernel final : public RiccatiKernelBase {
             dest = &st.E(row.offset);
           } else if (col.block == Block::kState) {
             dest = &st.F(row.offset, col.offset);
+            if (row.offset != col.offset) st.f_entries.emplace_back(row.offset, col.offset);
           } else if (col.block == Block::kControl) {
             dest = &st.B(row.offset, col.offset);
+            st.b_entries.emplace_back(row.offset, col.offset);
           } else {
             dest = &st.C(row.offset, col.offset);
           }
         }
         a_dest_[k] = dest;
       }
+    }
+
+    for (Stage& st : stages_) {
+      for (int a = 0; a < nx_; ++a) st.f_entries.emplace_back(a, a);
     }
 
     // 3. where the entries of H = P + GᵀDG + D_b go
@@ -328,17 +337,30 @@ class Kernel final : public RiccatiKernelBase {
                              (has_x && !here.Qxp.isZero(0.0)));
       st.has_cross = !st.Nu.isZero(0.0) || (has_x && !st.Nx.isZero(0.0));
       // the Q-function's blocks
-      PB_.noalias() = next.Pxx.lazyProduct(st.B_bar);
+      // P B̄, column by column from the entries of B̄
+      PB_.setZero(nx_, nu_);
+      for (const auto& [r, c] : st.b_entries) PB_.col(c) += st.B_bar(r, c) * next.Pxx.col(r);
       Huu_ = st.Ruu;
       Huu_.noalias() += st.B_bar.transpose().lazyProduct(PB_);
-      flops_ += 2.0 * nx_ * nx_ * nu_ + 2.0 * nu_ * nx_ * nu_;
+      flops_ += 2.0 * nx_ * static_cast<double>(st.b_entries.size()) + 2.0 * nu_ * nx_ * nu_;
       if (has_x) {
-        PA_.noalias() = next.Pxx.lazyProduct(st.A_bar);
-        Hxx_ = here.Qxx;
-        Hxx_.noalias() += st.A_bar.transpose().lazyProduct(PA_);
-        Hux_ = st.Rux;
-        Hux_.noalias() += st.B_bar.transpose().lazyProduct(PA_);
-        flops_ += 4.0 * nx_ * nx_ * nx_ + 2.0 * nu_ * nx_ * nx_;
+        // P Ā = P + P(Ā − I), then Āᵀ P Ā = Z + Z(Ā − I) and B̄ᵀ P Ā = (Z B̄)ᵀ with Z = (P Ā)ᵀ
+        PA_ = next.Pxx;
+        for (const auto& [r, c] : st.f_entries) {
+          const double v = st.A_bar(r, c) - (r == c ? 1.0 : 0.0);
+          if (v != 0.0) PA_.col(c) += v * next.Pxx.col(r);
+        }
+        Z_ = PA_.transpose();
+        Hxx_ = here.Qxx + Z_;
+        for (const auto& [r, c] : st.f_entries) {
+          const double v = st.A_bar(r, c) - (r == c ? 1.0 : 0.0);
+          if (v != 0.0) Hxx_.col(c) += v * Z_.col(r);
+        }
+        ZB_.setZero(nx_, nu_);
+        for (const auto& [r, c] : st.b_entries) ZB_.col(c) += st.B_bar(r, c) * Z_.col(r);
+        Hux_ = st.Rux + ZB_.transpose();
+        flops_ += 4.0 * nx_ * static_cast<double>(st.f_entries.size()) +
+                  2.0 * nx_ * static_cast<double>(st.b_entries.size());
       }
       if (st.has_p) {
         PC_ = next.Pxp;
@@ -780,7 +802,8 @@ class Kernel final : public RiccatiKernelBase {
   std::vector<int> param_row_;
   double flops_{0.0};
   // workspace
-  MatXU PB_;
+  MatXU PB_, ZB_;
+  MatXX Z_;
   MatXX PA_, Hxx_, NA_;
   MatUU Huu_, NB_;
   MatUX Hux_;

@@ -494,8 +494,11 @@ class KktBackend : public detail::ProblemProducts<SparseQpProblem> {
       sparse.bind(p);
   }
   bool factor(ConstVecRef d_ineq, ConstVecRef d_bound, double rho, double delta) {
-    return use_riccati ? riccati.factor(d_ineq, d_bound, rho, delta)
-                       : sparse.factor(d_ineq, d_bound, rho, delta);
+    if (!use_riccati) return sparse.factor(d_ineq, d_bound, rho, delta);
+    const bool ok = riccati.factor(d_ineq, d_bound, rho, delta);
+    if (detail::traceEnabled())
+      std::fprintf(stderr, "       Riccati factorization %.0f flops\n", riccati.factorFlops());
+    return ok;
   }
   void solve(VecRef rx, VecRef ry) {
     if (use_riccati)

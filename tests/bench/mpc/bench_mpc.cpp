@@ -1,7 +1,10 @@
 // One full MPC iteration (references, linearization, QP assembly, solve, plan extraction) on a
 // mid-stance walking state with one touchdown in the horizon, on stride's robot model.
 // Reports the median and p99 of the per-iteration wall time as counters (target: ≤ 1 ms median,
-// ≤ 2 ms p99). The warm-started variant is kept as the baseline it was measured against.
+// ≤ 2 ms p99). The warm-started variant and the sparse-LDLᵀ QP path (qp_solver: sparse_ldl) are kept
+// as the baselines the default (Riccati path, cold start) is measured against. The walking
+// benchmarks replay 601 consecutive MPC ticks of a closed-loop walk (walking_sequence.hpp),
+// touchdown ticks included, and report the median, p99 and worst QP solve.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -13,6 +16,7 @@
 #include "stride/model/model.hpp"
 #include "stride/mpc/examples.hpp"
 #include "stride/mpc/mpc.hpp"
+#include "walking_sequence.hpp"
 
 namespace {
 
@@ -73,6 +77,55 @@ void runIterations(benchmark::State& state, MpcSettings settings) {
 // the configuration the planner runs with (cold-started interior point)
 void BM_MpcIteration_MidStance(benchmark::State& state) { runIterations(state, MpcSettings{}); }
 BENCHMARK(BM_MpcIteration_MidStance)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+
+// baseline: the same with the QP's Newton systems on the sparse LDLᵀ (the earlier default)
+void BM_MpcIteration_MidStance_SparseLdl(benchmark::State& state) {
+  MpcSettings s;
+  s.qp_solver = QpSolverKind::kSparseLdl;
+  runIterations(state, s);
+}
+BENCHMARK(BM_MpcIteration_MidStance_SparseLdl)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+
+// The recorded walking QPs (601 ticks, 31 touchdowns) solved in sequence, as the MPC solves them
+// (cold start), on the Riccati path (arg 0) or the sparse LDLᵀ (arg 1); one benchmark iteration is
+// one QP. Reports the median, p99 and worst QP solve time over the whole run, thread CPU and wall.
+void BM_MpcWalkingSequence(benchmark::State& state) {
+  const MpcModel& model = robotModel();
+  const stride::mpc::bench::WalkingSequence& seq = stride::mpc::bench::walkingSequence(model);
+  MpcSettings s;
+  s.qp_solver = state.range(0) == 0 ? QpSolverKind::kRiccati : QpSolverKind::kSparseLdl;
+  MpcWorkspace ws(s, model);
+  std::vector<double> us, cpu_us;
+  us.reserve(100000);
+  cpu_us.reserve(100000);
+  std::size_t tick = 0;
+  int not_solved = 0;
+  long long iterations = 0;
+  for (auto _ : state) {
+    const stride::qp::SparseQpProblem& qp = seq.ticks[tick].qp;
+    tick = (tick + 1) % seq.ticks.size();
+    const double c0 = threadCpuMicroseconds();
+    const auto t0 = std::chrono::steady_clock::now();
+    const stride::qp::QpStatus st = ws.solver.solve(qp);
+    const auto t1 = std::chrono::steady_clock::now();
+    cpu_us.push_back(threadCpuMicroseconds() - c0);
+    us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    if (st != stride::qp::QpStatus::kSolved) ++not_solved;
+    iterations += ws.solver.result().iterations;
+  }
+  reportPercentiles(state, us, "wall_");
+  reportPercentiles(state, cpu_us, "cpu_");
+  if (!cpu_us.empty()) state.counters["cpu_worst_us"] = cpu_us.back();
+  state.counters["qp_iterations"] =
+      static_cast<double>(iterations) / static_cast<double>(us.size());
+  state.counters["not_solved"] = not_solved;
+}
+BENCHMARK(BM_MpcWalkingSequence)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("sparse_ldl")
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(2.0);
 
 // baseline: warm start from the previous solution (same input every time, i.e. the best case)
 void BM_MpcIteration_MidStance_WarmStart(benchmark::State& state) {
