@@ -128,8 +128,9 @@ class Kernel final : public RiccatiKernelBase {
     columns_.assign(n, Column{});
     std::vector<char> seen(n, 0);
     const auto claim = [&](int start, int size, Block block, int index) -> std::string {
-      if (start < 0 || start + size > n) return "a block starting at " + std::to_string(start) +
-                                                   " leaves the " + std::to_string(n) + " columns";
+      if (start < 0 || start + size > n)
+        return "a block starting at " + std::to_string(start) + " leaves the " + std::to_string(n) +
+               " columns";
       for (int a = 0; a < size; ++a) {
         if (seen[start + a]) return "column " + std::to_string(start + a) + " is in two blocks";
         seen[start + a] = 1;
@@ -199,8 +200,8 @@ class Kernel final : public RiccatiKernelBase {
           return where + " touches x_" + std::to_string(max_state) + " " + std::to_string(count) +
                  " times: not a dynamics row";
         if (dynamics_rows[k][offset] >= 0)
-          return where + " and row " + std::to_string(dynamics_rows[k][offset]) +
-                 " both give x_" + std::to_string(max_state) + "[" + std::to_string(offset) + "]";
+          return where + " and row " + std::to_string(dynamics_rows[k][offset]) + " both give x_" +
+                 std::to_string(max_state) + "[" + std::to_string(offset) + "]";
         dynamics_rows[k][offset] = i;
         rows_[i] = {RowKind::kDynamics, k, offset};
       } else {
@@ -333,8 +334,8 @@ class Kernel final : public RiccatiKernelBase {
       if (has_x) st.A_bar.noalias() = -(st.e_inv.asDiagonal() * st.F);
       const bool c_live = np_ > 0 && !st.C.isZero(0.0);
       if (c_live) st.C_bar.noalias() = -(st.e_inv.asDiagonal() * st.C);
-      st.has_p = np_ > 0 && (p_live || c_live || !st.Rup.isZero(0.0) || (st.m > 0 && !st.Wp.isZero(0.0)) ||
-                             (has_x && !here.Qxp.isZero(0.0)));
+      st.has_p = np_ > 0 && (p_live || c_live || !st.Rup.isZero(0.0) ||
+                             (st.m > 0 && !st.Wp.isZero(0.0)) || (has_x && !here.Qxp.isZero(0.0)));
       st.has_cross = !st.Nu.isZero(0.0) || (has_x && !st.Nx.isZero(0.0));
       // the Q-function's blocks
       // P B̄, column by column from the entries of B̄
@@ -446,7 +447,8 @@ class Kernel final : public RiccatiKernelBase {
         kkt_p_.topRightCorner(np_, m_p_) = Wpp_.transpose();
       }
       lu_p_.compute(kkt_p_);
-      if (!(std::abs(lu_p_.determinant()) > 0.0) || !std::isfinite(lu_p_.determinant())) return false;
+      if (!(std::abs(lu_p_.determinant()) > 0.0) || !std::isfinite(lu_p_.determinant()))
+        return false;
     }
     return true;
   }
@@ -456,16 +458,22 @@ class Kernel final : public RiccatiKernelBase {
     for (std::size_t j = 0; j < columns_.size(); ++j) {
       const Column& col = columns_[j];
       const double g = -rx[static_cast<Eigen::Index>(j)];
-      if (col.block == Block::kControl) stages_[col.index].gu(col.offset) = g;
-      else if (col.block == Block::kState) states_[col.index].gx(col.offset) = g;
-      else gp_(col.offset) = g;
+      if (col.block == Block::kControl)
+        stages_[col.index].gu(col.offset) = g;
+      else if (col.block == Block::kState)
+        states_[col.index].gx(col.offset) = g;
+      else
+        gp_(col.offset) = g;
     }
     for (std::size_t i = 0; i < rows_.size(); ++i) {
       const Row& row = rows_[i];
       const double v = ry[static_cast<Eigen::Index>(i)];
-      if (row.kind == RowKind::kDynamics) stages_[row.stage].r(row.offset) = v;
-      else if (row.kind == RowKind::kStage) stages_[row.stage].w(row.offset) = v;
-      else wp_(row.offset) = v;
+      if (row.kind == RowKind::kDynamics)
+        stages_[row.stage].r(row.offset) = v;
+      else if (row.kind == RowKind::kStage)
+        stages_[row.stage].w(row.offset) = v;
+      else
+        wp_(row.offset) = v;
     }
     // backward: the affine parts of the value functions
     State& last = states_[N_];
@@ -614,7 +622,8 @@ class Kernel final : public RiccatiKernelBase {
   };
   double* crossSlot(const Column& first, const Column& second) {
     if (first.block == Block::kControl && second.block == Block::kState) {
-      if (second.index == first.index) return &stages_[first.index].Rux(first.offset, second.offset);
+      if (second.index == first.index)
+        return &stages_[first.index].Rux(first.offset, second.offset);
       if (second.index == first.index + 1)
         return &stages_[first.index].Nu(first.offset, second.offset);
       return nullptr;
@@ -773,9 +782,12 @@ class Kernel final : public RiccatiKernelBase {
     for (int k = 0; k < N_; ++k) stage_row_[k].assign(stages_[k].m, -1);
     for (std::size_t i = 0; i < rows_.size(); ++i) {
       const Row& row = rows_[i];
-      if (row.kind == RowKind::kDynamics) dyn_row_[row.stage][row.offset] = static_cast<int>(i);
-      else if (row.kind == RowKind::kStage) stage_row_[row.stage][row.offset] = static_cast<int>(i);
-      else param_row_[row.offset] = static_cast<int>(i);
+      if (row.kind == RowKind::kDynamics)
+        dyn_row_[row.stage][row.offset] = static_cast<int>(i);
+      else if (row.kind == RowKind::kStage)
+        stage_row_[row.stage][row.offset] = static_cast<int>(i);
+      else
+        param_row_[row.offset] = static_cast<int>(i);
     }
   }
 

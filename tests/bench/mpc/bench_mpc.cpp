@@ -1,8 +1,8 @@
 // One full MPC iteration (references, linearization, QP assembly, solve, plan extraction) on a
 // mid-stance walking state with one touchdown in the horizon, on stride's robot model.
 // Reports the median and p99 of the per-iteration wall time as counters (target: ≤ 1 ms median,
-// ≤ 2 ms p99). The warm-started variant and the sparse-LDLᵀ QP path (qp_solver: sparse_ldl) are kept
-// as the baselines the default (Riccati path, cold start) is measured against. The walking
+// ≤ 2 ms p99). The warm-started variant and the sparse-LDLᵀ QP path (qp_solver: sparse_ldl) are
+// kept as the baselines the default (Riccati path, cold start) is measured against. The walking
 // benchmarks replay 601 consecutive MPC ticks of a closed-loop walk (walking_sequence.hpp),
 // touchdown ticks included, and report the median, p99 and worst QP solve.
 #include <benchmark/benchmark.h>

@@ -43,8 +43,8 @@ TEST(MpcRiccati, SameAnswersAsTheSparseLdlOverAWalkingSequence) {
     }
     worst_step = std::max(worst_step, (a - b).tail<6>().lpNorm<Eigen::Infinity>());
     worst_iteration_gap =
-        std::max(worst_iteration_gap, std::abs(riccati.solver.result().iterations -
-                                               ldl.solver.result().iterations));
+        std::max(worst_iteration_gap,
+                 std::abs(riccati.solver.result().iterations - ldl.solver.result().iterations));
   }
   std::printf("601 walking QPs: worst |Δu| %.2e, |Δx| %.2e, |Δδc| %.2e, iterations ±%d\n",
               worst_force, worst_state, worst_step, worst_iteration_gap);

@@ -39,7 +39,7 @@ enum class Discretization {
 /// tolerance; docs/qp.md, "Riccati path").
 enum class QpSolverKind {
   kRiccati,    // Riccati recursion over the horizon's stages, δc carried as constant states
-  kSparseLdl,  // sparse LDLᵀ of the whole KKT matrix (AMD order): the earlier path, kept as baseline
+  kSparseLdl,  // sparse LDLᵀ of the whole KKT matrix (AMD order): the earlier path, the baseline
 };
 
 struct MpcSettings {
