@@ -14,7 +14,7 @@ namespace stride::perception {
 struct RunOptions {
   PerceptionSettings settings{};
   const TerrainTruth* ground_truth{nullptr};  // A/B mode: planes and grid from the true terrain
-  const std::atomic<bool>* stop{nullptr};     // ends the loop when set
+  const std::atomic<bool>* stop{nullptr};     // ends the loop when set (app::StopFlag::flag())
   double duration_s{0.0};                     // wall-clock limit, 0: none
   bool quiet{false};
 };

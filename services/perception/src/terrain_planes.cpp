@@ -33,35 +33,35 @@ const char* toString(StepPlaneSource source) {
   return "?";
 }
 
-PlaneChoice selectPlane(const TerrainSnapshot& snapshot, int foot, RegionRole role,
-                        const Eigen::Vector3d& foothold, std::int64_t now_ns,
-                        const PlaneSelectionSettings& s) {
+PlaneChoice selectPlane(const interface::TerrainEstimate& estimate, std::uint32_t foot,
+                        msg::TerrainRegionRole role, const Eigen::Vector3d& foothold,
+                        std::int64_t now_ns, const PlaneSelectionSettings& s) {
   PlaneChoice choice;
-  if (!snapshot.valid) return choice;
-  // the nearest entry of this foot and role (a plan may carry two landings of one foot)
+  // the nearest plane of this foot and role (a plan may carry two landings of one foot)
   int best = -1;
   double best_d = 0.0;
-  for (int k = 0; k < snapshot.count && k < kMaxRegions; ++k) {
-    const PlaneEntry& e = snapshot.planes[static_cast<std::size_t>(k)];
-    if (e.region.foot != foot || e.region.role != role) continue;
-    const double d = (e.region.center - foothold.head<2>()).norm();
+  for (int k = 0; k < estimate.plane_count && k < interface::kMaxTerrainPlanes; ++k) {
+    const Plane& p = estimate.planes[static_cast<std::size_t>(k)];
+    if (p.foot != foot || p.role != role) continue;
+    const double d = (p.center.head<2>() - foothold.head<2>()).norm();
     if (best < 0 || d < best_d) {
       best = k;
       best_d = d;
     }
   }
   if (best < 0) return choice;
-  choice.entry = snapshot.planes[static_cast<std::size_t>(best)];
-  choice.age_s = static_cast<double>(now_ns - snapshot.scan_time_ns) * 1e-9;
-  const PlaneEntry& e = choice.entry;
+  choice.plane = estimate.planes[static_cast<std::size_t>(best)];
+  choice.age_s = static_cast<double>(now_ns - estimate.t) * 1e-9;
+  const Plane& p = choice.plane;
+  const bool ground_truth = p.fit_model == msg::TerrainFitModel::TERRAIN_FIT_GROUND_TRUTH;
   if (choice.age_s > s.max_age_s || choice.age_s < -s.max_age_s) {
     choice.status = PlaneStatus::kStale;
   } else if (best_d > s.max_center_distance) {
     choice.status = PlaneStatus::kTooFar;
-  } else if (!e.ground_truth && (e.support < s.min_support || e.fit_rms > s.max_fit_rms ||
-                                 e.normal_std > s.max_normal_std)) {
+  } else if (!ground_truth && (p.support_count < static_cast<std::uint32_t>(s.min_support) ||
+                               p.fit_rms > s.max_fit_rms || p.normal_std > s.max_normal_std)) {
     choice.status = PlaneStatus::kPoorFit;
-  } else if (!(e.plane.normal.allFinite() && e.plane.normal.z() > std::cos(s.max_tilt))) {
+  } else if (!p.usable() || !(p.normal.z() > std::cos(s.max_tilt))) {
     choice.status = PlaneStatus::kPoorFit;
   } else {
     choice.status = PlaneStatus::kOk;
@@ -70,37 +70,40 @@ PlaneChoice selectPlane(const TerrainSnapshot& snapshot, int foot, RegionRole ro
 }
 
 Plane planeUnderSole(const Eigen::Matrix3d& R_WF, const Eigen::Vector3d& p_WF, bool level) {
-  Plane p;
   Eigen::Vector3d n = level ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d(R_WF.col(2));
   if (!(n.z() > 0.1)) n = Eigen::Vector3d::UnitZ();  // a foot on its side is no ground
+  Plane p;
   p.normal = n.normalized();
   p.offset = p.normal.dot(p_WF);
+  p.center = p_WF;
   return p;
 }
 
-StepPlane chooseStepPlane(const TerrainSnapshot& snapshot, int stance_foot, int swing_foot,
-                          const Eigen::Vector3d& foothold, const Eigen::Vector3d& stance_sole,
-                          std::int64_t now_ns, const PlaneSelectionSettings& settings,
-                          const Plane& fallback) {
+StepPlane chooseStepPlane(const interface::TerrainEstimate& estimate, std::uint32_t stance_foot,
+                          std::uint32_t swing_foot, const Eigen::Vector3d& foothold,
+                          const Eigen::Vector3d& stance_sole, std::int64_t now_ns,
+                          const PlaneSelectionSettings& settings, const Plane& fallback) {
   StepPlane out;
   const PlaneChoice landing =
-      selectPlane(snapshot, swing_foot, RegionRole::kLanding, foothold, now_ns, settings);
+      selectPlane(estimate, swing_foot, msg::TerrainRegionRole::TERRAIN_REGION_LANDING, foothold,
+                  now_ns, settings);
   const PlaneChoice stance =
-      selectPlane(snapshot, stance_foot, RegionRole::kStance, stance_sole, now_ns, settings);
+      selectPlane(estimate, stance_foot, msg::TerrainRegionRole::TERRAIN_REGION_STANCE, stance_sole,
+                  now_ns, settings);
   out.landing_status = landing.status;
   out.stance_status = stance.status;
   if (landing.status == PlaneStatus::kOk) {
-    out.plane = landing.entry.plane;
+    out.plane = landing.plane;
     out.source = StepPlaneSource::kLanding;
     out.age_s = landing.age_s;
   } else if (stance.status == PlaneStatus::kOk) {
-    out.plane = stance.entry.plane;
+    out.plane = stance.plane;
     out.source = StepPlaneSource::kStance;
     out.age_s = stance.age_s;
   } else {
     out.plane = fallback;
     out.source = StepPlaneSource::kKinematics;
-    out.age_s = snapshot.valid ? static_cast<double>(now_ns - snapshot.scan_time_ns) * 1e-9 : 0.0;
+    out.age_s = estimate.t > 0 ? static_cast<double>(now_ns - estimate.t) * 1e-9 : 0.0;
   }
   return out;
 }

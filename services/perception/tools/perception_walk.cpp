@@ -15,76 +15,45 @@
 // Exit status 2 on bad input, naming it.
 #include <cmath>
 #include <cstdio>
-#include <cstring>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <string>
 
+#include "stride/app/cli.hpp"
+#include "stride/app/exit_codes.hpp"
 #include "stride/perception/settings.hpp"
 #include "stride/plant/scenario.hpp"
 #include "walk_scan.hpp"
 
-namespace {
-
-using namespace stride;
-using namespace stride::perception;
-
-bool option(int argc, char** argv, int& i, const char* key, std::string& value) {
-  const std::string a = argv[i], k = std::string("--") + key;
-  if (a == k && i + 1 < argc) {
-    value = argv[++i];
-    return true;
-  }
-  if (a.rfind(k + "=", 0) == 0) {
-    value = a.substr(k.size() + 1);
-    return true;
-  }
-  return false;
-}
-
-double number(const std::string& key, const std::string& text) {
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(v))
-    throw std::invalid_argument("--" + key + " '" + text + "' is not a number");
-  return v;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
+  using namespace stride;
+  using namespace stride::perception;
+  app::CommandLine cli("stride-perception-walk",
+                       "[--scenario FILE] [--config FILE] [--model plane|quadratic|cubic]\n"
+                       "                              [--x-start M] [--x-end M] [--dropout P] "
+                       "[--out DIR]");
+  cli.option("scenario").option("config").option("model").option("x-start").option("x-end");
+  cli.option("dropout").option("out");
+  if (!cli.parse(argc, argv)) return cli.exitCode();
   const std::string src = STRIDE_SOURCE_DIR;
-  std::string scenario_path = src + "/deploy/scenarios/wave_field_22.yaml";
-  std::string config_path = src + "/deploy/config/perception.yaml";
-  std::string model, x_start = "0", x_end = "3.5", dropout, out = "perception_walk";
+  const std::string out = cli.value("out", "perception_walk");
   plant::Scenario scenario;
   PerceptionSettings settings;
   walk::WalkSettings w;
   try {
-    for (int i = 1; i < argc; ++i) {
-      if (option(argc, argv, i, "scenario", scenario_path) ||
-          option(argc, argv, i, "config", config_path) || option(argc, argv, i, "model", model) ||
-          option(argc, argv, i, "x-start", x_start) || option(argc, argv, i, "x-end", x_end) ||
-          option(argc, argv, i, "dropout", dropout) || option(argc, argv, i, "out", out))
-        continue;
-      throw std::invalid_argument(std::string("unknown argument '") + argv[i] + "'");
-    }
-    scenario = plant::loadScenario(scenario_path);
-    settings = loadPerceptionSettings(config_path);
-    if (!model.empty()) settings.estimator.fit.model = fitModelFromString(model);
-    w.x_start = number("x-start", x_start);
-    w.x_end = number("x-end", x_end);
+    scenario =
+        plant::loadScenario(cli.value("scenario", src + "/deploy/scenarios/wave_field_22.yaml"));
+    settings = loadPerceptionSettings(cli.value("config", defaultSettingsPath()));
+    if (cli.has("model")) settings.estimator.fit.model = fitModelFromString(*cli.value("model"));
+    w.x_start = cli.number("x-start", 0.0);
+    w.x_end = cli.number("x-end", 3.5);
     w.scan = scenario.height_scan;
-    if (!dropout.empty()) w.scan.dropout = number("dropout", dropout);
+    w.scan.dropout = cli.number("dropout", w.scan.dropout);
   } catch (const std::exception& e) {
-    std::cerr << "stride-perception-walk: " << e.what() << "\n";
-    return 2;
+    std::fprintf(stderr, "stride-perception-walk: %s\n", e.what());
+    return app::kExitBadInput;
   }
   std::filesystem::create_directories(out);
   const plant::Terrain terrain(scenario.terrain);

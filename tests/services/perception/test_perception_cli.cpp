@@ -47,7 +47,9 @@ TEST(PerceptionCli, BadInputExitsTwoWithOneLineNamingIt) {
   EXPECT_NE(r.output.find("unknown argument '--bogus'"), std::string::npos) << r.output;
   r = run("--dds inproc --duration soon");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("--duration 'soon'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("stride-perception: --duration = 'soon': not a number"),
+            std::string::npos)
+      << r.output;
   r = run("--dds carrier-pigeon");
   EXPECT_EQ(r.status, 2) << r.output;
   r = run("--dds inproc --ground-truth");

@@ -8,6 +8,7 @@
 
 #include "node_fixture.hpp"
 #include "stride/perception/messages.hpp"
+#include "stride/perception/terrain_planes.hpp"
 
 namespace {
 
@@ -238,43 +239,58 @@ TEST(PerceptionNode, GroundTruthModeGivesTheAnalyticPlanes) {
   for (bool known : e->grid_known) EXPECT_TRUE(known);  // all inside the terrain's extent
 }
 
-TEST(PerceptionMessages, EstimateRoundTripsThroughTheNeutralSnapshot) {
+TEST(PerceptionMessages, EstimateRoundTripsThroughTheInterface) {
   StandingPlant stand(wave22(), 1.2);
   PerceptionNode node(robotModel(), PerceptionSettings{});
   stand.next();
   node.onRobotState(stand.state(), 0);
   const msg::TerrainEstimate e = *node.onHeightScan(stand.scan(), 0);
-  const TerrainSnapshot snap = readTerrainEstimate(e);
-  ASSERT_TRUE(snap.valid);
-  EXPECT_EQ(snap.scan_time_ns, e.header.sim_time_ns);
-  EXPECT_EQ(snap.state_time_ns, e.state_sim_time_ns);
-  ASSERT_EQ(snap.count, static_cast<int>(e.plane_count));
-  for (int k = 0; k < snap.count; ++k) {
+  // the message is the interface's conversion of the node's neutral estimate, and reads back
+  interface::TerrainEstimate back;
+  interface::readTerrainEstimate(e, back);
+  EXPECT_EQ(back.t, e.header.sim_time_ns);
+  EXPECT_EQ(back.state_t, e.state_sim_time_ns);
+  ASSERT_EQ(back.plane_count, static_cast<int>(e.plane_count));
+  ASSERT_EQ(back.plane_count, node.neutralEstimate().plane_count);
+  for (int k = 0; k < back.plane_count; ++k) {
     const RegionPlane& p = node.planes()[static_cast<std::size_t>(k)];
-    const PlaneEntry& q = snap.planes[static_cast<std::size_t>(k)];
-    EXPECT_EQ(q.region.foot, p.region.foot);
-    EXPECT_EQ(q.region.role, p.region.role);
-    EXPECT_EQ(q.region.source, p.region.source);
-    EXPECT_EQ(q.region.center, p.region.center);
-    EXPECT_EQ(q.plane.normal, p.fit.normal);
-    EXPECT_EQ(q.plane.offset, p.fit.offset);
+    const interface::TerrainPlane& q = back.planes[static_cast<std::size_t>(k)];
+    EXPECT_EQ(q.foot, static_cast<std::uint32_t>(p.region.foot));
+    EXPECT_EQ(q.role, toMsg(p.region.role));
+    EXPECT_EQ(q.center_source, toMsg(p.region.source));
+    EXPECT_EQ(q.center.head<2>(), p.region.center);
+    EXPECT_EQ(q.normal, p.fit.normal);
+    EXPECT_EQ(q.offset, p.fit.offset);
     EXPECT_EQ(q.center.z(), p.fit.height);
-    EXPECT_EQ(q.support, p.fit.support);
-    EXPECT_EQ(q.outliers, p.fit.outliers);
+    EXPECT_EQ(q.support_count, static_cast<std::uint32_t>(p.fit.support));
+    EXPECT_EQ(q.outlier_count, static_cast<std::uint32_t>(p.fit.outliers));
     EXPECT_EQ(q.fit_rms, p.fit.rms);
     EXPECT_EQ(q.normal_std, p.fit.normal_std);
-    EXPECT_EQ(q.model, p.fit.model);
-    EXPECT_EQ(q.oldest_ns, p.fit.oldest_ns);
-    msg::TerrainPlane back{};
-    writeTerrainPlane(p, back);
-    EXPECT_EQ(back, e.planes[static_cast<std::size_t>(k)]);
+    EXPECT_EQ(q.fit_model, toMsg(p.fit.model, false));
+    EXPECT_EQ(q.oldest_sample, p.fit.oldest_ns);
+    EXPECT_EQ(q.newest_sample, p.fit.newest_ns);
   }
-  // malformed planes are dropped, not trusted
-  msg::TerrainEstimate broken = e;
+  msg::TerrainEstimate again{};
+  interface::writeTerrainEstimate(back, again);
+  again.header.seq = e.header.seq;
+  again.header.wall_time_ns = e.header.wall_time_ns;
+  again.header.source_id = e.header.source_id;
+  EXPECT_EQ(again, e);
+  // a consumer does not trust a malformed plane: a flipped normal is a poor fit, a foot or role
+  // out of range matches nothing
+  interface::TerrainEstimate broken = back;
+  const interface::TerrainPlane& first = back.planes[0];
   broken.planes[0].normal = {0.0, 0.0, -1.0};
-  broken.planes[1].foot = 7;
-  broken.planes[2].role = static_cast<msg::TerrainRegionRole>(9);
-  EXPECT_EQ(readTerrainEstimate(broken).count, static_cast<int>(e.plane_count) - 3);
+  EXPECT_EQ(selectPlane(back, first.foot, first.role, first.center, back.t, {}).status,
+            PlaneStatus::kOk);
+  EXPECT_EQ(selectPlane(broken, first.foot, first.role, first.center, back.t, {}).status,
+            PlaneStatus::kPoorFit);
+  broken = back;
+  broken.planes[0].foot = 7;
+  broken.planes[0].role = static_cast<msg::TerrainRegionRole>(9);
+  for (int k = 1; k < broken.plane_count; ++k) broken.planes[static_cast<std::size_t>(k)].foot = 7;
+  EXPECT_EQ(selectPlane(broken, first.foot, first.role, first.center, back.t, {}).status,
+            PlaneStatus::kMissing);
   // the scan view keeps every sample and its validity
   std::array<ScanSample, kMaxScanSamples> buffer{};
   const ScanView view = readHeightScan(stand.scan(), buffer);

@@ -12,26 +12,32 @@ namespace {
 
 using namespace stride::perception;
 
-PlaneEntry entry(int foot, RegionRole role, Eigen::Vector2d c, Eigen::Vector3d n, double z) {
-  PlaneEntry e;
-  e.region = {foot, role, RegionSource::kKinematics, c};
-  e.plane.normal = n.normalized();
-  e.plane.offset = e.plane.normal.dot(Eigen::Vector3d(c.x(), c.y(), z));
+namespace msg = stride::msg;
+using Estimate = stride::interface::TerrainEstimate;
+constexpr auto kStance = msg::TerrainRegionRole::TERRAIN_REGION_STANCE;
+constexpr auto kLanding = msg::TerrainRegionRole::TERRAIN_REGION_LANDING;
+
+Plane entry(std::uint32_t foot, msg::TerrainRegionRole role, Eigen::Vector2d c, Eigen::Vector3d n,
+            double z) {
+  Plane e;
+  e.foot = foot;
+  e.role = role;
+  e.normal = n.normalized();
+  e.offset = e.normal.dot(Eigen::Vector3d(c.x(), c.y(), z));
   e.center = {c.x(), c.y(), z};
   e.radius = 0.1;
   e.fit_rms = 0.002;
-  e.support = 40;
+  e.support_count = 40;
   e.normal_std = 0.01;
   return e;
 }
 
-TerrainSnapshot snapshot() {
-  TerrainSnapshot s;
-  s.valid = true;
-  s.scan_time_ns = 10'000'000'000;  // 10 s
-  s.planes[0] = entry(0, RegionRole::kStance, {0.0, -0.1}, {0, 0, 1}, 0.0);
-  s.planes[1] = entry(1, RegionRole::kLanding, {0.15, 0.1}, {-0.2, 0, 1}, 0.03);
-  s.count = 2;
+Estimate snapshot() {
+  Estimate s;
+  s.t = 10'000'000'000;  // 10 s
+  s.planes[0] = entry(0, kStance, {0.0, -0.1}, {0, 0, 1}, 0.0);
+  s.planes[1] = entry(1, kLanding, {0.15, 0.1}, {-0.2, 0, 1}, 0.03);
+  s.plane_count = 2;
   return s;
 }
 
@@ -39,66 +45,59 @@ constexpr std::int64_t kNow = 10'100'000'000;  // 0.1 s after the scan
 
 TEST(TerrainPlanes, SelectsByFootRoleAndDistance) {
   const PlaneSelectionSettings sel;
-  const TerrainSnapshot snap = snapshot();
-  const PlaneChoice land = selectPlane(snap, 1, RegionRole::kLanding, {0.16, 0.1, 0}, kNow, sel);
+  const Estimate snap = snapshot();
+  const PlaneChoice land = selectPlane(snap, 1, kLanding, {0.16, 0.1, 0}, kNow, sel);
   EXPECT_EQ(land.status, PlaneStatus::kOk);
   EXPECT_NEAR(land.age_s, 0.1, 1e-12);
-  EXPECT_NEAR(land.entry.plane.heightAt(0.15, 0.1), 0.03, 1e-12);
-  EXPECT_EQ(selectPlane(snap, 0, RegionRole::kLanding, {0, 0, 0}, kNow, sel).status,
-            PlaneStatus::kMissing);
-  EXPECT_EQ(selectPlane(snap, 1, RegionRole::kStance, {0, 0, 0}, kNow, sel).status,
-            PlaneStatus::kMissing);
+  EXPECT_NEAR(land.plane.heightAt(0.15, 0.1), 0.03, 1e-12);
+  EXPECT_EQ(selectPlane(snap, 0, kLanding, {0, 0, 0}, kNow, sel).status, PlaneStatus::kMissing);
+  EXPECT_EQ(selectPlane(snap, 1, kStance, {0, 0, 0}, kNow, sel).status, PlaneStatus::kMissing);
   // the MPC's foothold moved 12 cm away from the region perception fitted
-  EXPECT_EQ(selectPlane(snap, 1, RegionRole::kLanding, {0.27, 0.1, 0}, kNow, sel).status,
-            PlaneStatus::kTooFar);
-  EXPECT_EQ(selectPlane(TerrainSnapshot{}, 0, RegionRole::kStance, {0, 0, 0}, kNow, sel).status,
+  EXPECT_EQ(selectPlane(snap, 1, kLanding, {0.27, 0.1, 0}, kNow, sel).status, PlaneStatus::kTooFar);
+  EXPECT_EQ(selectPlane(Estimate{}, 0, kStance, {0, 0, 0}, kNow, sel).status,
             PlaneStatus::kMissing);
 }
 
 TEST(TerrainPlanes, StaleAndFutureEstimatesAreStale) {
   const PlaneSelectionSettings sel;  // max_age 0.3 s
-  const TerrainSnapshot snap = snapshot();
-  EXPECT_EQ(selectPlane(snap, 0, RegionRole::kStance, {0, -0.1, 0}, 10'299'000'000, sel).status,
+  const Estimate snap = snapshot();
+  EXPECT_EQ(selectPlane(snap, 0, kStance, {0, -0.1, 0}, 10'299'000'000, sel).status,
             PlaneStatus::kOk);
-  EXPECT_EQ(selectPlane(snap, 0, RegionRole::kStance, {0, -0.1, 0}, 10'301'000'000, sel).status,
+  EXPECT_EQ(selectPlane(snap, 0, kStance, {0, -0.1, 0}, 10'301'000'000, sel).status,
             PlaneStatus::kStale);
   // a plant restarted at sim time 0 while the estimate is from its previous run
-  EXPECT_EQ(selectPlane(snap, 0, RegionRole::kStance, {0, -0.1, 0}, 50'000'000, sel).status,
+  EXPECT_EQ(selectPlane(snap, 0, kStance, {0, -0.1, 0}, 50'000'000, sel).status,
             PlaneStatus::kStale);
 }
 
 TEST(TerrainPlanes, PoorFitsAreNotUsedButGroundTruthIs) {
   const PlaneSelectionSettings sel;
-  TerrainSnapshot snap = snapshot();
-  snap.planes[0].support = 3;
-  EXPECT_EQ(selectPlane(snap, 0, RegionRole::kStance, {0, -0.1, 0}, kNow, sel).status,
-            PlaneStatus::kPoorFit);
+  Estimate snap = snapshot();
+  snap.planes[0].support_count = 3;
+  EXPECT_EQ(selectPlane(snap, 0, kStance, {0, -0.1, 0}, kNow, sel).status, PlaneStatus::kPoorFit);
   snap = snapshot();
   snap.planes[0].fit_rms = 0.05;
-  EXPECT_EQ(selectPlane(snap, 0, RegionRole::kStance, {0, -0.1, 0}, kNow, sel).status,
-            PlaneStatus::kPoorFit);
+  EXPECT_EQ(selectPlane(snap, 0, kStance, {0, -0.1, 0}, kNow, sel).status, PlaneStatus::kPoorFit);
   snap = snapshot();
-  snap.planes[0].plane.normal = Eigen::Vector3d(1, 0, 0.5).normalized();  // 63° from vertical
-  EXPECT_EQ(selectPlane(snap, 0, RegionRole::kStance, {0, -0.1, 0}, kNow, sel).status,
-            PlaneStatus::kPoorFit);
+  snap.planes[0].normal = Eigen::Vector3d(1, 0, 0.5).normalized();  // 63° from vertical
+  EXPECT_EQ(selectPlane(snap, 0, kStance, {0, -0.1, 0}, kNow, sel).status, PlaneStatus::kPoorFit);
   snap = snapshot();
-  snap.planes[0].support = 0;  // ground truth has no samples
-  snap.planes[0].ground_truth = true;
-  EXPECT_EQ(selectPlane(snap, 0, RegionRole::kStance, {0, -0.1, 0}, kNow, sel).status,
-            PlaneStatus::kOk);
+  snap.planes[0].support_count = 0;  // ground truth has no samples
+  snap.planes[0].fit_model = msg::TerrainFitModel::TERRAIN_FIT_GROUND_TRUTH;
+  EXPECT_EQ(selectPlane(snap, 0, kStance, {0, -0.1, 0}, kNow, sel).status, PlaneStatus::kOk);
 }
 
 TEST(TerrainPlanes, StepPlaneFallsBackLandingThenStanceThenKinematics) {
   const PlaneSelectionSettings sel;
   const Plane fallback = planeUnderSole(Eigen::Matrix3d::Identity(), {0.0, -0.1, 0.005}, true);
-  const TerrainSnapshot snap = snapshot();
+  const Estimate snap = snapshot();
   const Eigen::Vector3d foothold(0.15, 0.1, 0.0), sole(0.0, -0.1, 0.0);
   StepPlane p = chooseStepPlane(snap, 0, 1, foothold, sole, kNow, sel, fallback);
   EXPECT_EQ(p.source, StepPlaneSource::kLanding);
   EXPECT_FALSE(p.degraded());
   EXPECT_NEAR(p.plane.heightAt(0.15, 0.1), 0.03, 1e-12);
-  TerrainSnapshot no_landing = snap;
-  no_landing.count = 1;
+  Estimate no_landing = snap;
+  no_landing.plane_count = 1;
   p = chooseStepPlane(no_landing, 0, 1, foothold, sole, kNow, sel, fallback);
   EXPECT_EQ(p.source, StepPlaneSource::kStance);
   EXPECT_EQ(p.landing_status, PlaneStatus::kMissing);

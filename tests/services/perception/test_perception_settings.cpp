@@ -1,5 +1,5 @@
 // deploy/config/perception.yaml parses to what it says, and every malformed file is one line
-// naming the file, the line, the key and the value.
+// naming the file, the line, the key and the value (the one reader, stride/app/config.hpp).
 #include <gtest/gtest.h>
 
 #include <string>
@@ -32,9 +32,10 @@ TEST(PerceptionSettings, ShippedFileParses) {
   EXPECT_DOUBLE_EQ(s.landing.plan_timeout_s, d.landing.plan_timeout_s);
 }
 
-TEST(PerceptionSettings, EmptyFileIsTheDefaults) {
-  const PerceptionSettings s = parsePerceptionSettings("", "empty.yaml");
+TEST(PerceptionSettings, SectionsLeftOutAreTheDefaults) {
+  const PerceptionSettings s = parsePerceptionSettings("fit:\n  radius: 0.12\n", "short.yaml");
   EXPECT_EQ(s.estimator.map.size, PerceptionSettings{}.estimator.map.size);
+  EXPECT_DOUBLE_EQ(s.estimator.fit.radius, 0.12);
 }
 
 void expectError(const std::string& text, const std::string& expected) {
@@ -54,15 +55,16 @@ TEST(PerceptionSettings, MalformedFilesNameFileLineKeyAndValue) {
               "bad.yaml:2: map.resolution = '0.0001': out of range");
   expectError("map:\n  size: 100.5\n", "bad.yaml:2: map.size = '100.5': expected an integer");
   expectError("map:\n  size: 102\n", "bad.yaml:2: map.size = '102': must be a multiple of");
-  expectError("fit:\n  model: spline\n", "bad.yaml:2: fit.model = 'spline': expected plane");
+  expectError("fit:\n  model: spline\n", "bad.yaml:2: fit.model = 'spline': expected one of plane");
   expectError("fit:\n  radius: [1, 2]\n", "bad.yaml:2: fit.radius = '[1, 2]': expected a number");
   expectError("fit:\n  min_support_curved: 10\n  min_support_plane: 20\n",
               "fit.min_support_curved = '10'");
   expectError("landing:\n  step_lenght: 0.2\n",
-              "bad.yaml:2: landing.step_lenght = '0.2': unknown key");
-  expectError("helth:\n  period: 1\n", "bad.yaml:2: helth");
+              "bad.yaml:2: landing.step_lenght: unknown key (known: plan_timeout, step_length, "
+              "step_width)");
+  expectError("helth:\n  period: 1\n", "bad.yaml:1: helth: unknown key");
   expectError("map: [1, 2\n", "bad.yaml:");
-  expectError("- 1\n- 2\n", "bad.yaml: expected a map");
+  expectError("- 1\n- 2\n", "bad.yaml:1: <top level> = '- 1\\x0a- 2': expected a mapping");
 }
 
 TEST(PerceptionSettings, MissingFileIsNamed) {

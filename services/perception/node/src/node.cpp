@@ -200,9 +200,9 @@ const msg::TerrainEstimate* PerceptionNode::onHeightScan(const msg::HeightScan& 
   else
     estimator_.fillGrid(grid_);
 
-  msg::TerrainEstimate& e = estimate_;
-  e.header.sim_time_ns = view.sim_time_ns;
-  e.header.source_id.assign("perception");
+  // the estimate in the interface's neutral form, then the one conversion to the message
+  interface::TerrainEstimate& e = neutral_;
+  e.t = view.sim_time_ns;
   e.plane_count = 0;
   for (int k = 0; k < region_count_; ++k) {
     const RegionPlane& p = planes_[static_cast<std::size_t>(k)];
@@ -210,14 +210,17 @@ const msg::TerrainEstimate* PerceptionNode::onHeightScan(const msg::HeightScan& 
       ++failed_fits_;
       continue;
     }
-    writeTerrainPlane(p, e.planes[e.plane_count++]);
+    e.planes[static_cast<std::size_t>(e.plane_count++)] = toTerrainPlane(p);
   }
-  for (std::size_t k = e.plane_count; k < e.planes.size(); ++k) e.planes[k] = msg::TerrainPlane{};
+  for (int k = e.plane_count; k < interface::kMaxTerrainPlanes; ++k)
+    e.planes[static_cast<std::size_t>(k)] = interface::TerrainPlane {};
   writeHeightGrid(grid_, e);
   e.scan_seq = scan.header.seq;
   e.scans_fused = scans_fused_;
-  e.state_sim_time_ns = have_state_ ? state_.header.sim_time_ns : 0;
+  e.state_t = have_state_ ? state_.header.sim_time_ns : 0;
   e.ground_truth = truth_ != nullptr;
+  interface::writeTerrainEstimate(e, estimate_);
+  estimate_.header.source_id.assign("perception");
   if (landing_nominal_ && have_state_) ++fallbacks_;
   ++messages_out_;
   checkStale(now_ns);

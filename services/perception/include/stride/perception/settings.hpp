@@ -1,20 +1,18 @@
 // Settings of stride-perception (deploy/config/perception.yaml; docs/perception.md lists every
-// key). A bad file throws SettingsError with one line naming the file, the line, the key and the
-// value: "perception.yaml:7: map.sigma_m = 'abc': not a number". Unknown keys are errors too.
+// key), read with the one YAML reader (stride/app/config.hpp). A bad file throws SettingsError
+// (app::ConfigError) with one line naming the file, the line, the key and the value:
+// "perception.yaml:7: map.sigma_m = 'abc': not a number". Unknown keys are errors too.
 #pragma once
 
-#include <stdexcept>
 #include <string>
 
+#include "stride/app/config.hpp"
 #include "stride/perception/terrain_estimator.hpp"
 #include "stride/perception/terrain_planes.hpp"
 
 namespace stride::perception {
 
-class SettingsError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+using SettingsError = app::ConfigError;
 
 /// Where the landing region goes when no fresh LocomotionPlan names the next footstep: the other
 /// foot's sole + R_z(yaw) (step_length, ±step_width), the sign towards the stepping foot's side.
@@ -43,7 +41,7 @@ PerceptionSettings loadPerceptionSettings(const std::string& path);
 PerceptionSettings parsePerceptionSettings(const std::string& yaml_text,
                                            const std::string& source_name = "<string>");
 
-/// deploy/config/perception.yaml of the source tree, or $STRIDE_CONFIG_DIR/perception.yaml.
+/// app::configPath("perception.yaml"): $STRIDE_CONFIG_DIR, else deploy/config of the source tree.
 std::string defaultSettingsPath();
 
 }  // namespace stride::perception

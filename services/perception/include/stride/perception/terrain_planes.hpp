@@ -1,57 +1,24 @@
-// What a consumer of TerrainEstimate (the MPC, the swing planner) needs, in neutral types: the
-// plane of one foot and role with a staleness test, the fallback plane under a stance foot from
-// kinematics, and the terrain-aligned foot frame {F} of the paper's eq. (13).
+// What a consumer of TerrainEstimate (the MPC, the swing planner) needs: the plane of one foot and
+// role with a staleness test, the fallback plane under a stance foot from kinematics, and the
+// terrain-aligned foot frame {F} of the paper's eq. (13). The estimate is the interface's neutral
+// form (stride/interface/terrain.hpp, interface::readTerrainEstimate converts the message).
 //
-//   TerrainSnapshot snap = readTerrainEstimate(msg);        // perception/messages.hpp (the node)
-//   StepPlane p = chooseStepPlane(snap, stance_foot, swing_foot, foothold_W, now_ns, sel,
-//                                 planeUnderSole(R_WF, p_WF, true));
+//   interface::TerrainEstimate est;  interface::readTerrainEstimate(msg, est);
+//   StepPlane p = chooseStepPlane(est, stance_foot, swing_foot, foothold_W, stance_sole_W, now_ns,
+//                                 sel, planeUnderSole(R_WF, p_WF, true));
 //   // p.plane: A_P, b_P for eq. (terrain_plane); p.source says which one (and if it is a fallback)
 //   Eigen::Matrix3d R_WF = terrainAlignedFrame(p.plane.normal, yaw);   // cone frame of eq. (13)
 #pragma once
 
 #include <Eigen/Core>
-#include <array>
 #include <cstdint>
 
-#include "stride/perception/surface_fit.hpp"
-#include "stride/perception/terrain_estimator.hpp"
+#include "stride/interface/terrain.hpp"
 
 namespace stride::perception {
 
-/// A plane A_P p = b_P with the unit normal A_P (z > 0).
-struct Plane {
-  Eigen::Vector3d normal{Eigen::Vector3d::UnitZ()};
-  double offset{0.0};
-  /// z of the plane above (x, y).
-  double heightAt(double x, double y) const {
-    return (offset - normal.x() * x - normal.y() * y) / normal.z();
-  }
-};
-
-/// One TerrainPlane of an estimate, in neutral form.
-struct PlaneEntry {
-  Region region{};
-  Plane plane{};
-  Eigen::Vector3d center{Eigen::Vector3d::Zero()};  // foothold on the plane
-  double radius{0.0};
-  double fit_rms{0.0};
-  int support{0};
-  int outliers{0};
-  double normal_std{0.0};
-  bool ground_truth{false};
-  FitModel model{FitModel::kPlane};
-  std::int64_t oldest_ns{0}, newest_ns{0};
-};
-
-/// One TerrainEstimate in neutral form.
-struct TerrainSnapshot {
-  bool valid{false};              // false: never received (or rejected)
-  std::int64_t scan_time_ns{0};   // sim time of the newest scan in it (its header.sim_time_ns)
-  std::int64_t state_time_ns{0};  // sim time of the RobotState that placed its regions
-  bool ground_truth{false};
-  int count{0};
-  std::array<PlaneEntry, kMaxRegions> planes{};
-};
+/// A plane A_P p = b_P with the unit normal A_P (z > 0), and what perception said about it.
+using Plane = interface::TerrainPlane;
 
 struct PlaneSelectionSettings {
   double max_age_s{0.3};             // older estimates (now − scan time, sim) are stale
@@ -73,15 +40,16 @@ const char* toString(PlaneStatus status);
 
 struct PlaneChoice {
   PlaneStatus status{PlaneStatus::kMissing};
-  PlaneEntry entry{};  // the entry examined (meaningful unless kMissing)
-  double age_s{0.0};   // now − scan time
+  Plane plane{};      // the plane examined (meaningful unless kMissing)
+  double age_s{0.0};  // now − scan time
 };
 
-/// The plane of `foot` with `role` in the snapshot; the test of its age is against now_ns (sim
-/// time of the consumer's observation). `foothold` (W) is where the consumer needs the plane.
-PlaneChoice selectPlane(const TerrainSnapshot& snapshot, int foot, RegionRole role,
-                        const Eigen::Vector3d& foothold, std::int64_t now_ns,
-                        const PlaneSelectionSettings& settings);
+/// The plane of `foot` with `role` in the estimate (the one centred nearest `foothold`, W, where
+/// the consumer needs it); its age is tested against now_ns (sim time of the consumer's
+/// observation). A plane that is not usable() (not a unit normal with z > 0.1) is kPoorFit.
+PlaneChoice selectPlane(const interface::TerrainEstimate& estimate, std::uint32_t foot,
+                        msg::TerrainRegionRole role, const Eigen::Vector3d& foothold,
+                        std::int64_t now_ns, const PlaneSelectionSettings& settings);
 
 /// The plane through a sole frame from kinematics: its z axis as the normal when !level (the
 /// ground the foot stands on, if it stands flat on it), else level at the sole's height.
@@ -105,10 +73,10 @@ struct StepPlane {
 
 /// The plane for the next foothold of `swing_foot` (landing region when usable, else the stance
 /// region of `stance_foot` when usable, else `fallback`).
-StepPlane chooseStepPlane(const TerrainSnapshot& snapshot, int stance_foot, int swing_foot,
-                          const Eigen::Vector3d& foothold, const Eigen::Vector3d& stance_sole,
-                          std::int64_t now_ns, const PlaneSelectionSettings& settings,
-                          const Plane& fallback);
+StepPlane chooseStepPlane(const interface::TerrainEstimate& estimate, std::uint32_t stance_foot,
+                          std::uint32_t swing_foot, const Eigen::Vector3d& foothold,
+                          const Eigen::Vector3d& stance_sole, std::int64_t now_ns,
+                          const PlaneSelectionSettings& settings, const Plane& fallback);
 
 /// R_WF of a foot frame aligned with the terrain: z = normal (z > 0), x = the tangent of the plane
 /// that points along the heading yaw seen from above, y = z × x (the paper's {F} of eq. (13) on

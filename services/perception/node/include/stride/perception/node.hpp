@@ -29,6 +29,7 @@
 #include <cstdint>
 #include <string>
 
+#include "stride/interface/terrain.hpp"
 #include "stride/model/robot_data.hpp"
 #include "stride/model/robot_model.hpp"
 #include "stride/msg/messages.hpp"
@@ -69,6 +70,8 @@ class PerceptionNode {
   // introspection (tests, tools)
   const TerrainEstimator& estimator() const { return estimator_; }
   const msg::TerrainEstimate& estimate() const { return estimate_; }
+  /// The same estimate in the interface's neutral form.
+  const interface::TerrainEstimate& neutralEstimate() const { return neutral_; }
   int regionCount() const { return region_count_; }
   const std::array<Region, kMaxRegions>& regions() const { return regions_; }
   const std::array<RegionPlane, kMaxRegions>& planes() const { return planes_; }
@@ -118,6 +121,7 @@ class PerceptionNode {
   bool landing_nominal_{false};
   HeightGrid grid_{};
   FuseStats last_fuse_{};
+  interface::TerrainEstimate neutral_ {};
   msg::TerrainEstimate estimate_{};
 
   NodeMode mode_{NodeMode::kStarting};

@@ -1,5 +1,6 @@
 // The A/B mode's ground truth: the plant's analytic terrain (from the scenario file) behind the
-// estimator's TerrainTruth interface. Only stride-perception --ground-truth uses it.
+// estimator's TerrainTruth interface: stride-perception --ground-truth and stride-sim
+// --perception-ground-truth. Header only; its user links stride::plant.
 #pragma once
 
 #include "stride/perception/terrain_estimator.hpp"
