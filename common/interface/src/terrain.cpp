@@ -38,8 +38,9 @@ std::optional<TerrainPlane> TerrainEstimate::planeNear(const Eigen::Vector3d& ne
 
 std::optional<double> TerrainEstimate::gridHeight(double x, double y) const {
   if (!(grid_resolution > 0.0) || grid_rows <= 0 || grid_cols <= 0) return std::nullopt;
-  const int r = static_cast<int>(std::floor((x - grid_origin.x()) / grid_resolution));
-  const int c = static_cast<int>(std::floor((y - grid_origin.y()) / grid_resolution));
+  // grid_origin is the centre of cell (0, 0) (IDL TerrainEstimate)
+  const int r = static_cast<int>(std::floor((x - grid_origin.x()) / grid_resolution + 0.5));
+  const int c = static_cast<int>(std::floor((y - grid_origin.y()) / grid_resolution + 0.5));
   if (r < 0 || c < 0 || r >= grid_rows || c >= grid_cols) return std::nullopt;
   const auto i = static_cast<std::size_t>(r * grid_cols + c);
   if (i >= grid_known.size() || !grid_known[i]) return std::nullopt;

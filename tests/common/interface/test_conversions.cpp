@@ -149,6 +149,24 @@ TEST(Conversions, TerrainEstimateRoundTrips) {
   EXPECT_EQ(out, in);
 }
 
+TEST(Conversions, TheTerrainGridIsIndexedAroundCellCentres) {
+  // grid_origin is the centre of cell (0, 0) (IDL): a point within half a cell of a centre is in
+  // that cell
+  ifc::TerrainEstimate t;
+  t.grid_origin = {1.0, -0.5};
+  t.grid_resolution = 0.08;
+  t.grid_rows = 4;
+  t.grid_cols = 3;
+  t.grid_known[0] = true;
+  t.grid_height[0] = 0.01f;
+  t.grid_known[1 * 3 + 2] = true;  // row 1, col 2
+  t.grid_height[1 * 3 + 2] = 0.02f;
+  EXPECT_NEAR(t.gridHeight(1.0 - 0.039, -0.5 + 0.039).value_or(-1.0), 0.01, 1e-7);
+  EXPECT_FALSE(t.gridHeight(1.0 - 0.041, -0.5).has_value());  // outside the grid
+  EXPECT_NEAR(t.gridHeight(1.08 + 0.03, -0.5 + 0.16 - 0.03).value_or(-1.0), 0.02, 1e-7);
+  EXPECT_FALSE(t.gridHeight(1.08, -0.5 + 0.08).has_value());  // row 1, col 1: unknown
+}
+
 TEST(Conversions, LockstepAckRoundTrips) {
   msg::LockstepAck in = pattern<msg::LockstepAck>(19);
   ifc::LockstepAckData a;

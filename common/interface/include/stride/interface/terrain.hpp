@@ -44,7 +44,7 @@ struct TerrainEstimate {
   TimeNs t{0};  // sim time of the newest scan it used
   int plane_count{0};
   std::array<TerrainPlane, kMaxTerrainPlanes> planes{};
-  Eigen::Vector2d grid_origin{Eigen::Vector2d::Zero()};  // x, y of cell (0, 0)
+  Eigen::Vector2d grid_origin{Eigen::Vector2d::Zero()};  // x, y of the centre of cell (0, 0)
   double grid_resolution{0.0};
   int grid_rows{0};  // along x
   int grid_cols{0};  // along y
