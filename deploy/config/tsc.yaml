@@ -36,7 +36,8 @@ contact:
 
 swing:                 # the swing foot's reference (docs/wbc.md "Swing")
   height: 0.08           # apex clearance above the higher of lift-off and landing (m)
-  pitch_blend: 0.3       # last fraction of the swing over which the foot pitches to the foothold
+  pitch_blend: 0.7       # last fraction of the swing over which the foot pitches to the foothold
+                         # (0.3 left a flat foot at touchdown on a 22° slope: toe strike; docs/perception.md)
   min_replan_time: 0.03  # s before touchdown after which a moved foothold is ignored
   touchdown_speed: 0.1   # m/s of descent with which the foot reaches the foothold
 

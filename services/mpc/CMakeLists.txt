@@ -26,10 +26,12 @@ if(TARGET stride::model)
 endif()
 
 # The node: the planner with messages in and out, no bus (stride::interface converts them).
-if(TARGET stride::msg AND TARGET stride::interface AND TARGET stride::model)
+if(TARGET stride::msg AND TARGET stride::interface AND TARGET stride::model AND TARGET stride::perception)
   add_library(stride_mpc_node src/node.cpp src/plan_conversion.cpp)
   add_library(stride::mpc_node ALIAS stride_mpc_node)
   target_link_libraries(stride_mpc_node PUBLIC stride::mpc stride::interface stride::msg stride::model)
+  # terrain_source estimate: perception's plane selection (landing -> stance -> fallback)
+  target_link_libraries(stride_mpc_node PUBLIC stride::perception)
 endif()
 
 # The app: the node on the bus, and its main.

@@ -5,6 +5,9 @@
 //              [--log-dir DIR] [--duration S]
 //              [--tsc FILE] [--mpc FILE] [--gait FILE] [--model URDF] [--trace CSV]
 //              [--oracle-disturbance] [--oracle-disturbance-wbc] [--quiet]
+//              [--perception FILE] [--perception-ground-truth]
+// --perception runs the perception node in the loop, its TerrainEstimate to the MPC (terrain_source
+// estimate); --perception-ground-truth the same with the scenario's true terrain (A/B).
 // --trace writes one row per control tick (references, wrenches, the observer's estimate and the
 // true disturbance); --oracle-disturbance hands the scenario's true push to the MPC instead of the
 // observer's estimate, --oracle-disturbance-wbc also to the controller's QP dynamics
@@ -25,7 +28,9 @@ int main(int argc, char** argv) {
       "--scenario FILE [--planner mpc|wmg|hlip|none] [--planner-config FILE]\n"
       "                  [--log-dir DIR] [--duration S]\n"
       "                  [--tsc FILE] [--mpc FILE] [--gait FILE] [--model URDF] [--trace CSV]\n"
-      "                  [--oracle-disturbance] [--oracle-disturbance-wbc] [--quiet]");
+      "                  [--oracle-disturbance] [--oracle-disturbance-wbc] [--quiet]
+      "
+      "                  [--perception FILE] [--perception-ground-truth]");
   cli.option("scenario")
       .option("planner")
       .option("planner-config")
@@ -35,6 +40,7 @@ int main(int argc, char** argv) {
   cli.option("mpc").option("gait").option("model").option("trace").flag("quiet").flag(
       "oracle-disturbance");
   cli.flag("oracle-disturbance-wbc");
+  cli.option("perception").flag("perception-ground-truth");  // issue #12: perception in the loop
   if (!cli.parse(argc, argv)) return cli.exitCode();
   sim::LoopOptions options;
   std::unique_ptr<model::RobotModel> robot;
@@ -60,6 +66,14 @@ int main(int argc, char** argv) {
     options.mpc = mpc::loadMpcSettings(cli.value("mpc", app::configPath("mpc.yaml")));
     options.gait =
         interface::loadGaitSettings(cli.value("gait", interface::defaultGaitConfigPath()));
+    // perception (issue #12): --perception FILE (perception.yaml) or --perception-ground-truth
+    options.perception = cli.has("perception") || cli.has("perception-ground-truth");
+    options.perception_ground_truth = cli.has("perception-ground-truth");
+    if (options.perception) {
+      options.perception_settings = perception::loadPerceptionSettings(
+          cli.value("perception", app::configPath("perception.yaml")));
+      options.mpc.terrain_source = mpc::TerrainSource::kEstimate;
+    }
     robot = std::make_unique<model::RobotModel>(
         model::loadRobotModel(cli.value("model", model::defaultModelPath())));
   } catch (const std::exception& e) {

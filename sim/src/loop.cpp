@@ -8,6 +8,8 @@
 #include "stride/interface/time.hpp"
 #include "stride/math/rotation.hpp"
 #include "stride/mpc/node.hpp"
+#include "stride/perception/ground_truth.hpp"
+#include "stride/perception/node.hpp"
 #include "stride/planners/baselines.hpp"
 #include "stride/planners/node.hpp"
 #include "stride/plant/node.hpp"
@@ -67,6 +69,26 @@ LoopResult runLoop(const LoopOptions& options, const model::RobotModel& robot) {
                                                  robot, rate_hz);
     planner.lip.emplace(robot, *planner.lip_planner, options.gait, rate_hz);
   }
+  // ---- perception (issue #12, perc2): the estimate of each scan goes to the planner at once
+  std::optional<perception::PerceptionNode> perceiver;
+  std::optional<perception::PlantTerrainTruth> truth;
+  if (options.perception) {
+    perceiver.emplace(robot, options.perception_settings);
+    perceiver->setLockstep(true);
+    if (options.perception_ground_truth) {
+      truth.emplace(scenario.terrain);
+      perceiver->setGroundTruth(&*truth);
+    }
+  }
+  auto perceive = [&](const plant::PlantOutputs& o) {
+    if (!perceiver) return;
+    if (o.state) perceiver->onRobotState(o.state_msg, 0);
+    if (o.scan) {
+      const msg::TerrainEstimate* e = perceiver->onHeightScan(o.scan_msg, 0);
+      if (e && planner.mpc) planner.mpc->onTerrain(*e);  // the baselines take no terrain
+    }
+  };
+  // ---- end perception
 
   const auto t0 = std::chrono::steady_clock::now();
   const interface::TimeNs wall = 0;  // no wall clock: everything is lockstep
@@ -90,6 +112,7 @@ LoopResult runLoop(const LoopOptions& options, const model::RobotModel& robot) {
       out.state_msg.header.seq = ++seq;
       plant.statePublished(seq);
     }
+    perceive(out);
   };
   std::FILE* trace =
       options.trace_path.empty() ? nullptr : std::fopen(options.trace_path.c_str(), "w");
@@ -107,6 +130,7 @@ LoopResult runLoop(const LoopOptions& options, const model::RobotModel& robot) {
     if (plan_pending) {
       wbc.onPlan(plan);
       plant.onPlan(plan);
+      if (perceiver) perceiver->onPlan(plan, 0);
       plan_pending = false;
     }
     if (options.oracle_disturbance_wbc) {

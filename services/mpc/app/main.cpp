@@ -3,7 +3,7 @@
 //
 //   stride-mpc [--config deploy/config/mpc.yaml] [--gait deploy/config/gait.yaml] [--rate HZ]
 //              [--duration S] [--dds fast|cyclone|inproc] [--domain N] [--model URDF]
-//              [--scenario FILE (accepted, unused)]
+//              [--scenario FILE (accepted, unused)] [--terrain-source stance_plane|estimate]
 //
 // Subscribes SimClock, RobotState, GaitState, VelocityCommand and TerrainEstimate; publishes
 // LocomotionPlan, LockstepAck (lockstep) and ServiceHealth. In lockstep it plans every 1/rate of
@@ -33,9 +33,10 @@ int main(int argc, char** argv) {
   using namespace stride;
   app::CommandLine cli("stride-mpc",
                        "[--config FILE] [--gait FILE] [--rate HZ] [--duration S]\n"
-                       "                  [--dds fast|cyclone|inproc] [--domain N] [--model URDF]");
+                       "                  [--dds fast|cyclone|inproc] [--domain N] [--model URDF]\n"
+                       "                  [--terrain-source stance_plane|estimate]");
   cli.option("config").option("gait").option("rate").option("duration").option("dds");
-  cli.option("domain").option("model").option("scenario");
+  cli.option("domain").option("model").option("scenario").option("terrain-source");
   if (!cli.parse(argc, argv)) return cli.exitCode();
   const app::StopFlag stop;
 
@@ -49,6 +50,19 @@ int main(int argc, char** argv) {
     if (cli.has("rate")) {
       settings.rate_hz = cli.number("rate", settings.rate_hz);
       mpc::validateMpcSettings(settings, "--rate");
+    }
+    if (cli.has("terrain-source")) {
+      // mpc.yaml's terrain_source for this run (deploy/launch.sh --arg
+      // mpc=--terrain-source=estimate with perception; docs/perception.md)
+      const std::string source = *cli.value("terrain-source");
+      if (source == "estimate") {
+        settings.terrain_source = mpc::TerrainSource::kEstimate;
+      } else if (source == "stance_plane") {
+        settings.terrain_source = mpc::TerrainSource::kStancePlane;
+      } else {
+        throw app::ConfigError("--terrain-source = '" + source +
+                               "': expected stance_plane or estimate");
+      }
     }
     gait = interface::loadGaitSettings(cli.value("gait", interface::defaultGaitConfigPath()));
     duration = cli.seconds("duration", 0.0);

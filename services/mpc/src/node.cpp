@@ -7,6 +7,7 @@
 #include "stride/interface/lockstep.hpp"
 #include "stride/math/rotation.hpp"
 #include "stride/mpc/plan_conversion.hpp"
+#include "stride/perception/terrain_planes.hpp"
 
 namespace stride::mpc {
 
@@ -223,15 +224,39 @@ void MpcNode::solve(std::int64_t now_wall_ns) {
   in.terrain = stance_plane;
   bool terrain_degraded = false;
   if (settings_.terrain_source == TerrainSource::kEstimate) {
-    const bool fresh = have_terrain_ && std::abs(ifc::toSeconds(state_.t - terrain_.t)) <=
-                                            settings_.terrain_timeout_s;
-    const auto plane = fresh ? terrain_.planeNear(obs.x.segment<3>(state::kFoot)) : std::nullopt;
-    if (plane) {
-      in.terrain = TerrainPlane{plane->normal, plane->offset};
-    } else {
+    // perception's plane for the next foothold (eq. (terrain_plane)): the swing foot's landing
+    // region, else the stance foot's region, else the stance plane above (DEGRADED, counted)
+    const auto stance = static_cast<std::uint32_t>(gait.stance_foot);
+    const std::uint32_t swing = 1 - stance;
+    perception::PlaneSelectionSettings select;
+    select.max_age_s = settings_.terrain_timeout_s;
+    // where the MPC wants the swing foot: its last plan's foothold (perception centred the
+    // landing region there); no such plan yet: any landing region of that foot
+    Vec3 foothold = obs.x.segment<3>(state::kFoot);
+    bool have_foothold = false;
+    for (int j = 0; plan_.valid && j < plan_.footstep_count && !have_foothold; ++j) {
+      const PlannedFootstep& f = plan_.footsteps[static_cast<std::size_t>(j)];
+      if (f.foot != static_cast<int>(swing)) continue;
+      foothold = f.position;
+      have_foothold = true;
+    }
+    if (!have_foothold) select.max_center_distance = 1e9;
+    perception::Plane fallback;
+    fallback.normal = stance_plane.normal;
+    fallback.offset = stance_plane.offset;
+    const perception::StepPlane chosen =
+        perception::chooseStepPlane(terrain_, stance, swing, foothold,
+                                    obs.x.segment<3>(state::kFoot), state_.t, select, fallback);
+    terrain_source_used_ = chosen.source;
+    if (chosen.degraded()) {
       terrain_degraded = true;
       ++terrain_fallbacks_;
+    } else {
+      in.terrain = TerrainPlane{chosen.plane.normal, chosen.plane.offset};
     }
+    // on sensed uneven ground the CoM height follows the lower of the stance foot and the next
+    // foothold, not the landing plane under the CoM (docs/perception.md, "Walking on it")
+    in.com_over_footholds = true;
   }
 
   const MpcStatus status = runMpc(settings_, model_, in, workspace_, plan_);

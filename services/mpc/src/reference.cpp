@@ -1,5 +1,6 @@
 #include "stride/mpc/reference.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "stride/math/rotation.hpp"
@@ -117,6 +118,7 @@ void buildReference(const MpcSettings& s, const MpcModel& model, const MpcInput&
 
   // x^d: integrate the commanded velocity from the current position, yaw from the current yaw
   Vec3 p_d = in.x.segment<3>(state::kPos);
+  const double lower_foot = std::min(in.x(state::kFoot + 2), ref.c_d[0].z());
   for (int k = 0; k <= N; ++k) {
     const auto ks = static_cast<std::size_t>(k);
     const double yaw_k = yaw0 + yaw_rate * k * s.T_s;
@@ -124,7 +126,8 @@ void buildReference(const MpcSettings& s, const MpcModel& model, const MpcInput&
     StateVector& xd = ref.x_d[ks];
     xd.setZero();
     xd.segment<2>(state::kPos) = p_d.head<2>();
-    xd(state::kPos + 2) = in.terrain.heightAt(p_d.x(), p_d.y()) + ref.h_c;
+    xd(state::kPos + 2) =
+        (in.com_over_footholds ? lower_foot : in.terrain.heightAt(p_d.x(), p_d.y())) + ref.h_c;
     xd.segment<2>(state::kVel) = v_xy;
     xd(state::kRpy + 2) = yaw_k;
     xd(state::kRpyRate + 2) = yaw_rate;

@@ -7,6 +7,7 @@
 #include "stride/interface/gait.hpp"
 #include "stride/interface/plan.hpp"
 #include "stride/interface/state.hpp"
+#include "stride/interface/terrain.hpp"
 #include "stride/model/model.hpp"
 #include "stride/mpc/node.hpp"
 
@@ -142,6 +143,64 @@ TEST(MpcNode, AMissingTerrainEstimateFallsBackToTheStancePlaneAndSaysSo) {
   EXPECT_EQ(node.health().mode, msg::HealthMode::HEALTH_DEGRADED);
   EXPECT_NE(node.health().reason.view().find("terrain"), std::string_view::npos);
   EXPECT_EQ(node.terrainFallbacks(), 1u);
+}
+
+// terrain_source estimate: the next foothold lies on perception's landing plane of the swing foot
+// (eq. (terrain_plane)) and carries its normal to the controller; a stale estimate falls back
+msg::TerrainEstimate landingSlope(ifc::TimeNs t, const Eigen::Vector3d& n, const Vec3& on) {
+  ifc::TerrainEstimate e;
+  e.t = t;
+  e.plane_count = 2;
+  ifc::TerrainPlane& stance = e.planes[0];
+  stance.foot = 0;
+  stance.role = msg::TerrainRegionRole::TERRAIN_REGION_STANCE;
+  stance.normal = Vec3::UnitZ();
+  stance.offset = 0.0;
+  stance.support_count = 40;
+  stance.fit_rms = 0.001;
+  ifc::TerrainPlane& land = e.planes[1];
+  land = stance;
+  land.foot = 1;
+  land.role = msg::TerrainRegionRole::TERRAIN_REGION_LANDING;
+  land.normal = n.normalized();
+  land.offset = land.normal.dot(on);
+  land.center = on;
+  msg::TerrainEstimate m;
+  ifc::writeTerrainEstimate(e, m);
+  return m;
+}
+
+TEST(MpcNode, TheFootholdLiesOnPerceptionsLandingPlane) {
+  MpcSettings settings;
+  settings.terrain_source = TerrainSource::kEstimate;
+  MpcNode node(settings, ifc::GaitSettings{}, robot());
+  node.onSimClock(clock(true));
+  const Vec3 n = Vec3(-std::sin(0.3), 0.0, std::cos(0.3));  // 17° up along x
+  const Vec3 on(0.1, 0.1, 0.03);
+  node.onTerrain(landingSlope(0, n, on));
+  node.onRobotState(state(0), 0);
+  node.onGaitState(walking(0, 0));
+  ASSERT_TRUE(node.step(0));
+  EXPECT_EQ(node.planMessage().stats.status, msg::SolveStatus::SOLVE_SOLVED);
+  EXPECT_EQ(node.health().mode, msg::HealthMode::HEALTH_OK) << node.health().reason.view();
+  EXPECT_EQ(node.terrainSource(), perception::StepPlaneSource::kLanding);
+  ifc::Plan plan;
+  ifc::readPlan(node.planMessage(), plan);
+  const ifc::Footstep* step = plan.footstepFor(1);
+  ASSERT_NE(step, nullptr);
+  EXPECT_NEAR(n.dot(step->position), n.dot(on), 1e-4) << step->position.transpose();
+  EXPECT_LT((step->normal - n).norm(), 1e-9);
+  EXPECT_EQ(node.terrainFallbacks(), 0u);
+  // 0.6 s later the same estimate is stale (terrain_timeout_s 0.5): the stance plane, DEGRADED
+  node.onRobotState(state(600), 0);
+  node.onGaitState(walking(600, 0));
+  ASSERT_TRUE(node.step(0));
+  EXPECT_EQ(node.terrainSource(), perception::StepPlaneSource::kKinematics);
+  EXPECT_EQ(node.terrainFallbacks(), 1u);
+  EXPECT_EQ(node.health().mode, msg::HealthMode::HEALTH_DEGRADED);
+  ifc::readPlan(node.planMessage(), plan);
+  ASSERT_NE(plan.footstepFor(1), nullptr);
+  EXPECT_NEAR(plan.footstepFor(1)->normal.z(), 1.0, 1e-9);
 }
 
 TEST(MpcNode, RejectsNonFiniteInput) {

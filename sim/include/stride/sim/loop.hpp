@@ -15,6 +15,7 @@
 #include "stride/interface/gait.hpp"
 #include "stride/model/robot_model.hpp"
 #include "stride/mpc/settings.hpp"
+#include "stride/perception/settings.hpp"
 #include "stride/plant/scenario.hpp"
 #include "stride/plant/scenario_run.hpp"
 #include "stride/wbc/settings.hpp"
@@ -37,6 +38,13 @@ struct LoopOptions {
   bool oracle_disturbance{false};  // diagnostic: the planner is told the scenario's true push
   // diagnostic: the true disturbance also to the whole-body controller's QP dynamics
   bool oracle_disturbance_wbc{false};
+  // ---- perception (issue #12, perc2): off by default. On: the perception node fuses the plant's
+  // HeightScans and its TerrainEstimate goes to the planner (mpc.yaml terrain_source: estimate
+  // uses it); perception_ground_truth: the scenario's true terrain through the same node (A/B).
+  bool perception{false};
+  bool perception_ground_truth{false};
+  perception::PerceptionSettings perception_settings{};
+  // ---- end perception
 };
 
 struct LoopResult {

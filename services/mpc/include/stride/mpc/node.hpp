@@ -25,6 +25,7 @@
 #include "stride/model/model.hpp"
 #include "stride/mpc/mpc.hpp"
 #include "stride/msg/messages.hpp"
+#include "stride/perception/terrain_planes.hpp"
 
 namespace stride::mpc {
 
@@ -92,6 +93,8 @@ class MpcNode {
   [[nodiscard]] const MpcWorkspace& workspace() const { return workspace_; }
   [[nodiscard]] std::uint64_t solves() const { return solves_; }
   [[nodiscard]] std::uint64_t terrainFallbacks() const { return terrain_fallbacks_; }
+  /// terrain_source estimate: where the last solve's plane came from (landing, stance, fallback).
+  [[nodiscard]] perception::StepPlaneSource terrainSource() const { return terrain_source_used_; }
   void setBusCounters(std::uint64_t rejected_invalid, std::uint64_t deadline_missed) {
     health_.rejected_invalid = rejected_invalid + rejected_;
     health_.deadline_missed = deadline_missed;
@@ -126,6 +129,7 @@ class MpcNode {
   interface::VelocityCommandSchedule commands_ {};
   interface::TerrainEstimate terrain_ {};
   bool have_terrain_{false};
+  perception::StepPlaneSource terrain_source_used_{perception::StepPlaneSource::kKinematics};
   std::uint64_t next_solve_tick_{0};
   Vec3 external_force_{Vec3::Zero()}, external_torque_{Vec3::Zero()};
   double last_yaw_{0.0};

@@ -38,6 +38,10 @@ struct MpcInput {
   GaitPhase gait{};
   VelocityCommand command{};
   TerrainPlane terrain{};
+  // the CoM height reference: false, h_c above the plane under p_d (the paper's); true, h_c above
+  // the lower of the stance foot and the next foothold c^d_1 (on a wave field the landing plane
+  // evaluated under the CoM stretched the trailing leg straight: docs/perception.md)
+  bool com_over_footholds{false};
   // an external wrench about the CoM the dynamics should include (world frame): an estimate of a
   // persistent push; zero when none is known
   Vec3 external_force{Vec3::Zero()};

@@ -38,7 +38,7 @@ struct ContactSettings {
 /// Swing-foot trajectory shape (not in the paper's tables; docs/wbc.md "Swing").
 struct SwingSettings {
   double height{0.08};           // apex clearance above the higher of lift-off and landing (m)
-  double pitch_blend{0.3};       // last fraction of the swing over which the foot pitches to the
+  double pitch_blend{0.7};       // last fraction of the swing over which the foot pitches to the
                                  // foothold's surface
   double min_replan_time{0.03};  // s before touchdown after which a moved foothold is ignored
   double touchdown_speed{0.1};   // m/s of descent with which the foot reaches the foothold
