@@ -56,5 +56,19 @@ if(TARGET stride-wmg AND TARGET stride-hlip)
     add_test(NAME baselines.${case} COMMAND test_baselines --gtest_filter=Baselines.${case})
     stride_label_test(baselines.${case} integration planners)
     set_tests_properties(baselines.${case} PROPERTIES TIMEOUT 600)
+
+# Walking on perception (issue #12): plant, MPC, controller and perception as processes
+if(TARGET stride-perception)
+  add_executable(test_terrain_walking test_terrain_walking.cpp)
+  target_link_libraries(test_terrain_walking PRIVATE stride::bus stride::test_support GTest::gtest
+                                                     GTest::gtest_main)
+  target_compile_definitions(test_terrain_walking PRIVATE STRIDE_SOURCE_DIR="${STRIDE_SOURCE_DIR}"
+                                                          STRIDE_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  add_dependencies(test_terrain_walking stride-plant stride-mpc stride-wbc stride-perception)
+  foreach(case IN ITEMS ThePapersWaveFieldOnPerception AFrozenPerceptionFallsBackAndTheWalkGoesOn)
+    add_test(NAME terrain_walking.${case}
+             COMMAND test_terrain_walking --gtest_filter=TerrainWalking.${case})
+    stride_label_test(terrain_walking.${case} integration perception)
+    set_tests_properties(terrain_walking.${case} PROPERTIES TIMEOUT 600)
   endforeach()
 endif()

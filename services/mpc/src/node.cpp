@@ -248,6 +248,14 @@ void MpcNode::solve(std::int64_t now_wall_ns) {
         perception::chooseStepPlane(terrain_, stance, swing, foothold,
                                     obs.x.segment<3>(state::kFoot), state_.t, select, fallback);
     terrain_source_used_ = chosen.source;
+    if (chosen.degraded() != terrain_on_fallback_) {
+      // one line per change (the health mode also changes for other reasons every tick)
+      terrain_on_fallback_ = chosen.degraded();
+      std::fprintf(stderr, "stride-%s: terrain: %s\n", name_.c_str(),
+                   terrain_on_fallback_
+                       ? "perception's estimate missing or stale, on the stance foot's plane"
+                       : "on perception's planes");
+    }
     if (chosen.degraded()) {
       terrain_degraded = true;
       ++terrain_fallbacks_;

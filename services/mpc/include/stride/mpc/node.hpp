@@ -130,6 +130,7 @@ class MpcNode {
   interface::TerrainEstimate terrain_ {};
   bool have_terrain_{false};
   perception::StepPlaneSource terrain_source_used_{perception::StepPlaneSource::kKinematics};
+  bool terrain_on_fallback_{false};
   std::uint64_t next_solve_tick_{0};
   Vec3 external_force_{Vec3::Zero()}, external_torque_{Vec3::Zero()};
   double last_yaw_{0.0};
