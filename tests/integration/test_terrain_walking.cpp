@@ -11,13 +11,17 @@
 //    estimates return.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <csignal>
 #include <string>
 #include <thread>
 
+#include "stride/bus/bus.hpp"
 #include "stride/bus/test_domains.hpp"
+#include "stride/bus/topics.hpp"
 #include "stride/test_support/run_log.hpp"
 
 namespace {
@@ -94,7 +98,7 @@ TEST(TerrainWalking, AFrozenPerceptionFallsBackAndTheWalkGoesOn) {
     run = ts::launch({.services = "plant,mpc,wbc,perception",
                       .domain = kDomains.first + 4,
                       .scenario = "walk_forward_scanned",
-                      .sim_seconds = 14.0,
+                      .sim_seconds = 16.0,
                       .tag = "terrain_frozen",
                       .extra = {"--arg", "mpc=--terrain-source=estimate"}});
   });
@@ -108,31 +112,53 @@ TEST(TerrainWalking, AFrozenPerceptionFallsBackAndTheWalkGoesOn) {
     return false;
   };
   const fs::path out = folder / "launch.out", logs = folder / "logs";
+  // the test on the bus too: the plans' sim time paces the freeze, and the MPC's ServiceHealth
+  auto participant = stride::bus::makeParticipant(
+      {.vendor = stride::bus::Vendor::kFast, .domain_id = kDomains.first + 4, .name = "test"});
+  namespace topics = stride::bus::topics;
+  stride::bus::Reader<stride::msg::LocomotionPlan> plan_in(*participant, topics::kLocomotionPlan);
+  stride::bus::Reader<stride::msg::ServiceHealth> health_in(*participant, topics::kServiceHealth);
+  std::atomic<bool> health_said_terrain{false};
+  health_in.onData([&](const stride::msg::ServiceHealth& h) {
+    if (h.service.view() == "mpc" && h.mode == stride::msg::HealthMode::HEALTH_DEGRADED &&
+        h.reason.view().find("terrain") != std::string_view::npos)
+      health_said_terrain = true;
+  });
+  double last_plan_t = 0.0;
+  auto planSimTime = [&] {
+    stride::msg::LocomotionPlan p;
+    if (plan_in.takeLatest(p)) last_plan_t = static_cast<double>(p.header.sim_time_ns) * 1e-9;
+    return last_plan_t;
+  };
   pid_t pid = -1;
   bool stopped = false, degraded = false;
+  double frozen_sim_s = 0.0;
   std::size_t mpc_log_at_stop = 0;  // the MPC's lines from here on are the frozen phase's
   if (waitFor(out, "started perception (pid ", 60.0)) {
     const std::string text = ts::readFile(out.string());
     pid = static_cast<pid_t>(std::stol(text.substr(text.find("started perception (pid ") + 24)));
   }
-  // perception serves estimates and the MPC uses them; then freeze it
+  // perception serves estimates and the MPC uses them; then freeze it for 3.5 s of sim time (the
+  // issue's "at least 3 s on the fallback" after the MPC's 0.5 s terrain_timeout_s)
   if (pid > 0 && waitFor(logs / "perception.log", "stride-perception: ok", 60.0)) {
     std::this_thread::sleep_for(std::chrono::seconds(2));
     mpc_log_at_stop = ts::readFile((logs / "mpc.log").string()).size();
+    const double t_stop = planSimTime();
     stopped = ::kill(pid, SIGSTOP) == 0;
-    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (!degraded && std::chrono::steady_clock::now() < end) {
-      const std::string mpc = ts::readFile((logs / "mpc.log").string());
-      degraded = mpc.find("terrain: perception's estimate missing or stale", mpc_log_at_stop) !=
-                 std::string::npos;
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    std::this_thread::sleep_for(std::chrono::seconds(2));  // ≥ 2 s of the walk on the fallback
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (std::chrono::steady_clock::now() < end && planSimTime() < t_stop + 3.5)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    frozen_sim_s = planSimTime() - t_stop;
+    const std::string mpc = ts::readFile((logs / "mpc.log").string());
+    degraded = mpc.find("terrain: perception's estimate missing or stale", mpc_log_at_stop) !=
+               std::string::npos;
   }
   if (pid > 0) ::kill(pid, SIGCONT);  // always, before the run ends
   launcher.join();
   ASSERT_TRUE(stopped) << "perception never started or served (see " << folder << ")";
   EXPECT_TRUE(degraded);
+  EXPECT_GE(frozen_sim_s, 3.5) << "the run ended before perception was resumed";
+  EXPECT_TRUE(health_said_terrain) << "no DEGRADED ServiceHealth of the MPC naming the terrain";
   const auto& s = run.summary;
   ASSERT_FALSE(s.is_null());
   EXPECT_FALSE(s["fell"].get<bool>()) << s.dump(2);
@@ -146,7 +172,8 @@ TEST(TerrainWalking, AFrozenPerceptionFallsBackAndTheWalkGoesOn) {
       mpc.find("terrain: perception's estimate missing or stale", mpc_log_at_stop);
   ASSERT_NE(fell_back, std::string::npos) << tail(mpc);
   EXPECT_NE(mpc.find("terrain: on perception's planes", fell_back), std::string::npos) << tail(mpc);
-  EXPECT_GE(countBefore(mpc, "terrain fallbacks"), 25) << tail(mpc);  // ≥ 0.5 s at 50 Hz
+  // 3 s of the freeze on the fallback: 150 plans at 50 Hz
+  EXPECT_GE(countBefore(mpc, "terrain fallbacks"), 140) << tail(mpc);
 }
 
 }  // namespace
