@@ -160,6 +160,31 @@ TEST(GaitSchedule, TouchdownsAlternateFeetAndMapToNearestStage) {
   EXPECT_EQ(mid.touchdowns[1].stage, -1);
 }
 
+// With com_over_footholds (sensed terrain) the CoM height reference is h_c above the lower of the
+// stance foot and the next foothold; without it h_c above the plane under the CoM reference.
+TEST(Reference, TheCoMHeightFollowsTheLowerFootOnSensedTerrain) {
+  const MpcModel model = testModel();
+  const MpcSettings s;
+  MpcInput in = midStanceInput(model);
+  // an up-slope of 0.3 along x through the stance foot (at z = 0.02)
+  in.x(state::kFoot + 2) = 0.02;
+  in.terrain.normal = Vec3(-0.3, 0.0, 1.0).normalized();
+  in.terrain.offset = in.terrain.normal.dot(Vec3(in.x.segment<3>(state::kFoot)));
+  MpcReference plane_ref, feet_ref;
+  buildReference(s, model, in, plane_ref);
+  in.com_over_footholds = true;
+  buildReference(s, model, in, feet_ref);
+  const double h_c = plane_ref.h_c;
+  ASSERT_GT(plane_ref.c_d[0].z(), 0.02) << "the foothold is up the slope";
+  for (int k = 0; k <= s.N; ++k) {
+    const Vec3 p = plane_ref.x_d[k].segment<3>(state::kPos);
+    EXPECT_NEAR(p.z(), in.terrain.heightAt(p.x(), p.y()) + h_c, 1e-12) << k;
+    EXPECT_NEAR(feet_ref.x_d[k](state::kPos + 2), 0.02 + h_c, 1e-12) << k;
+  }
+  // the footholds themselves stay on the plane
+  EXPECT_NEAR(feet_ref.c_d[0].z(), plane_ref.c_d[0].z(), 1e-12);
+}
+
 // Checks a plan against the formulation's constraints directly (not through the QP matrices).
 void expectPlanSatisfiesConstraints(const MpcSettings& s, const MpcModel& model, const MpcInput& in,
                                     const MpcWorkspace& ws, const MpcPlan& plan, double tol) {
