@@ -56,6 +56,8 @@ if(TARGET stride-wmg AND TARGET stride-hlip)
     add_test(NAME baselines.${case} COMMAND test_baselines --gtest_filter=Baselines.${case})
     stride_label_test(baselines.${case} integration planners)
     set_tests_properties(baselines.${case} PROPERTIES TIMEOUT 600)
+  endforeach()
+endif()
 
 # Walking on perception (issue #12): plant, MPC, controller and perception as processes
 if(TARGET stride-perception)
