@@ -28,8 +28,7 @@ int main(int argc, char** argv) {
       "--scenario FILE [--planner mpc|wmg|hlip|none] [--planner-config FILE]\n"
       "                  [--log-dir DIR] [--duration S]\n"
       "                  [--tsc FILE] [--mpc FILE] [--gait FILE] [--model URDF] [--trace CSV]\n"
-      "                  [--oracle-disturbance] [--oracle-disturbance-wbc] [--quiet]
-      "
+      "                  [--oracle-disturbance] [--oracle-disturbance-wbc] [--quiet]\n"
       "                  [--perception FILE] [--perception-ground-truth]");
   cli.option("scenario")
       .option("planner")
