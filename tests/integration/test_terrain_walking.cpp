@@ -94,7 +94,7 @@ TEST(TerrainWalking, ThePapersWaveFieldOnPerception) {
 
 TEST(TerrainWalking, AFrozenPerceptionFallsBackAndTheWalkGoesOn) {
   namespace fs = std::filesystem;
-  const fs::path folder = fs::temp_directory_path() / "stride_terrain_frozen";
+  const fs::path folder = ts::launchFolder("terrain_frozen");
   fs::remove_all(folder);  // no log of an earlier run may be read for this one's
   ts::LaunchRun run;
   std::thread launcher([&] {

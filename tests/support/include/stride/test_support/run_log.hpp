@@ -114,13 +114,18 @@ inline bool canMakeNetworkNamespace() {
   return std::system("unshare --net true > /dev/null 2>&1") == 0;
 }
 
+/// The folder launch() uses for `tag`: one per build tree, so that two trees' tests (or agents)
+/// running at once never share it.
+inline std::filesystem::path launchFolder(const std::string& tag) {
+  const std::size_t tree = std::hash<std::string>{}(STRIDE_BINARY_DIR) % 1000000;
+  return std::filesystem::temp_directory_path() / ("stride_" + tag + "_" + std::to_string(tree));
+}
+
 inline LaunchRun launch(const LaunchOptions& o) {
   namespace fs = std::filesystem;
   LaunchRun run;
   run.scenario = o.scenario;
-  // one folder per build tree: two trees' tests (or agents) running at once never share it
-  const std::size_t tree = std::hash<std::string>{}(STRIDE_BINARY_DIR) % 1000000;
-  run.folder = fs::temp_directory_path() / ("stride_" + o.tag + "_" + std::to_string(tree));
+  run.folder = launchFolder(o.tag);
   fs::remove_all(run.folder);
   fs::create_directories(run.folder);
   const std::string src = STRIDE_SOURCE_DIR, bin = std::string(STRIDE_BINARY_DIR) + "/bin";
