@@ -198,7 +198,12 @@ def execute_run(args, controller, fx, tau, domain, isolation, full_log=False):
         proc.wait()
         PROCS.discard(proc)
     wall = time.monotonic() - t0
-    if STOP.is_set():
+    # A Ctrl-C reaches the whole process group: the child may die of it before our handler has
+    # set STOP, so a child ended by SIGINT/SIGTERM is an interruption too, never an error result.
+    stopped_by_signal = proc.returncode in (-signal.SIGINT, -signal.SIGTERM,
+                                            128 + signal.SIGINT, 128 + signal.SIGTERM)
+    if STOP.is_set() or stopped_by_signal:
+        STOP.set()
         shutil.rmtree(folder, ignore_errors=True)
         raise Interrupted()
     result = {"controller": controller, "fx": fx, "tau": tau, "wall_s": round(wall, 3),

@@ -58,7 +58,8 @@ for _ in $(seq 1 600); do
 done
 kill -INT -- "-$pid" 2>/dev/null || true
 wait "$pid" || true
-first=$(find "$work/region/runs" -name result.json | wc -l)
+# finished = a stored result marked ok (an error result is run again, by design)
+first=$(find "$work/region/runs" -name result.json -exec grep -l '"status": "ok"' {} + | wc -l)
 ((first >= 3)) || { cat "$work/region1.err"; fail "the first invocation finished only $first runs"; }
 ((first < 10)) || fail "the interruption came too late ($first runs done)"
 "${region[@]}" >"$work/region2.out" 2>"$work/region2.err" || { cat "$work/region2.err"; fail "resume"; }
