@@ -30,7 +30,8 @@ add_library(stride_conformance STATIC src/cases.cpp src/fill_check.cpp)
 add_dependencies(stride_conformance stride_conformance_generate)
 target_include_directories(stride_conformance PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/gen/include)
-target_link_libraries(stride_conformance PUBLIC stride::bus PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(stride_conformance PUBLIC stride::bus PRIVATE nlohmann_json::nlohmann_json
+                                                      stride::test_support)
 
 add_executable(stride-conformance-app src/conformance_app.cpp)
 target_link_libraries(stride-conformance-app PRIVATE stride_conformance)

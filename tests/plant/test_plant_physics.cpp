@@ -13,7 +13,7 @@
 namespace stride::plant {
 namespace {
 
-using test::robotModel;
+using test_support::robotModel;
 
 Terrain flatTerrain() { return Terrain(TerrainSpec{}); }
 
@@ -241,7 +241,7 @@ TEST(PlantContact, DropOntoFlatGroundNeitherBouncesNorSinks) {
   Eigen::VectorXd q = plant.nominalStandingConfiguration();
   q(2) += 0.05;
   plant.reset(q, Eigen::VectorXd::Zero(robot.nv()));
-  const PlantCommand pd = test::nominalPd(plant);
+  const PlantCommand pd = test_support::nominalJointPd(plant);
   double max_depth = 0.0;
   int touchdown_tick = -1, airborne_after_touchdown = 0;
   for (int k = 0; k < 2000; ++k) {
@@ -278,7 +278,7 @@ TEST(PlantContact, JointPdHoldsTheNominalPoseForFiveSeconds) {
   const PlantModel pm(robot, PlantSettings{});
   const Terrain terrain = flatTerrain();
   Plant plant(pm, terrain);
-  const PlantCommand pd = test::nominalPd(plant);
+  const PlantCommand pd = test_support::nominalJointPd(plant);
   const double z0 = plant.state().q(2);
   double fz_sum = 0.0;
   int fz_n = 0;
@@ -319,7 +319,7 @@ TEST(PlantTorque, CommandedTorquesAreClampedAtTheEffortsAndCounted) {
   EXPECT_EQ(s.saturation_total, 17u);
   EXPECT_EQ(s.saturation_per_joint[3], 0u);
   // the PD path clamps inside ODE's motor; it is counted too
-  PlantCommand pd = test::nominalPd(plant, 1e5, 10.0);
+  PlantCommand pd = test_support::nominalJointPd(plant, 1e5, 10.0);
   pd.q_des.setConstant(1.0);
   plant.step(pd);
   EXPECT_GT(plant.state().saturation_total, 17u);
@@ -368,7 +368,7 @@ TEST(PlantDeterminism, SameCommandsGiveBitIdenticalTrajectories) {
     const PlantModel pm(robot, settings);
     const Terrain terrain = flatTerrain();
     Plant a(pm, terrain), b(pm, terrain);
-    PlantCommand cmd = test::nominalPd(a);
+    PlantCommand cmd = test_support::nominalJointPd(a);
     Wrench push;
     for (int k = 0; k < 1500; ++k) {
       for (int j = 0; j < robot.numJoints(); ++j) cmd.torque(j) = 3.0 * std::sin(0.01 * k + j);

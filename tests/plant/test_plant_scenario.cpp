@@ -17,21 +17,17 @@
 #include "stride/model/model.hpp"
 #include "stride/plant/scenario.hpp"
 #include "stride/plant/scenario_run.hpp"
+#include "stride/test_support/files.hpp"
+#include "stride/test_support/run_log.hpp"
 
 namespace stride::plant {
 namespace {
 
 namespace fs = std::filesystem;
-using test::robotModel;
+using test_support::readFile;
+using test_support::robotModel;
 
 const std::string kScenarioDir = std::string(STRIDE_SOURCE_DIR) + "/deploy/scenarios/";
-
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 fs::path scratchDir(const std::string& name) {
   const fs::path dir =
@@ -159,7 +155,7 @@ TEST(ScenarioRun, WritesTheLogAndSummaryAndAppliesThePush) {
   const Scenario sc = shortScenario("push", dir, 1.5);
   const PlantModel pm(robotModel(), sc.physics);
   ScenarioRun run(sc, pm);
-  const PlantCommand pd = test::nominalPd(run.plant());
+  const PlantCommand pd = test_support::nominalJointPd(run.plant());
   int pushed = 0;
   while (!run.finished()) {
     const PlantState& s = run.step(pd);
@@ -178,31 +174,23 @@ TEST(ScenarioRun, WritesTheLogAndSummaryAndAppliesThePush) {
   EXPECT_FALSE(j["fell"].get<bool>());
   EXPECT_GT(j["min_torso_height_m"].get<double>(), 0.55);
   // CSV: a header and one row per tick (decimation 1), with the push columns
-  std::ifstream csv(run.csvPath());
-  std::string header, line;
-  std::getline(csv, header);
-  EXPECT_NE(header.find("dist_fx"), std::string::npos);
-  EXPECT_NE(header.find("tau_left_knee"), std::string::npos);
-  // the base drift of the summary is the one the log shows: horizontal distance from row 0
-  std::vector<std::string> columns;
-  std::stringstream header_cells(header);
-  for (std::string c; std::getline(header_cells, c, ',');) columns.push_back(c);
-  const auto column = [&](const std::string& name) {
-    return static_cast<std::size_t>(std::find(columns.begin(), columns.end(), name) -
-                                    columns.begin());
+  const test_support::CsvTable csv = test_support::readCsv(run.csvPath());
+  const auto has = [&](const std::string& name) {
+    return std::find(csv.columns.begin(), csv.columns.end(), name) != csv.columns.end();
   };
-  const std::size_t ix = column("base_x"), iy = column("base_y");
-  ASSERT_LT(iy, columns.size());
-  int rows = 0;
-  double x0 = 0.0, y0 = 0.0, max_drift = 0.0, last_drift = 0.0;
-  while (std::getline(csv, line)) {
-    std::vector<double> cells;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cells.push_back(std::stod(c));
-    if (rows == 0) x0 = cells[ix], y0 = cells[iy];
+  EXPECT_TRUE(has("dist_fx"));
+  EXPECT_TRUE(has("tau_left_knee"));
+  // the base drift of the summary is the one the log shows: horizontal distance from row 0
+  ASSERT_TRUE(has("base_x") && has("base_y"));
+  const auto ix = static_cast<std::size_t>(csv.column("base_x")),
+             iy = static_cast<std::size_t>(csv.column("base_y"));
+  const auto rows = static_cast<int>(csv.rows.size());
+  ASSERT_GT(rows, 0);
+  const double x0 = csv.rows[0][ix], y0 = csv.rows[0][iy];
+  double max_drift = 0.0, last_drift = 0.0;
+  for (const std::vector<double>& cells : csv.rows) {
     last_drift = std::hypot(cells[ix] - x0, cells[iy] - y0);
     max_drift = std::max(max_drift, last_drift);
-    ++rows;
   }
   EXPECT_EQ(rows, 1501);
   EXPECT_NEAR(j["max_base_drift_m"].get<double>(), max_drift, 1e-8);  // the log has 9 digits
@@ -221,7 +209,7 @@ TEST(ScenarioRun, CenterOfMassMatchesTheModel) {
   sc.log.enabled = false;
   const PlantModel pm(robotModel(), sc.physics);
   ScenarioRun run(sc, pm);
-  const PlantCommand pd = test::nominalPd(run.plant());
+  const PlantCommand pd = test_support::nominalJointPd(run.plant());
   model::RobotData data(robotModel());
   for (int k = 0; k < 3; ++k) {
     // exact where the bodies were placed from q; afterwards ODE's joints carry a small
@@ -261,7 +249,7 @@ TEST(ScenarioRun, LockstepRunsRepeatBitForBit) {
     const Scenario sc = shortScenario("repeat" + std::to_string(run_index), dir, 2.0);
     const PlantModel pm(robotModel(), sc.physics);
     ScenarioRun run(sc, pm);
-    PlantCommand cmd = test::nominalPd(run.plant());
+    PlantCommand cmd = test_support::nominalJointPd(run.plant());
     while (!run.finished()) {
       const PlantState& s = run.step(cmd);
       // a state-feedback controller: torso pitch feedback on the hips, from the measured state

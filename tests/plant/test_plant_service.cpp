@@ -22,6 +22,8 @@
 #include "stride/interface/state.hpp"
 #include "stride/plant/node.hpp"
 #include "stride/plant/scenario.hpp"
+#include "stride/test_support/files.hpp"
+#include "stride/test_support/robot_messages.hpp"
 
 namespace stride::plant {
 namespace {
@@ -29,14 +31,8 @@ namespace {
 namespace fs = std::filesystem;
 using app::kExitLockstepTimeout;
 using app::kExitOk;
-using test::robotModel;
-
-std::string readFile(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test_support::readFile;
+using test_support::robotModel;
 
 Scenario scenarioFor(const std::string& name, const fs::path& dir, RunMode mode, double duration) {
   Scenario sc = loadScenario(std::string(STRIDE_SOURCE_DIR) + "/deploy/scenarios/push_paper.yaml");
@@ -60,13 +56,7 @@ class PdController {
         state_in_(*participant_, bus::topics::kRobotState),
         cmd_out_(*participant_, bus::topics::kJointCommand),
         answer_for_(answer_for) {
-    const model::RobotModel& robot = robotModel();
-    cmd_.pd_enabled = true;
-    for (size_t j = 0; j < 18; ++j) {
-      cmd_.q_des[j] = robot.nominalConfiguration()(7 + static_cast<int>(j));
-      cmd_.kp[j] = 400.0;
-      cmd_.kd[j] = 8.0;
-    }
+    cmd_ = test_support::nominalJointPdCommand();
     thread_ = std::thread([this] { loop(); });
   }
   ~PdController() {
@@ -305,7 +295,7 @@ TEST(PlantNode, PublishesTheStateAndTheVelocityScheduleAheadOfItsTime) {
   EXPECT_EQ(out.velocity_msg.header.sim_time_ns, 0);
   interface::VelocityCommandSchedule schedule;
   double published_at = -1.0;
-  PlantCommand hold = test::nominalPd(node.run().plant());
+  PlantCommand hold = test_support::nominalJointPd(node.run().plant());
   msg::JointCommand cmd;
   for (int k = 0; k < 1000 && published_at < 0.0; ++k) {
     node.statePublished(static_cast<std::uint64_t>(k + 1));

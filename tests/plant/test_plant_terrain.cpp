@@ -14,7 +14,7 @@
 namespace stride::plant {
 namespace {
 
-using test::robotModel;
+using test_support::robotModel;
 
 TerrainSpec waveSpec() {
   TerrainSpec t;
@@ -166,7 +166,7 @@ TEST(TerrainContact, RobotStandsInAWaveTroughHeightfield) {
   q(0) = 1.2;  // the first trough, x0 + λ
   q = plant.placeOnGround(q);
   plant.reset(q, Eigen::VectorXd::Zero(robot.nv()));
-  const PlantCommand pd = test::nominalPd(plant);
+  const PlantCommand pd = test_support::nominalJointPd(plant);
   const double z0 = plant.state().q(2);
   ASSERT_GT(z0, 0.65);
   for (int k = 0; k < 1500; ++k) {

@@ -6,15 +6,13 @@
 #include "stride/model/model.hpp"
 #include "stride/plant/height_scanner.hpp"
 #include "stride/plant/plant.hpp"
+#include "stride/test_support/plant.hpp"
+#include "stride/test_support/robot.hpp"
 
 namespace {
 
 using namespace stride;
-
-const model::RobotModel& robot() {
-  static const model::RobotModel r = model::loadRobotModel(model::defaultModelPath());
-  return r;
-}
+using test_support::robotModel;
 
 plant::TerrainSpec terrainSpec(bool wave) {
   plant::TerrainSpec t;
@@ -37,17 +35,13 @@ void BM_PlantStepStanding(benchmark::State& state) {
       state.range(0) > 0 ? plant::StepMethod::kQuickStep : plant::StepMethod::kWorldStep;
   if (state.range(0) > 0) settings.quickstep_iterations = static_cast<int>(state.range(0));
   const bool wave = state.range(1) != 0;
-  const plant::PlantModel pm(robot(), settings);
+  const plant::PlantModel pm(robotModel(), settings);
   const plant::Terrain terrain(terrainSpec(wave));
   plant::Plant plant(pm, terrain);
-  Eigen::VectorXd q = robot().nominalConfiguration();
+  Eigen::VectorXd q = robotModel().nominalConfiguration();
   if (wave) q(0) = 1.2;  // a trough: both flanks under each foot
-  plant.reset(plant.placeOnGround(q), Eigen::VectorXd::Zero(robot().nv()));
-  plant::PlantCommand cmd = plant.makeCommand();
-  cmd.pd_enabled = true;
-  cmd.q_des = robot().nominalConfiguration().tail(robot().numJoints());
-  cmd.kp.setConstant(400.0);
-  cmd.kd.setConstant(8.0);
+  plant.reset(plant.placeOnGround(q), Eigen::VectorXd::Zero(robotModel().nv()));
+  const plant::PlantCommand cmd = test_support::nominalJointPd(plant);
   for (int k = 0; k < 500; ++k) plant.step(cmd);  // settle on the ground
   for (auto _ : state) {
     const plant::PlantState& s = plant.step(cmd);
@@ -69,7 +63,7 @@ BENCHMARK(BM_PlantStepStanding)
     ->Unit(benchmark::kMicrosecond);
 
 void BM_HeightScan(benchmark::State& state) {
-  const plant::PlantModel pm(robot(), plant::PlantSettings{});
+  const plant::PlantModel pm(robotModel(), plant::PlantSettings{});
   const plant::Terrain terrain(terrainSpec(true));
   const plant::Plant plant(pm, terrain);
   plant::HeightScanner scanner(plant::HeightScanSettings{});

@@ -16,17 +16,14 @@
 
 #include "perturbed_ticks.hpp"
 #include "stride/model/model.hpp"
+#include "stride/test_support/robot.hpp"
 #include "stride/wbc/tsc.hpp"
 
 namespace {
 
 using namespace stride::wbc;
 namespace model = stride::model;
-
-const model::RobotModel& robotModel() {
-  static const model::RobotModel m = model::loadRobotModel(model::defaultModelPath());
-  return m;
-}
+using stride::test_support::robotModel;
 
 double threadCpuUs() {
   timespec ts{};

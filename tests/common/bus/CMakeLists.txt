@@ -3,12 +3,12 @@
 stride_add_test(NAME test_bus_messages SOURCES test_messages.cpp
                 LIBS stride::msg stride_idl_fastdds stride_idl_cyclone nlohmann_json::nlohmann_json
                 KIND unit AREA bus TIMEOUT 60)
-stride_add_test(NAME test_bus SOURCES test_bus.cpp LIBS stride::bus KIND unit AREA bus TIMEOUT 180)
+stride_add_test(NAME test_bus SOURCES test_bus.cpp LIBS stride::bus stride::test_support KIND unit AREA bus TIMEOUT 180)
 stride_add_test(NAME test_bus_bad_input SOURCES test_bad_input.cpp
                 LIBS stride::bus stride_idl_cyclone KIND unit AREA bus TIMEOUT 120)
 stride_add_test(NAME test_bus_no_alloc SOURCES test_no_alloc.cpp LIBS stride::bus
                 KIND unit AREA bus TIMEOUT 60)
-stride_add_test(NAME test_bus_local_deadline SOURCES test_local_deadline.cpp LIBS stride::bus
+stride_add_test(NAME test_bus_local_deadline SOURCES test_local_deadline.cpp LIBS stride::bus stride::test_support
                 KIND unit AREA bus TIMEOUT 60)
 add_test(NAME test_stride_topic
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_stride_topic.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
@@ -33,7 +33,7 @@ stride_label_test(test_gen_messages unit bus)
 # across vendors (domains kBusFaults 130, 131).
 stride_add_test(NAME test_bus_faults SOURCES test_faults.cpp LIBS stride::bus_faults
                 KIND unit AREA bus TIMEOUT 60)
-stride_add_test(NAME test_bus_faults_dds SOURCES test_faults_dds.cpp LIBS stride::bus_faults
+stride_add_test(NAME test_bus_faults_dds SOURCES test_faults_dds.cpp LIBS stride::bus_faults stride::test_support
                 KIND unit AREA bus TIMEOUT 120)
 # sequence and sim-time checks for the services' nodes (freshness.hpp, issue #16)
 stride_add_test(NAME test_bus_freshness SOURCES test_freshness.cpp LIBS stride::bus KIND unit AREA bus TIMEOUT 30)

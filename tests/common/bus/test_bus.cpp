@@ -13,6 +13,7 @@
 #include "stride/bus/bus.hpp"
 #include "stride/bus/test_domains.hpp"
 #include "stride/msg/test_pattern.hpp"
+#include "stride/test_support/wait.hpp"
 
 namespace {
 
@@ -20,22 +21,12 @@ using namespace std::chrono_literals;
 using stride::bus::Vendor;
 namespace bus = stride::bus;
 namespace msg = stride::msg;
+using stride::test_support::waitUntil;
 
 // A domain of its own per test process, so parallel ctest runs (conformance, other engineers)
 // on this host do not cross-talk.
 // fixed (stride/bus/test_domains.hpp): 100, and 101 for the isolation test
 int testDomain() { return bus::test_domains::kTestBus; }
-
-// Waits until pred() holds or timeout passes; returns pred().
-template <class Pred>
-bool eventually(Pred pred, std::chrono::milliseconds timeout = 5000ms) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (!pred()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(2ms);
-  }
-  return true;
-}
 
 // The fields the bus stamps, copied so that a received sample can be compared field-wise.
 template <class T>
@@ -112,7 +103,7 @@ TEST_P(BusVendorTest, ClosedLoopStateToCommandInOneProcess) {
     cmd_out.write(cmd);
   });
   ASSERT_TRUE(
-      eventually([&] { return state_out.status().matched >= 1 && cmd_in.status().matched >= 1; }));
+      waitUntil([&] { return state_out.status().matched >= 1 && cmd_in.status().matched >= 1; }));
   msg::RobotState state;
   int answered = 0;
   for (int tick = 1; tick <= 200 && answered < 20; ++tick) {
@@ -135,7 +126,7 @@ TEST_P(BusVendorTest, TakeLatestKeepsOnlyTheNewestSample) {
       bus::makeTopic<msg::VelocityCommand>(freshName("latest"), bus::qos::kStateStream);
   bus::Reader<msg::VelocityCommand> reader(*p, topic);
   bus::Writer<msg::VelocityCommand> writer(*p, topic);
-  ASSERT_TRUE(eventually([&] { return writer.status().matched == 1; }));
+  ASSERT_TRUE(waitUntil([&] { return writer.status().matched == 1; }));
   msg::VelocityCommand cmd;
   EXPECT_FALSE(reader.takeLatest(cmd));
   EXPECT_FALSE(reader.waitFor(cmd, 20ms));  // times out, nothing sent yet
@@ -143,7 +134,7 @@ TEST_P(BusVendorTest, TakeLatestKeepsOnlyTheNewestSample) {
     cmd.vx = i;
     ASSERT_TRUE(writer.write(cmd));
   }
-  ASSERT_TRUE(eventually([&] { return reader.status().samples >= 5; }));
+  ASSERT_TRUE(waitUntil([&] { return reader.status().samples >= 5; }));
   msg::VelocityCommand got;
   ASSERT_TRUE(reader.takeLatest(got));
   EXPECT_EQ(got.vx, 5.0);
@@ -182,7 +173,7 @@ TEST_P(BusVendorTest, OnDataReplaysWhatArrivedBeforeItWasSet) {
   }
   std::vector<std::uint64_t> ticks;  // before the reader: its callback may run until it is gone
   bus::Reader<msg::LockstepAck> reader(*late, topic);
-  ASSERT_TRUE(eventually([&] { return reader.status().samples >= 4; }));
+  ASSERT_TRUE(waitUntil([&] { return reader.status().samples >= 4; }));
   reader.onData([&](const msg::LockstepAck& a) { ticks.push_back(a.tick); });
   // the writer keeps the last 4; all 4 reach the callback, oldest first
   EXPECT_EQ(ticks, (std::vector<std::uint64_t>{3, 4, 5, 6}));
@@ -196,7 +187,7 @@ TEST_P(BusVendorTest, OnDataNullWaitsForACallbackInProgress) {
   const auto topic = bus::makeTopic<msg::LockstepAck>(freshName("detach"), bus::qos::kEvents);
   bus::Writer<msg::LockstepAck> writer(*p, topic);
   bus::Reader<msg::LockstepAck> reader(*q, topic);
-  ASSERT_TRUE(eventually([&] { return writer.status().matched >= 1; }));
+  ASSERT_TRUE(waitUntil([&] { return writer.status().matched >= 1; }));
   std::atomic<bool> inside{false}, finished{false};
   std::atomic<int> calls_after_detach{0};
   std::atomic<bool> detached{false};
@@ -214,7 +205,7 @@ TEST_P(BusVendorTest, OnDataNullWaitsForACallbackInProgress) {
       std::this_thread::sleep_for(5ms);
     }
   });
-  ASSERT_TRUE(eventually([&] { return inside.load(); }));
+  ASSERT_TRUE(waitUntil([&] { return inside.load(); }));
   reader.onData(nullptr);
   detached.store(true);
   EXPECT_TRUE(finished.load()) << "onData(nullptr) returned while a callback was still running";
@@ -236,7 +227,7 @@ TEST_P(BusVendorTest, IncompatibleDeadlineGivesEventsOnBothSides) {
   reader.onEvent([&](const bus::BusEvent& e) {
     if (e.kind == bus::EventKind::kIncompatibleQos) ++reader_events;
   });
-  EXPECT_TRUE(eventually([&] {
+  EXPECT_TRUE(waitUntil([&] {
     return writer.status().incompatible_qos >= 1 && reader.status().incompatible_qos >= 1;
   }));
   EXPECT_EQ(writer.status().matched, 0);
@@ -261,7 +252,7 @@ TEST_P(BusVendorTest, DeadlineMissedFiresOnBothSidesAfterTheWriterStops) {
   const auto before_w = writer.status().deadline_missed;
   const auto before_r = reader.status().deadline_missed;
   // stop writing: 200 ms of silence is about 10 missed periods of 20 ms
-  EXPECT_TRUE(eventually(
+  EXPECT_TRUE(waitUntil(
       [&] {
         return writer.status().deadline_missed >= before_w + 3 &&
                reader.status().deadline_missed >= before_r + 3;
@@ -280,9 +271,9 @@ TEST_P(BusVendorTest, DeletingTheWriterUnmatchesTheReader) {
   });
   {
     bus::Writer<msg::RobotState> writer(*p, topic);
-    ASSERT_TRUE(eventually([&] { return reader.status().matched == 1; }));
+    ASSERT_TRUE(waitUntil([&] { return reader.status().matched == 1; }));
   }
-  EXPECT_TRUE(eventually([&] { return reader.status().matched == 0; }));
+  EXPECT_TRUE(waitUntil([&] { return reader.status().matched == 0; }));
   EXPECT_GE(reader.status().unmatched_total, 1u);
   EXPECT_GE(unmatched.load(), 1);
 }
@@ -334,9 +325,9 @@ TEST_P(BusVendorTest, DiscoveryListsOtherParticipantsEndpointsWithTheirTypes) {
     }
     return false;
   };
-  EXPECT_TRUE(eventually([&] { return has(*q, name, "stride::JointCommand", true); }));
+  EXPECT_TRUE(waitUntil([&] { return has(*q, name, "stride::JointCommand", true); }));
   EXPECT_TRUE(
-      eventually([&] { return has(*p, "stride/robot_state", "stride::RobotState", false); }));
+      waitUntil([&] { return has(*p, "stride/robot_state", "stride::RobotState", false); }));
   // a participant does not list its own endpoints
   EXPECT_FALSE(has(*p, name, "stride::JointCommand", true));
 }
@@ -371,9 +362,9 @@ TEST_P(CrossVendorTest, DeletingTheWriterUnmatchesTheOtherVendorsReader) {
     msg::RobotState got;
     ASSERT_TRUE(writeUntilReceived(writer, reader, msg::RobotState{}, got));
     // the matched callback may run just after the first data callback
-    EXPECT_TRUE(eventually([&] { return reader.status().matched == 1; }, 1000ms));
+    EXPECT_TRUE(waitUntil([&] { return reader.status().matched == 1; }, 1000ms));
   }
-  EXPECT_TRUE(eventually([&] { return reader.status().matched == 0; }, 3000ms));
+  EXPECT_TRUE(waitUntil([&] { return reader.status().matched == 0; }, 3000ms));
   EXPECT_GE(reader.status().unmatched_total, 1u);
 }
 

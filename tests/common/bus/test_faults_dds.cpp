@@ -15,28 +15,20 @@
 
 #include "stride/bus/faults.hpp"
 #include "stride/bus/test_domains.hpp"
+#include "stride/test_support/wait.hpp"
 
 namespace {
 
 namespace bus = stride::bus;
 namespace msg = stride::msg;
 using namespace std::chrono_literals;
+using stride::test_support::waitUntil;
 
 constexpr int kSimDomain = bus::test_domains::kBusFaults.first;       // 130
 constexpr int kWallDomain = bus::test_domains::kBusFaults.first + 1;  // 131
 static_assert(bus::test_domains::kBusFaults.contains(kWallDomain));
 constexpr std::int64_t kMs = 1'000'000;
 const bus::QosOverride kDeep{.history_depth = 32};  // no keep-last-1 overwrites in the test itself
-
-template <class Pred>
-bool waitUntil(Pred pred, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (!pred()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(1ms);
-  }
-  return true;
-}
 
 TEST(FaultsOverDds, SimClockReaderMatchesTheOfflineModel) {
   auto fast =

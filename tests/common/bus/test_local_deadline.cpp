@@ -13,6 +13,7 @@
 
 #include "stride/bus/bus.hpp"
 #include "stride/bus/test_domains.hpp"
+#include "stride/test_support/wait.hpp"
 
 namespace {
 
@@ -20,16 +21,7 @@ using namespace std::chrono_literals;
 using stride::bus::Vendor;
 namespace bus = stride::bus;
 namespace msg = stride::msg;
-
-template <class Pred>
-bool eventually(Pred pred, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (!pred()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(2ms);
-  }
-  return true;
-}
+using stride::test_support::waitUntil;
 
 std::string_view freshName(const char* base) {
   static std::atomic<int> counter{0};
@@ -86,8 +78,8 @@ TEST_P(LocalDeadlineTest, MissesCountOnBothSidesOnlyAfterTheWriterStops) {
     if (e.kind == bus::EventKind::kDeadlineMissed) ++reader_events;
   });
   msg::RobotState got;
-  ASSERT_TRUE(eventually(
-      [&] { return writer.write(msg::RobotState{}) && reader.waitFor(got, 2ms); }, 5000ms));
+  ASSERT_TRUE(waitUntil([&] { return writer.write(msg::RobotState{}) && reader.waitFor(got, 2ms); },
+                        5000ms));
   // Writes every 2 ms keep the 20 ms deadline: no miss (measured 0), except where a write itself
   // came more than a period after the one before (+1: the delivery of the sample after such a gap
   // may be later still on the reader's side).
@@ -126,8 +118,8 @@ TEST_P(LocalDeadlineTest, ALocalDeadlineTakesNoPartInMatching) {
   bus::Reader<msg::RobotState> reader(
       *q, topic, {.deadline = 5ms, .deadline_watch = bus::DeadlineWatch::kLocal});
   msg::RobotState got;
-  ASSERT_TRUE(eventually(
-      [&] { return writer.write(msg::RobotState{}) && reader.waitFor(got, 2ms); }, 5000ms));
+  ASSERT_TRUE(waitUntil([&] { return writer.write(msg::RobotState{}) && reader.waitFor(got, 2ms); },
+                        5000ms));
   EXPECT_EQ(writer.status().incompatible_qos, 0u);
   EXPECT_EQ(reader.status().incompatible_qos, 0u);
   // the reader's own 5 ms deadline is watched: writes every 10 ms miss it once or twice each,

@@ -1,6 +1,6 @@
 # Unit tests of stride::model on the real URDF (see each test's header comment for what it asserts).
 stride_add_test(NAME test_model_loading SOURCES test_model_loading.cpp
-                LIBS stride::model KIND unit AREA model)
+                LIBS stride::model stride::test_support KIND unit AREA model)
 stride_add_test(NAME test_model_kinematics SOURCES test_kinematics.cpp
                 LIBS stride::model KIND unit AREA model)
 stride_add_test(NAME test_model_dynamics SOURCES test_dynamics.cpp

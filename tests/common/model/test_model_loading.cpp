@@ -7,18 +7,13 @@
 #include <sstream>
 
 #include "model_test_util.hpp"
+#include "stride/test_support/files.hpp"
 
 namespace stride::model {
 namespace {
 
+using stride::test_support::readFile;
 using test::humanoid;
-
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 const std::string kUrdfPath =
     std::string(STRIDE_SOURCE_DIR) + "/common/model/robots/mit_humanoid.urdf";

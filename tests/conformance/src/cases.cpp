@@ -17,6 +17,7 @@
 
 #include "stride/conformance/fill.hpp"
 #include "stride/conformance/fill_check.hpp"
+#include "stride/test_support/wait.hpp"
 
 namespace stride::conformance {
 namespace {
@@ -27,19 +28,10 @@ using bus::Durability;
 using bus::QosOverride;
 using bus::QosProfile;
 using bus::Reliability;
+using stride::test_support::waitUntil;
 
 CaseResult pass(std::string message) { return {true, std::move(message)}; }
 CaseResult fail(std::string message) { return {false, std::move(message)}; }
-
-// Waits until pred() holds or the deadline passes; returns pred().
-template <class Pred>
-bool waitUntil(Pred pred, Clock::time_point deadline) {
-  while (!pred()) {
-    if (Clock::now() >= deadline) return pred();
-    std::this_thread::sleep_for(2ms);
-  }
-  return true;
-}
 
 std::unique_ptr<bus::Participant> open(const CaseOptions& o, int domain_offset,
                                        const std::string& name) {

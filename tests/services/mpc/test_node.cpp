@@ -10,23 +10,20 @@
 #include "stride/interface/terrain.hpp"
 #include "stride/model/model.hpp"
 #include "stride/mpc/node.hpp"
+#include "stride/test_support/robot.hpp"
 
 namespace stride::mpc {
 namespace {
 
 namespace ifc = stride::interface;
-
-const model::RobotModel& robot() {
-  static const model::RobotModel r = model::loadRobotModel(model::defaultModelPath());
-  return r;
-}
+using test_support::robotModel;
 
 msg::RobotState state(std::uint64_t tick) {
   ifc::MeasuredState s;
   s.seq = tick + 1;
   s.tick = tick;
   s.t = static_cast<ifc::TimeNs>(tick) * 1'000'000;
-  s.q = robot().nominalConfiguration();
+  s.q = robotModel().nominalConfiguration();
   s.contact = {true, true};
   msg::RobotState m;
   ifc::writeRobotState(s, m);
@@ -56,7 +53,7 @@ msg::SimClock clock(bool lockstep) {
 }
 
 TEST(MpcNode, InLockstepPlansAtEachPeriodOfSimTimeAndAnnouncesTheNext) {
-  MpcNode node(MpcSettings{}, ifc::GaitSettings{}, robot());
+  MpcNode node(MpcSettings{}, ifc::GaitSettings{}, robotModel());
   node.onSimClock(clock(true));
   EXPECT_FALSE(node.step(0));
   EXPECT_EQ(node.health().mode, msg::HealthMode::HEALTH_DEGRADED);
@@ -95,7 +92,7 @@ TEST(MpcNode, InLockstepPlansAtEachPeriodOfSimTimeAndAnnouncesTheNext) {
 TEST(MpcNode, InLockstepAResentStateOfASolvedTickAsksForTheSameAnswerAgain) {
   // the plant re-sends the state it waits on every 100 ms; an ack sent before the plant's reader
   // matched the MPC's writer is lost, so a re-sent state of a solved tick is answered again
-  MpcNode node(MpcSettings{}, ifc::GaitSettings{}, robot());
+  MpcNode node(MpcSettings{}, ifc::GaitSettings{}, robotModel());
   node.onSimClock(clock(true));
   node.onRobotState(state(0), 0);
   node.onGaitState(walking(0, -100'000'000));
@@ -116,7 +113,7 @@ TEST(MpcNode, InLockstepAResentStateOfASolvedTickAsksForTheSameAnswerAgain) {
 TEST(MpcNode, InRealtimeAStateOlderThanTheTimeoutOfWallTimeIsStale) {
   MpcSettings settings;
   settings.input_timeout_s = 0.1;
-  MpcNode node(settings, ifc::GaitSettings{}, robot());
+  MpcNode node(settings, ifc::GaitSettings{}, robotModel());
   node.onSimClock(clock(false));
   node.onRobotState(state(0), 1'000'000'000);
   node.onGaitState(walking(0, 0));
@@ -134,7 +131,7 @@ TEST(MpcNode, InRealtimeAStateOlderThanTheTimeoutOfWallTimeIsStale) {
 TEST(MpcNode, AMissingTerrainEstimateFallsBackToTheStancePlaneAndSaysSo) {
   MpcSettings settings;
   settings.terrain_source = TerrainSource::kEstimate;
-  MpcNode node(settings, ifc::GaitSettings{}, robot());
+  MpcNode node(settings, ifc::GaitSettings{}, robotModel());
   node.onSimClock(clock(true));
   node.onRobotState(state(0), 0);
   node.onGaitState(walking(0, 0));
@@ -173,7 +170,7 @@ msg::TerrainEstimate landingSlope(ifc::TimeNs t, const Eigen::Vector3d& n, const
 TEST(MpcNode, TheFootholdLiesOnPerceptionsLandingPlane) {
   MpcSettings settings;
   settings.terrain_source = TerrainSource::kEstimate;
-  MpcNode node(settings, ifc::GaitSettings{}, robot());
+  MpcNode node(settings, ifc::GaitSettings{}, robotModel());
   node.onSimClock(clock(true));
   const Vec3 n = Vec3(-std::sin(0.3), 0.0, std::cos(0.3));  // 17° up along x
   const Vec3 on(0.1, 0.1, 0.03);
@@ -204,7 +201,7 @@ TEST(MpcNode, TheFootholdLiesOnPerceptionsLandingPlane) {
 }
 
 TEST(MpcNode, RejectsNonFiniteInput) {
-  MpcNode node(MpcSettings{}, ifc::GaitSettings{}, robot());
+  MpcNode node(MpcSettings{}, ifc::GaitSettings{}, robotModel());
   msg::RobotState bad = state(0);
   bad.base_position[0] = std::nan("");
   node.onRobotState(bad, 0);

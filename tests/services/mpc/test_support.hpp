@@ -7,6 +7,7 @@
 #include "stride/mpc/mpc.hpp"
 #ifdef STRIDE_MPC_HAS_MODEL
 #include "stride/model/model.hpp"
+#include "stride/test_support/robot.hpp"
 #endif
 
 namespace stride::mpc::testing {
@@ -16,7 +17,7 @@ namespace stride::mpc::testing {
 inline MpcModel testModel() {
 #ifdef STRIDE_MPC_HAS_MODEL
   static const MpcModel model = [] {
-    const auto robot = stride::model::loadRobotModel(stride::model::defaultModelPath());
+    const auto& robot = stride::test_support::robotModel();
     return makeMpcModel(robot);
   }();
   return model;

@@ -6,19 +6,19 @@ endif()
 include_directories(${STRIDE_SOURCE_DIR}/services/perception/tools)
 if(TARGET stride::plant)
   stride_add_test(NAME test_perception_accuracy SOURCES test_perception_accuracy.cpp
-                  LIBS stride::perception stride::plant KIND unit AREA perception TIMEOUT 300)
+                  LIBS stride::perception stride::test_support stride::plant KIND unit AREA perception TIMEOUT 300)
 endif()
 stride_add_test(NAME test_perception_map SOURCES test_perception_map.cpp
-                LIBS stride::perception KIND unit AREA perception TIMEOUT 60)
+                LIBS stride::perception stride::test_support KIND unit AREA perception TIMEOUT 60)
 stride_add_test(NAME test_perception_fit SOURCES test_perception_fit.cpp
-                LIBS stride::perception KIND unit AREA perception TIMEOUT 60)
+                LIBS stride::perception stride::test_support KIND unit AREA perception TIMEOUT 60)
 stride_add_test(NAME test_perception_planes SOURCES test_perception_planes.cpp
-                LIBS stride::perception KIND unit AREA perception TIMEOUT 60)
+                LIBS stride::perception stride::test_support KIND unit AREA perception TIMEOUT 60)
 stride_add_test(NAME test_perception_settings SOURCES test_perception_settings.cpp
-                LIBS stride::perception KIND unit AREA perception TIMEOUT 60)
+                LIBS stride::perception stride::test_support KIND unit AREA perception TIMEOUT 60)
 if(TARGET stride::plant)
   stride_add_test(NAME test_perception_node SOURCES test_perception_node.cpp
-                  LIBS stride::perception_node stride::plant KIND unit AREA perception
+                  LIBS stride::perception_node stride::test_support stride::plant KIND unit AREA perception
                   TIMEOUT 120)
 endif()
 if(TARGET stride::plant)
@@ -29,13 +29,13 @@ if(TARGET stride::plant)
 endif()
 if(TARGET stride::perception_app AND TARGET stride::plant)
   stride_add_test(NAME test_perception_service_inproc SOURCES test_perception_service_inproc.cpp
-                  LIBS stride::perception_app stride::plant KIND integration AREA perception
+                  LIBS stride::perception_app stride::test_support stride::plant KIND integration AREA perception
                   TIMEOUT 60)
 endif()
 # stride-plant and stride-perception as processes over Fast DDS and Cyclone DDS (domains 200, 201)
 if(TARGET stride-perception AND TARGET stride-plant)
   stride_add_test(NAME test_perception_dds SOURCES test_perception_dds.cpp
-                  LIBS stride::bus stride::model stride::plant KIND integration AREA perception
+                  LIBS stride::bus stride::test_support stride::model stride::plant KIND integration AREA perception
                   TIMEOUT 180)
   add_dependencies(test_perception_dds stride-perception stride-plant)
 endif()

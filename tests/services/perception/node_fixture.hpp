@@ -8,6 +8,7 @@
 #include "stride/plant/height_scanner.hpp"
 #include "stride/plant/node.hpp"
 #include "stride/plant/plant.hpp"
+#include "stride/test_support/plant.hpp"
 #include "walk_scan.hpp"  // services/perception/tools
 
 namespace stride::perception::testing {
@@ -40,11 +41,7 @@ class StandingPlant {
     Eigen::VectorXd q = robotModel().nominalConfiguration();
     q(0) = base_x;
     plant_->reset(plant_->placeOnGround(q), Eigen::VectorXd::Zero(robotModel().nv()));
-    pd_ = plant_->makeCommand();
-    pd_.pd_enabled = true;
-    pd_.q_des = robotModel().nominalConfiguration().tail(robotModel().numJoints());
-    pd_.kp.setConstant(400.0);
-    pd_.kd.setConstant(8.0);
+    pd_ = test_support::nominalJointPd(*plant_);
     scan_msg_ = std::make_unique<msg::HeightScan>();
   }
 

@@ -29,6 +29,8 @@
 #include "stride/model/algorithms.hpp"
 #include "stride/model/model.hpp"
 #include "stride/plant/terrain.hpp"
+#include "stride/test_support/files.hpp"
+#include "stride/test_support/robot_messages.hpp"
 
 extern char** environ;
 
@@ -38,6 +40,7 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 using stride::msg::HealthMode;
+using stride::test_support::readFile;
 
 std::int64_t monotonicNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
@@ -88,11 +91,6 @@ class Child {
   int status_{-1};
 };
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 // standing in the first trough (x0 + λ = 1.2 m) of the ±22° wave; realtime, with command deadlines
 // loose enough for a PD stand-in on a loaded machine
 std::string scenarioYaml(const fs::path& logs) {
@@ -129,7 +127,7 @@ void standAndListen(const std::string& plant_vendor, const std::string& percepti
   const std::string bin = std::string(STRIDE_BINARY_DIR) + "/bin/";
   const std::string src = STRIDE_SOURCE_DIR;
 
-  const auto robot = stride::model::loadRobotModel(stride::model::defaultModelPath());
+  const auto& robot = stride::test_support::robotModel();
   auto participant = stride::bus::makeParticipant(
       {.vendor = stride::bus::parseVendor(test_vendor), .domain_id = domain, .name = "test"});
   namespace topics = stride::bus::topics;
@@ -162,15 +160,8 @@ void standAndListen(const std::string& plant_vendor, const std::string& percepti
   // the stand-in controller: the plant's joint PD on the nominal posture, 200 Hz
   std::atomic<bool> stop_commands{false};
   std::thread commands([&] {
-    stride::msg::JointCommand c{};
+    stride::msg::JointCommand c = stride::test_support::nominalJointPdCommand();
     c.header.source_id.assign("test");
-    c.pd_enabled = true;
-    const Eigen::VectorXd q_des = robot.nominalConfiguration().tail(robot.numJoints());
-    for (int j = 0; j < robot.numJoints(); ++j) {
-      c.q_des[static_cast<std::size_t>(j)] = q_des(j);
-      c.kp[static_cast<std::size_t>(j)] = 400.0;
-      c.kd[static_cast<std::size_t>(j)] = 8.0;
-    }
     while (!stop_commands) {
       command_out.write(c);
       std::this_thread::sleep_for(5ms);
@@ -199,8 +190,8 @@ void standAndListen(const std::string& plant_vendor, const std::string& percepti
   // discovery, the plant's start and a first map: 10 estimates
   ASSERT_TRUE(waitFor([&] { return count() >= 10; }, 30s))
       << "estimates: " << count() << "\nplant:\n"
-      << slurp(folder / "plant.log") << "\nperception:\n"
-      << slurp(folder / "perception.log");
+      << readFile(folder / "plant.log") << "\nperception:\n"
+      << readFile(folder / "perception.log");
 
   // a window of 3 s: rate, deadline, planes against the terrain
   const std::uint64_t missed_before = estimate_in.status().deadline_missed;
@@ -312,7 +303,7 @@ void standAndListen(const std::string& plant_vendor, const std::string& percepti
 
   stop_commands = true;
   commands.join();
-  EXPECT_EQ(perception.stop(), 0) << slurp(folder / "perception.log");
+  EXPECT_EQ(perception.stop(), 0) << readFile(folder / "perception.log");
   plant.stop();
 }
 

@@ -11,7 +11,7 @@ stride_add_test(NAME test_planners_wmg
 if(TARGET stride::planners_node AND TARGET stride::wbc)
   stride_add_test(NAME test_planners_node
     SOURCES test_planner_node.cpp
-    LIBS stride::planners_node stride::wmg stride::hlip stride::wbc
+    LIBS stride::planners_node stride::test_support stride::wmg stride::hlip stride::wbc
     KIND unit AREA planners TIMEOUT 120)
 endif()
 
@@ -19,7 +19,7 @@ endif()
 if(TARGET stride::contract AND TARGET stride-wmg AND TARGET stride-hlip)
   stride_add_test(NAME test_planners_apps
     SOURCES test_planner_apps.cpp
-    LIBS stride::contract stride::model
+    LIBS stride::contract stride::test_support stride::model
     KIND integration AREA planners TIMEOUT 180)
   add_dependencies(test_planners_apps stride-wmg stride-hlip)
 endif()

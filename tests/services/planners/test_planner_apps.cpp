@@ -16,6 +16,7 @@
 #include "stride/bus/test_domains.hpp"
 #include "stride/contract/contract.hpp"
 #include "stride/model/model.hpp"
+#include "stride/test_support/robot_messages.hpp"
 
 namespace sc = stride::contract;
 namespace bus = stride::bus;
@@ -29,19 +30,6 @@ struct Case {
   bus::Vendor vendor;
   int domain;
 };
-
-msg::RobotState standingState(std::int64_t sim_time_ns) {
-  static const auto model = stride::model::loadRobotModel(stride::model::defaultModelPath());
-  const Eigen::VectorXd q = model.nominalConfiguration();
-  msg::RobotState s;
-  s.header.sim_time_ns = sim_time_ns;
-  for (int i = 0; i < 3; ++i) s.base_position[static_cast<std::size_t>(i)] = q(i);
-  for (int i = 0; i < 4; ++i) s.base_orientation[static_cast<std::size_t>(i)] = q(3 + i);
-  for (int j = 0; j < 18; ++j) s.joint_position[static_cast<std::size_t>(j)] = q(7 + j);
-  s.foot_contact = {true, true};
-  s.tick = static_cast<std::uint64_t>(sim_time_ns / 1'000'000);
-  return s;
-}
 
 // What the controller publishes with each state it answers: here standing (the planner plans
 // from the first lift-off of the weight shift to come).
@@ -119,7 +107,8 @@ TEST_P(PlannerApp, KeepsItsContractAndPlansForEachRobotState) {
   const auto start = std::chrono::steady_clock::now();
   std::thread feeder([&] {
     for (int i = 0; feeding; ++i) {
-      const msg::RobotState s = standingState(static_cast<std::int64_t>(i) * 5'000'000);
+      const msg::RobotState s =
+          stride::test_support::nominalRobotState(static_cast<std::int64_t>(i) * 5'000'000);
       if (i % 20 == 0) (void)clock_out.write(clock);  // a late-matched reader gets it too
       if (!gait_out.write(standingGait(s)) || !state_out.write(s)) break;
       if (i == 0) first_seq = state_out.lastSeq();

@@ -14,6 +14,7 @@
 #include "stride/model/model.hpp"
 #include "stride/planners/node.hpp"
 #include "stride/planners/robot.hpp"
+#include "stride/test_support/robot_messages.hpp"
 #include "stride/wbc/plan_reference.hpp"
 #include "stride/wbc/settings.hpp"
 #include "stride/wbc/tsc.hpp"
@@ -22,26 +23,10 @@
 namespace stride::planners {
 namespace {
 
-const model::RobotModel& robot() {
-  static const model::RobotModel r = model::loadRobotModel(model::defaultModelPath());
-  return r;
-}
+using test_support::nominalRobotState;
+using test_support::robotModel;
 
 constexpr std::int64_t kMs = 1'000'000;
-
-msg::RobotState nominalState(std::int64_t sim_time_ns, std::uint64_t seq) {
-  const model::RobotModel& r = robot();
-  msg::RobotState s;
-  const Eigen::VectorXd& q = r.nominalConfiguration();
-  for (int i = 0; i < 3; ++i) s.base_position[static_cast<std::size_t>(i)] = q(i);
-  for (int i = 0; i < 4; ++i) s.base_orientation[static_cast<std::size_t>(i)] = q(3 + i);
-  for (int j = 0; j < r.numJoints(); ++j) s.joint_position[static_cast<std::size_t>(j)] = q(7 + j);
-  s.foot_contact = {true, true};
-  s.header.sim_time_ns = sim_time_ns;
-  s.header.seq = seq;
-  s.tick = static_cast<std::uint64_t>(sim_time_ns / kMs);
-  return s;
-}
 
 // The controller's gait at the state's tick: walking on `stance` since `stance_start_ns`, or in
 // double support (standing / weight shift towards the right foot, lift-off at `stance_start_ns`).
@@ -76,7 +61,7 @@ interface::GaitSettings gaitSettings() {
 Vec3 vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
 
 std::unique_ptr<LipPlanner> makePlanner(const std::string& name) {
-  const LipModel m = lipModelFromRobot(robot());
+  const LipModel m = lipModelFromRobot(robotModel());
   if (name == "wmg") return std::make_unique<wmg::WmgPlanner>(wmg::WmgSettings{}, m);
   return std::make_unique<hlip::HlipPlanner>(hlip::HlipSettings{}, m);
 }
@@ -84,7 +69,7 @@ std::unique_ptr<LipPlanner> makePlanner(const std::string& name) {
 class PlannerNodeTest : public ::testing::TestWithParam<std::string> {};
 
 TEST(LipModelFromRobot, IsTheModelsMassHeightAndFoot) {
-  const LipModel m = lipModelFromRobot(robot());
+  const LipModel m = lipModelFromRobot(robotModel());
   EXPECT_NEAR(m.mass, 24.25, 0.01);
   EXPECT_NEAR(m.z0, 0.648, 1e-3);
   EXPECT_NEAR(m.l_h, 0.05, 1e-9);
@@ -96,12 +81,12 @@ struct Cycle {
   std::unique_ptr<LipPlanner> planner;
   std::unique_ptr<LipPlannerNode> node;
   explicit Cycle(const std::string& name) : planner(makePlanner(name)) {
-    node = std::make_unique<LipPlannerNode>(robot(), *planner, gaitSettings(), 50.0);
+    node = std::make_unique<LipPlannerNode>(robotModel(), *planner, gaitSettings(), 50.0);
     node->onSimClock(lockstepClock());
   }
   bool plan(std::int64_t t_ns, std::uint64_t seq, interface::GaitMode mode, int stance,
             std::int64_t stance_start_ns) {
-    const msg::RobotState s = nominalState(t_ns, seq);
+    const msg::RobotState s = nominalRobotState(t_ns, seq);
     node->onRobotState(s, 0);
     node->onGaitState(gaitMessage(s, mode, stance, stance_start_ns));
     return node->step(0);
@@ -177,7 +162,7 @@ TEST_P(PlannerNodeTest, AnswersTheStateAndGaitOfATickWithAFullPlanAndAnAck) {
 
 TEST_P(PlannerNodeTest, BringsAMeasuredVerticalMotionBackToZ0) {
   Cycle c(GetParam());
-  msg::RobotState s = nominalState(1000 * kMs, 1);
+  msg::RobotState s = nominalRobotState(1000 * kMs, 1);
   s.base_linear_velocity[2] = 0.2;  // the CoM rising at 0.2 m/s, at z0 above the sole
   c.node->onRobotState(s, 0);
   c.node->onGaitState(gaitMessage(s, interface::GaitMode::kWalking, 0, 1000 * kMs));
@@ -201,10 +186,10 @@ TEST_P(PlannerNodeTest, TheWholeBodyControllerTracksThePlanUnchanged) {
   const msg::LocomotionPlan& plan = c.node->planMessage();
   const wbc::TscSettings settings =
       wbc::loadTscSettings(STRIDE_SOURCE_DIR "/deploy/config/tsc.yaml");
-  wbc::TaskSpaceController tsc(robot(), settings);
-  wbc::TscWorkspace ws(robot(), settings);
-  const Eigen::VectorXd q = robot().nominalConfiguration();
-  const Eigen::VectorXd v = Eigen::VectorXd::Zero(robot().nv());
+  wbc::TaskSpaceController tsc(robotModel(), settings);
+  wbc::TscWorkspace ws(robotModel(), settings);
+  const Eigen::VectorXd q = robotModel().nominalConfiguration();
+  const Eigen::VectorXd v = Eigen::VectorXd::Zero(robotModel().nv());
   ASSERT_TRUE(tsc.updateState(q, v, ws));
   wbc::PlanTracker tracker;
   wbc::TscReference ref;
@@ -246,7 +231,7 @@ TEST_P(PlannerNodeTest, PlansForTheStanceOfTheControllersGait) {
 
 TEST_P(PlannerNodeTest, InLockstepPlansAtDueTicksOnceTheGaitOfTheSameTickIsIn) {
   Cycle c(GetParam());
-  const msg::RobotState s0 = nominalState(0, 1);
+  const msg::RobotState s0 = nominalRobotState(0, 1);
   c.node->onRobotState(s0, 0);
   EXPECT_FALSE(c.node->readyToSolve());  // no GaitState of tick 0 yet
   EXPECT_FALSE(c.node->step(0));
@@ -272,10 +257,10 @@ TEST_P(PlannerNodeTest, InLockstepPlansAtDueTicksOnceTheGaitOfTheSameTickIsIn) {
 
 TEST_P(PlannerNodeTest, RejectsANonFiniteStateAndCountsIt) {
   Cycle c(GetParam());
-  msg::RobotState bad = nominalState(0, 1);
+  msg::RobotState bad = nominalRobotState(0, 1);
   bad.joint_velocity[3] = std::nan("");
   c.node->onRobotState(bad, 0);
-  bad = nominalState(0, 2);
+  bad = nominalRobotState(0, 2);
   bad.base_orientation = {2.0, 0.0, 0.0, 0.0};
   c.node->onRobotState(bad, 0);
   msg::VelocityCommand cmd;
@@ -294,13 +279,13 @@ TEST_P(PlannerNodeTest, RejectsANonFiniteStateAndCountsIt) {
 // the closed-form pendulum about the current foot, so against the plan without it the CoM moves
 // by (cosh λt − 1) F/(M λ²) and the contact force by (cosh λt − 1) F.
 TEST(LipPlannerNode, PlansWithTheControllersForceEstimateWhenAsked) {
-  const LipModel m = lipModelFromRobot(robot());
+  const LipModel m = lipModelFromRobot(robotModel());
   hlip::HlipSettings with;
   with.use_external_force_estimate = true;
   hlip::HlipPlanner plain_planner(hlip::HlipSettings{}, m), pushed_planner(with, m);
-  LipPlannerNode plain(robot(), plain_planner, gaitSettings(), 50.0);
-  LipPlannerNode pushed(robot(), pushed_planner, gaitSettings(), 50.0);
-  const msg::RobotState s = nominalState(1000 * kMs, 1);
+  LipPlannerNode plain(robotModel(), plain_planner, gaitSettings(), 50.0);
+  LipPlannerNode pushed(robotModel(), pushed_planner, gaitSettings(), 50.0);
+  const msg::RobotState s = nominalRobotState(1000 * kMs, 1);
   msg::GaitState g = gaitMessage(s, interface::GaitMode::kWalking, 0, 1000 * kMs);
   g.external_force_estimate = {-50.0, 0.0, 0.0};
   for (LipPlannerNode* node : {&plain, &pushed}) {
@@ -327,9 +312,9 @@ TEST(LipPlannerNode, PlansWithTheControllersForceEstimateWhenAsked) {
 TEST(LipPlannerNode, RefusesAPlannerWhoseStanceDurationIsNotTheGaits) {
   hlip::HlipSettings s;
   s.T_SSP = 0.4;
-  hlip::HlipPlanner planner(s, lipModelFromRobot(robot()));
+  hlip::HlipPlanner planner(s, lipModelFromRobot(robotModel()));
   try {
-    LipPlannerNode node(robot(), planner, gaitSettings(), 50.0);
+    LipPlannerNode node(robotModel(), planner, gaitSettings(), 50.0);
     FAIL() << "no error";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("stance duration 0.4 s is not the gait's T_st = 0.38 s"),

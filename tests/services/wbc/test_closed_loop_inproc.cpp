@@ -13,6 +13,7 @@
 #include "service.hpp"  // the plant's runPlantService
 #include "stride/model/model.hpp"
 #include "stride/plant/scenario.hpp"
+#include "stride/test_support/robot.hpp"
 #include "stride/wbc/settings.hpp"
 
 namespace {
@@ -40,7 +41,7 @@ Outcome runClosedLoop(const std::string& scenario_yaml_extra, double duration_s,
   fs::create_directories(folder);
   scenario.log.folder = folder.string();
 
-  const auto robot = stride::model::loadRobotModel(stride::model::defaultModelPath());
+  const auto& robot = stride::test_support::robotModel();
   auto participant = stride::bus::makeParticipant(
       {.vendor = stride::bus::Vendor::kInproc, .domain_id = 0, .name = "closed_loop"});
   std::atomic<bool> stop_wbc{false};

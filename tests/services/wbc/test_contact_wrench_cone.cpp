@@ -9,7 +9,7 @@
 
 namespace {
 
-using stride::wbc::testing::robotModel;
+using stride::test_support::robotModel;
 using stride::wbc::testing::testSettings;
 namespace model = stride::model;
 

@@ -12,7 +12,7 @@ namespace {
 
 using namespace stride::wbc;
 namespace msg = stride::msg;
-using stride::wbc::testing::robotModel;
+using stride::test_support::robotModel;
 using stride::wbc::testing::testSettings;
 namespace ifc = stride::interface;
 

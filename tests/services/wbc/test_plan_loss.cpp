@@ -19,6 +19,7 @@
 #include "stride/mpc/settings.hpp"
 #include "stride/plant/node.hpp"
 #include "stride/plant/scenario.hpp"
+#include "stride/test_support/robot.hpp"
 #include "stride/wbc/node.hpp"
 #include "stride/wbc/settings.hpp"
 
@@ -58,7 +59,7 @@ TEST_P(WbcPlanLoss, StepsInPlaceStandsAndWalksAgainWhenPlansReturn) {
   fs::create_directories(folder);
   scenario.log.folder = folder.string();
 
-  const auto robot = stride::model::loadRobotModel(stride::model::defaultModelPath());
+  const auto& robot = stride::test_support::robotModel();
   const auto tsc = stride::wbc::loadTscSettings(src + "/deploy/config/tsc.yaml");
   const auto gait = ifc::loadGaitSettings(src + "/deploy/config/gait.yaml");
   const auto mpc_settings = stride::mpc::loadMpcSettings(src + "/deploy/config/mpc.yaml");
@@ -122,8 +123,7 @@ TEST_P(WbcPlanLoss, StepsInPlaceStandsAndWalksAgainWhenPlansReturn) {
     }
     if (state.tick % 50 == 0) {
       const auto h = wbc.health();
-      samples.push_back(
-          {t, wbc.mode(), h.mode, std::string(h.reason.view()), wbc.gait().mode});
+      samples.push_back({t, wbc.mode(), h.mode, std::string(h.reason.view()), wbc.gait().mode});
     }
     plant.onJointCommand(command, 0);
     ASSERT_TRUE(plant.commandReady()) << "at t = " << t;
@@ -131,7 +131,8 @@ TEST_P(WbcPlanLoss, StepsInPlaceStandsAndWalksAgainWhenPlansReturn) {
     deliver(false);
   }
   std::string summary_path;
-  const auto summary = plant.finish(1.0, plant.run().fell() ? "fell" : "duration", {}, summary_path);
+  const auto summary =
+      plant.finish(1.0, plant.run().fell() ? "fell" : "duration", {}, summary_path);
   ASSERT_FALSE(summary.fell) << "fell at " << summary.fall_time;
 
   // one loss, counted, logged; not lost at the end; no QP failure on the way
@@ -157,8 +158,8 @@ TEST_P(WbcPlanLoss, StepsInPlaceStandsAndWalksAgainWhenPlansReturn) {
     }
     // standing after the step in progress and the fallback stepper's steps (measured: from
     // 5.38 s; bound: one step more)
-    const double standing_by = kKill + tsc.safety.plan_stale_s +
-                               (tsc.fallback_stepper.steps + 2) * gait.T_st + 0.1;
+    const double standing_by =
+        kKill + tsc.safety.plan_stale_s + (tsc.fallback_stepper.steps + 2) * gait.T_st + 0.1;
     if (s.t > standing_by && s.t < kBack) {
       EXPECT_EQ(s.gait, ifc::GaitMode::kStanding);
       EXPECT_NE(s.reason.find("standing until they return"), std::string::npos);

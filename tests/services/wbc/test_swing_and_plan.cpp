@@ -16,7 +16,7 @@ namespace {
 
 using namespace stride::wbc;
 namespace ifc = stride::interface;
-using stride::wbc::testing::robotModel;
+using stride::test_support::robotModel;
 using stride::wbc::testing::standingQ;
 using stride::wbc::testing::testSettings;
 using stride::wbc::testing::zeroV;

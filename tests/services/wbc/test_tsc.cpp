@@ -15,8 +15,8 @@
 namespace {
 
 using namespace stride::wbc;
+using stride::test_support::robotModel;
 using stride::wbc::testing::comHeightAboveSoles;
-using stride::wbc::testing::robotModel;
 using stride::wbc::testing::standingQ;
 using stride::wbc::testing::testSettings;
 using stride::wbc::testing::zeroV;

@@ -12,11 +12,14 @@
 #include "stride/bus/test_domains.hpp"
 #include "stride/contract/contract.hpp"
 #include "stride/model/model.hpp"
+#include "stride/test_support/robot_messages.hpp"
+#include "stride/test_support/wait.hpp"
 
 namespace sc = stride::contract;
 namespace bus = stride::bus;
 namespace msg = stride::msg;
 using namespace std::chrono_literals;
+using stride::test_support::waitUntil;
 
 // stride-wbc's declaration. JointCommand is event-driven (one per RobotState; 100 Hz damping when
 // the state is stale); the heartbeat is 1 Hz, too slow to measure in the window.
@@ -29,22 +32,6 @@ const sc::ServiceContract kWbcContract{"wbc",
 
 namespace {
 
-// Waits until pred() holds under `mutex`, or `limit` has passed; returns whether it held. The limit
-// is generous because a loaded 2-core CI machine can stall a process for hundreds of ms; when the
-// service behaves, the wait ends as soon as the condition holds.
-template <class Pred>
-bool waitUntil(std::mutex& mutex, Pred pred, std::chrono::milliseconds limit = 5000ms) {
-  const auto until = std::chrono::steady_clock::now() + limit;
-  while (true) {
-    {
-      std::lock_guard lock(mutex);
-      if (pred()) return true;
-    }
-    if (std::chrono::steady_clock::now() >= until) return false;
-    std::this_thread::sleep_for(1ms);
-  }
-}
-
 // Whether any heartbeat from index `from` on has this mode and a reason containing `text`.
 bool anyHealth(const std::vector<msg::ServiceHealth>& health, std::size_t from,
                msg::HealthMode mode, const std::string& text) {
@@ -56,15 +43,8 @@ bool anyHealth(const std::vector<msg::ServiceHealth>& health, std::size_t from,
 }
 
 msg::RobotState standingState(std::int64_t sim_time_ns) {
-  static const auto model = stride::model::loadRobotModel(stride::model::defaultModelPath());
-  const Eigen::VectorXd q = model.nominalConfiguration();
-  msg::RobotState s;
-  s.header.sim_time_ns = sim_time_ns;
+  msg::RobotState s = stride::test_support::nominalRobotState(sim_time_ns);
   s.header.source_id.assign("contract-test");
-  for (int i = 0; i < 3; ++i) s.base_position[i] = q(i);
-  for (int i = 0; i < 4; ++i) s.base_orientation[i] = q(3 + i);
-  for (int j = 0; j < 18; ++j) s.joint_position[j] = q(7 + j);
-  s.foot_contact = {true, true};
   return s;
 }
 

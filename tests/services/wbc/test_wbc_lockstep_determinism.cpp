@@ -14,24 +14,18 @@
 #include <sstream>
 #include <string>
 
-#include "launch_run.hpp"
 #include "stride/bus/test_domains.hpp"
+#include "stride/test_support/files.hpp"
+#include "stride/test_support/run_log.hpp"
 
 namespace {
 
-using stride::wbc::testing::launchPlantAndWbc;
+using stride::test_support::readFile;
 
 // fixed domains of the wbc range (stride/bus/test_domains.hpp): +4 .. +8
 constexpr int kFirstDomain = stride::bus::test_domains::kWbc.first + 4;
 constexpr int kLateWbcDomain = kFirstDomain + 4;
 static_assert(stride::bus::test_domains::kWbc.contains(kLateWbcDomain));
-
-std::string readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // The first line where two logs differ, for the failure message.
 std::string firstDifference(const std::string& a, const std::string& b) {
@@ -60,7 +54,12 @@ TEST(WbcLockstepDeterminism, SameLogsOnRepeatAndAcrossVendors) {
   int domain = kFirstDomain;
   for (const Case& c : cases) {
     SCOPED_TRACE(c.dds);
-    const auto run = launchPlantAndWbc(c.dds, domain++, "push_xy", 2.0, c.tag);
+    const auto run = stride::test_support::launch({.services = "wbc,plant",
+                                                   .dds = c.dds,
+                                                   .domain = domain++,
+                                                   .scenario = "push_xy",
+                                                   .sim_seconds = 2.0,
+                                                   .tag = std::string("wbc_") + c.tag});
     ASSERT_FALSE(run.summary.is_null());
     ASSERT_EQ(run.summary["end_reason"].get<std::string>(), "duration") << run.summary.dump(2);
     ASSERT_EQ(run.summary["ticks"].get<int>(), 2000);

@@ -6,12 +6,11 @@
 #include <gtest/gtest.h>
 
 #include "closed_loop.hpp"
-#include "launch_run.hpp"
 #include "stride/bus/test_domains.hpp"
+#include "stride/test_support/run_log.hpp"
 
 namespace {
 
-using stride::wbc::testing::launchPlantAndWbc;
 using stride::wbc::testing::maxBaseDrift;
 using stride::wbc::testing::readCsv;
 
@@ -20,7 +19,12 @@ constexpr int kDomainCyclone = stride::bus::test_domains::kWbc.first + 2;
 constexpr int kDomainFastCyclone = stride::bus::test_domains::kWbc.first + 3;
 
 void standOverDds(const std::string& dds, int domain, const std::string& tag) {
-  const auto run = launchPlantAndWbc(dds, domain, "stand_30s", 3.0, tag);
+  const auto run = stride::test_support::launch({.services = "wbc,plant",
+                                                 .dds = dds,
+                                                 .domain = domain,
+                                                 .scenario = "stand_30s",
+                                                 .sim_seconds = 3.0,
+                                                 .tag = "wbc_" + tag});
   ASSERT_FALSE(run.summary.is_null());
   const auto& summary = run.summary;
   EXPECT_FALSE(summary["fell"].get<bool>()) << summary.dump(2);

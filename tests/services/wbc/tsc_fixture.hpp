@@ -1,4 +1,5 @@
-// Shared set-up of the TSC tests: the real URDF at its nominal standing configuration.
+// Shared set-up of the TSC tests: the real URDF (test_support::robotModel) at its nominal standing
+// configuration.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -6,14 +7,12 @@
 #include <filesystem>
 
 #include "stride/model/model.hpp"
+#include "stride/test_support/robot.hpp"
 #include "stride/wbc/tsc.hpp"
 
 namespace stride::wbc::testing {
 
-inline const model::RobotModel& robotModel() {
-  static const model::RobotModel model = model::loadRobotModel(model::defaultModelPath());
-  return model;
-}
+using test_support::robotModel;  // the real URDF, loaded once
 
 inline TscSettings testSettings() {
   TscSettings s = TscSettings::paperDefaults();

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "stride/test_support/files.hpp"
+
 namespace stride::test_support {
 
 /// A CSV file read whole: named columns of numbers (non-numeric cells read as NaN).
@@ -64,13 +66,6 @@ inline nlohmann::json readJson(const std::string& path) {
   std::ifstream in(path);
   if (!in) return nlohmann::json();
   return nlohmann::json::parse(in, nullptr, false);
-}
-
-inline std::string readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 inline double mean(const std::vector<double>& v) {
