@@ -3,12 +3,15 @@
 // joint-PD standing, torque clamping and bit-identical repetition.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstring>
 #include <random>
 
 #include "plant_test_util.hpp"
 #include "stride/model/model.hpp"
 #include "stride/plant/plant.hpp"
+#include "stride/plant/scenario.hpp"
+#include "stride/plant/scenario_run.hpp"
 
 namespace stride::plant {
 namespace {
@@ -181,6 +184,40 @@ TEST(PlantFreeFlight, ConservesEnergyAndMomentum) {
   EXPECT_LT(worst_vertical, 1e-9);
 }
 
+TEST(PlantFreeFlight, AScenarioPushActsAboutTheWholeBodyCentreOfMass) {
+  // docs/plant.md: a scenario's wrench is about the whole-body CoM p_G; ODE takes it at the torso
+  // body's CoM p_T, so ScenarioRun adds (p_G - p_T) x F. In free flight (3 m up, at rest) the
+  // paper's push (-50 N, 20 N m) for 0.2 s changes the momentum by F t and the angular momentum
+  // about the CoM by tau t = 4 N m s exactly; without the moment the torso's 0.14 m above p_G
+  // would add about -1.4 N m s.
+  const model::RobotModel& robot = robotModel();
+  Scenario sc = loadScenario(std::string(STRIDE_SOURCE_DIR) + "/deploy/scenarios/push_paper.yaml");
+  sc.name = "free_flight_push";
+  sc.duration = 0.2;
+  sc.log.enabled = false;
+  sc.initial_pose.height_above_ground = 3.0;
+  sc.disturbances = {
+      DisturbanceEvent{0.0, 0.2, Eigen::Vector3d(-50, 0, 0), Eigen::Vector3d(0, 20, 0)}};
+  const PlantModel pm(robot, sc.physics);
+  ScenarioRun run(sc, pm);
+  const BodyMotion m0 = bodyMotion(run.plant());
+  const PlantCommand zero = run.plant().makeCommand();
+  int ticks = 0;
+  while (!run.finished()) {
+    const PlantState& s = run.step(zero);
+    ASSERT_FALSE(s.feet[0].in_contact || s.feet[1].in_contact || s.other_body_contact);
+    ++ticks;
+  }
+  ASSERT_EQ(ticks, 200);
+  const BodyMotion m = bodyMotion(run.plant());
+  const Eigen::Vector3d dk = m.angular_momentum - m0.angular_momentum;
+  const Eigen::Vector3d dp = m.momentum - m0.momentum;
+  std::printf("free-flight push: dk_G = (%.4f, %.4f, %.4f) N m s, dp_x = %.4f N s\n", dk.x(),
+              dk.y(), dk.z(), dp.x());
+  EXPECT_NEAR(dp.x(), -50.0 * 0.2, 0.01 * 10.0);
+  EXPECT_LT((dk - Eigen::Vector3d(0, 20.0 * 0.2, 0)).norm(), 0.05 * 4.0);
+}
+
 // The cross-check of issue 3: random torques in free flight; ODE (maximal coordinates, constraint
 // forces from its LCP) against common/model (reduced coordinates, v̇ = H⁻¹(τ − C)).
 // ODE's acceleration is the finite difference (v_{k+1} − v_k)/h after one warm-up step (ODE keeps
@@ -298,6 +335,31 @@ TEST(PlantContact, JointPdHoldsTheNominalPoseForFiveSeconds) {
   EXPECT_LT((plant.state().q.tail(18) - pd.q_des).cwiseAbs().maxCoeff(), 0.06);
   EXPECT_LT(plant.state().q.head<2>().norm(), 0.02) << "the feet slid";
   EXPECT_EQ(plant.state().saturation_total, 0u);
+}
+
+TEST(PlantContact, AJointPdSofterThanGravityTipsOver) {
+  // docs/plant.md: with kp = 150 N m/rad the ankle-knee-hip chain is softer than gravity's
+  // destabilising stiffness (m g h ≈ 150 N m/rad) and the robot tips over within about 2 s, where
+  // kp = 400 (the test above) stands. The stand-in controllers of the tests rely on that margin.
+  const model::RobotModel& robot = robotModel();
+  const PlantModel pm(robot, PlantSettings{});
+  const Terrain terrain = flatTerrain();
+  Plant plant(pm, terrain);
+  const PlantCommand soft = test_support::nominalJointPd(plant, 150.0, 8.0);
+  const double z0 = plant.state().q(2);
+  double tipped_at = -1.0, pitch_then = 0.0;
+  for (int k = 0; k < 3000 && tipped_at < 0.0; ++k) {
+    const PlantState& s = plant.step(soft);
+    const double pitch = test::rpyOf(s.q).y();
+    if (std::abs(pitch) > 0.3 || s.q(2) < z0 - 0.1) {
+      tipped_at = s.time;
+      pitch_then = pitch;
+    }
+  }
+  std::printf("kp 150: tipped (|pitch| > 0.3 rad or base 10 cm down) at t = %.3f s, pitch %.3f\n",
+              tipped_at, pitch_then);
+  EXPECT_GT(tipped_at, 0.0) << "a joint PD with kp 150 stood 3 s";
+  EXPECT_LT(tipped_at, 2.5);
 }
 
 TEST(PlantTorque, CommandedTorquesAreClampedAtTheEffortsAndCounted) {

@@ -240,6 +240,36 @@ TEST(ScenarioRun, ALimpRobotFallsAndTheFallIsTimed) {
   fs::remove_all(dir);
 }
 
+TEST(ScenarioRun, AStiffJointPdStandsThePapersPush) {
+  // docs/plant.md: the tests' joint-PD stand-in (kp 400, kd 8, as `--joint-pd 400,8`) stands the
+  // paper's push of push_paper.yaml (-50 N, 20 N m about the whole-body CoM for 2.5 s). Measured
+  // 2026-12-18 (deterministic): max |pitch| 0.0535 rad and CoM drift 3.0 cm, against 0.0325 rad and
+  // 0.9 cm without the push; bounded at about 2x, and the push must show in both.
+  double pitch[2] = {0.0, 0.0}, drift[2] = {0.0, 0.0};
+  for (const bool pushed : {true, false}) {
+    SCOPED_TRACE(pushed ? "pushed" : "no push");
+    Scenario sc = loadScenario(kScenarioDir + "push_paper.yaml");
+    sc.log.enabled = false;
+    if (!pushed) sc.disturbances.clear();
+    const PlantModel pm(robotModel(), sc.physics);
+    ScenarioRun run(sc, pm);
+    const PlantCommand pd = test_support::nominalJointPd(run.plant());
+    while (!run.finished()) run.step(pd);
+    const RunSummary r = run.summary(1.0, run.fell() ? "fell" : "duration");
+    EXPECT_FALSE(run.fell());
+    pitch[pushed ? 0 : 1] = r.max_abs_pitch;
+    drift[pushed ? 0 : 1] = r.max_com_drift;
+    std::printf(
+        "joint PD on push_paper (%s): max |pitch| %.4f rad, max CoM drift %.4f m, min torso "
+        "height %.3f m\n",
+        pushed ? "pushed" : "no push", r.max_abs_pitch, r.max_com_drift, r.min_torso_height);
+  }
+  EXPECT_LT(pitch[0], 0.11);
+  EXPECT_LT(drift[0], 0.06);
+  EXPECT_GT(pitch[0], 1.3 * pitch[1]) << "the push must show (measured 1.65x)";
+  EXPECT_GT(drift[0], 2.0 * drift[1]) << "the push must show (measured 3.2x)";
+}
+
 TEST(ScenarioRun, LockstepRunsRepeatBitForBit) {
   // the same scenario and the same (in-process) controller: byte-identical CSV logs (9 digits;
   // PlantDeterminism compares the state bits)

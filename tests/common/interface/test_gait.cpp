@@ -22,7 +22,7 @@ class GaitTest : public ::testing::Test {
  protected:
   GaitTest() : machine(settings()) {}
   static ifc::GaitSettings settings() {
-    ifc::GaitSettings s;  // the defaults, as gait.yaml
+    ifc::GaitSettings s;  // the defaults (gait.yaml but for the weight shift, 0.8 s there)
     s.weight_shift_duration = 0.5;
     s.stop_after_steps = 2;
     return s;
@@ -215,6 +215,27 @@ TEST(LineFootNormal, IsTheSlopeAlongTheFootAndLevelAcross) {
   const Eigen::Vector3d across(-std::sin(yaw), std::cos(yaw), 0.0);
   EXPECT_NEAR(n.dot(across), 0.0, 1e-12);
   EXPECT_NEAR(std::acos(n.z()), pitch, 1e-12) << "the slope is the foot's pitch, not its roll";
+}
+
+TEST(GaitSettings, TheDeployedFileHoldsTheTablesValues) {
+  // docs/gait.md's settings table is deploy/config/gait.yaml; the defaults differ only in the
+  // weight shift (0.5 s; the deployed 0.8 s is the docs' measured choice)
+  const ifc::GaitSettings g = ifc::loadGaitSettings(STRIDE_SOURCE_DIR "/deploy/config/gait.yaml");
+  EXPECT_DOUBLE_EQ(g.T_st, 0.38);
+  EXPECT_DOUBLE_EQ(g.min_swing_fraction, 0.5);
+  EXPECT_DOUBLE_EQ(g.touchdown_force, 15.0);
+  EXPECT_EQ(g.touchdown_ticks, 2);
+  EXPECT_DOUBLE_EQ(g.on_time_tolerance, 0.01);
+  EXPECT_DOUBLE_EQ(g.max_descent_time, 0.15);
+  EXPECT_DOUBLE_EQ(g.descent_speed, 0.3);
+  EXPECT_DOUBLE_EQ(g.weight_shift_duration, 0.8);
+  EXPECT_EQ(g.first_stance_foot, 0);
+  EXPECT_EQ(g.stop_after_steps, 4);
+  const ifc::GaitSettings d;
+  EXPECT_DOUBLE_EQ(d.weight_shift_duration, 0.5);
+  EXPECT_DOUBLE_EQ(d.T_st, g.T_st);
+  EXPECT_DOUBLE_EQ(d.touchdown_force, g.touchdown_force);
+  EXPECT_EQ(d.stop_after_steps, g.stop_after_steps);
 }
 
 }  // namespace

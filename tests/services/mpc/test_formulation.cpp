@@ -367,6 +367,13 @@ TEST(MpcSettingsFile, DeployConfigHoldsTheTableIDefaults) {
   EXPECT_TRUE(file.R_c.isApprox(d.R_c));
   EXPECT_TRUE(file.dc_max.isApprox(Vec2(0.5, 0.4)));
   EXPECT_TRUE(file.r_max.isApprox(Vec2(0.4, 0.3)));
+  // the full-robot settings (docs/mpc.md, "On the full robot"): the SRB observer off, the
+  // controller's wrench estimate on, the controller's F_z^max; cold start (departure 3)
+  EXPECT_DOUBLE_EQ(d.disturbance_gain, 0.3);
+  EXPECT_DOUBLE_EQ(file.disturbance_gain, 0.0);
+  EXPECT_TRUE(file.use_external_wrench_estimate);
+  EXPECT_DOUBLE_EQ(file.F_z_max, 500.0);
+  EXPECT_FALSE(file.warm_start);
 }
 
 TEST(MpcSettingsFile, BadValuesNameFileKeyAndValue) {

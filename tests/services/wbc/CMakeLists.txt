@@ -12,6 +12,11 @@ stride_add_test(NAME test_wbc_no_allocation SOURCES test_no_allocation.cpp
                 LIBS stride::wbc stride::test_support
                 KIND unit AREA wbc)
 stride_add_test(NAME test_wbc_node SOURCES test_node.cpp LIBS stride::wbc stride::test_support KIND unit AREA wbc)
+# the friction and normal-force limits of mpc.yaml, tsc.yaml and the scenarios nest
+if(TARGET stride::mpc AND TARGET stride::plant)
+  stride_add_test(NAME test_wbc_limits_agree SOURCES test_limits_agree.cpp
+                  LIBS stride::wbc stride::mpc stride::plant KIND unit AREA wbc TIMEOUT 60)
+endif()
 # closed loop over the in-process bus: the real plant service and the real wbc loop in one process
 if(TARGET stride::wbc_app AND TARGET stride::plant_io)
   stride_add_test(NAME test_wbc_closed_loop_inproc SOURCES test_closed_loop_inproc.cpp

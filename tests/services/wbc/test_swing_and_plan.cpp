@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "stride/wbc/plan_reference.hpp"
 #include "stride/wbc/wrench_observer.hpp"
@@ -220,6 +221,32 @@ TEST(ExternalWrenchObserver, RecoversAConstantWrenchFromTheMomentumItDidNotPredi
   small.update(0.001, V6::Constant(1.0), true);
   EXPECT_LE(small.estimate().head<3>().cwiseAbs().maxCoeff(), 10.0);
   EXPECT_LE(small.estimate().tail<3>().cwiseAbs().maxCoeff(), 1.0);
+}
+
+TEST(ExternalWrenchObserver, FollowsThePapersPushWithItsTimeConstant) {
+  // docs/wbc.md: the deployed observer (T_f = 0.1 s, tsc.yaml) is a first-order lag; a step of
+  // the paper's push (F_x = -50 N, tau_y = +20 N m) is 1 - e^-1.5 = 78 % estimated 0.15 s after
+  // it began and 95 % after 0.3 s.
+  const ExternalWrenchObserver::Vector6d w =
+      (ExternalWrenchObserver::Vector6d() << -50, 0, 0, 0, 20, 0).finished();
+  ExternalWrenchObserver obs(WrenchObserverSettings{});
+  ASSERT_DOUBLE_EQ(WrenchObserverSettings{}.time_constant, 0.1);
+  ExternalWrenchObserver::Vector6d h = ExternalWrenchObserver::Vector6d::Zero();
+  const ExternalWrenchObserver::Vector6d predicted = ExternalWrenchObserver::Vector6d::Zero();
+  const double dt = 1e-3;
+  double share_015 = 0.0, share_030 = 0.0;
+  for (int k = 0; k <= 300; ++k) {
+    obs.update(k * dt, h, true);
+    obs.predict(k * dt, h, predicted);
+    h += dt * (predicted + w);  // the push acts from tick 0 on
+    const double share = obs.estimate().dot(w) / w.squaredNorm();
+    if (k == 150) share_015 = share;  // 150 updates: 0.15 s of the push
+    if (k == 300) share_030 = share;
+  }
+  std::printf("observer: %.3f of the push after 0.15 s, %.3f after 0.3 s\n", share_015, share_030);
+  EXPECT_NEAR(share_015, 1.0 - std::exp(-1.5), 0.03);
+  EXPECT_NEAR(share_030, 1.0 - std::exp(-3.0), 0.03);
+  EXPECT_LT((obs.estimate() - share_030 * w).norm(), 1e-9 * w.norm()) << "along the push only";
 }
 
 }  // namespace
