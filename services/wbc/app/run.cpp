@@ -38,6 +38,7 @@ int runWbcService(const RunOptions& options, const model::RobotModel& robot,
   msg::SimClock clock;
   msg::JointCommand damping;
   std::uint64_t plan_waits = 0, plan_wait_timeouts = 0;
+  std::uint64_t damping_before_first_state = 0;  // of the fallback cycles: waiting for the plant
   constexpr std::int64_t kHealthPeriodNs = 1'000'000'000;
   constexpr std::int64_t kStalePeriodNs = 10'000'000;  // damping commands at 100 Hz while stale
   // lockstep: how long to wait for an announced plan before answering without it
@@ -53,7 +54,7 @@ int runWbcService(const RunOptions& options, const model::RobotModel& robot,
     takeInputs();
     if (state_in.waitFor(state, std::chrono::milliseconds(2))) {
       plan_in.advance(state.header.sim_time_ns);  // the link's sim clock (lockstep faults)
-      takeInputs();  // a plan or command published for this tick
+      takeInputs();                               // a plan or command published for this tick
       if (await_plans && node.planMissingFor(state)) {
         // lockstep: the planner announced a plan for an earlier tick; it is on its way
         ++plan_waits;
@@ -81,7 +82,10 @@ int runWbcService(const RunOptions& options, const model::RobotModel& robot,
     const std::int64_t now = wallNowNs();
     if (now - last_stale_ns >= kStalePeriodNs) {
       last_stale_ns = now;
-      if (node.checkStale(now, damping)) command_out.write(damping);
+      if (node.checkStale(now, damping)) {
+        command_out.write(damping);
+        if (node.health().messages_in == 0) ++damping_before_first_state;
+      }
     }
     if (now - last_health_ns >= kHealthPeriodNs || node.mode() != last_mode) {
       last_health_ns = now;
@@ -97,16 +101,37 @@ int runWbcService(const RunOptions& options, const model::RobotModel& robot,
   }
   if (plan_in.faulty())
     (void)bus::writeFaultReport("wbc", {{plan_in.spec(), plan_in.faultCounters()}});
+  {
+    const auto s = state_in.status(), p = plan_in.status();
+    node.setBusCounters(s.rejected_invalid + p.rejected_invalid,
+                        s.deadline_missed + p.deadline_missed);
+  }
   const auto h = node.health();
+  if (options.report) {
+    *options.report = {.messages_in = h.messages_in,
+                       .messages_out = h.messages_out,
+                       .fallback_cycles = h.fallbacks,
+                       .damping_before_first_state = damping_before_first_state,
+                       .qp_failures = h.solver_failures,
+                       .qp_hand_overs = node.workspace().qp_fallbacks,
+                       .rejected_invalid = h.rejected_invalid,
+                       .deadline_missed = h.deadline_missed,
+                       .stale_plans_rejected = node.plansRejected(),
+                       .plan_waits = plan_waits,
+                       .plan_wait_timeouts = plan_wait_timeouts,
+                       .plan_losses = node.planLosses(),
+                       .steps = node.gait().steps};
+  }
   if (!options.quiet) {
     std::cerr << "stride-wbc: stopped: " << h.messages_in << " in, " << h.messages_out << " out, "
-              << h.fallbacks << " fallback cycles, " << h.solver_failures << " QP failures, "
+              << h.fallbacks << " fallback cycles, " << damping_before_first_state
+              << " damping cycles before the first state, " << h.solver_failures << " QP failures, "
               << node.workspace().qp_fallbacks << " QP hand-overs (active set to interior point), "
-              << h.rejected_invalid << " rejected, " << node.plansRejected()
-              << " stale plans rejected, " << plan_waits << " lockstep plan waits, "
-              << plan_wait_timeouts << " plan-wait timeouts, " << node.planLosses()
-              << " plan losses, " << node.gait().steps
-              << " steps, mode " << toString(node.mode()) << "\n";
+              << h.rejected_invalid << " rejected, " << h.deadline_missed << " deadline misses, "
+              << node.plansRejected() << " stale plans rejected, " << plan_waits
+              << " lockstep plan waits, " << plan_wait_timeouts << " plan-wait timeouts, "
+              << node.planLosses() << " plan losses, " << node.gait().steps << " steps, mode "
+              << toString(node.mode()) << "\n";
   }
   return 0;
 }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 
 #include "stride/bus/bus.hpp"
 #include "stride/bus/fault_config.hpp"
@@ -11,6 +12,22 @@
 #include "stride/wbc/settings.hpp"
 
 namespace stride::wbc {
+
+/// The counters runWbcService stops with (the same as its last line on stderr), for a test that
+/// runs the loop in a thread and asserts them.
+struct RunReport {
+  std::uint64_t messages_in{0}, messages_out{0};
+  std::uint64_t fallback_cycles{0};  // ticks not tracking a fresh plan or standing (ServiceHealth)
+  std::uint64_t damping_before_first_state{0};  // of them: joint damping while no state came yet
+  std::uint64_t qp_failures{0};       // TscWorkspace::qp_failures: gravity compensation answered
+  std::uint64_t qp_hand_overs{0};     // TscWorkspace::qp_fallbacks: active set to interior point
+  std::uint64_t rejected_invalid{0};  // by the node and by the bus readers
+  std::uint64_t deadline_missed{0};   // the bus readers' QoS deadlines (RobotState, plans)
+  std::uint64_t stale_plans_rejected{0};
+  std::uint64_t plan_waits{0}, plan_wait_timeouts{0};
+  std::uint64_t plan_losses{0};
+  std::uint64_t steps{0};
+};
 
 struct RunOptions {
   TscSettings settings{TscSettings::paperDefaults()};
@@ -22,12 +39,13 @@ struct RunOptions {
   const std::atomic<bool>* stop{nullptr};  // ends the loop when set
   double duration_s{0.0};                  // wall-clock limit, 0: none
   bool quiet{false};
+  RunReport* report{nullptr};  // filled when the loop stops, if set
 };
 
 /// Subscribes RobotState, LocomotionPlan, VelocityCommand and SimClock; publishes a GaitState and a
 /// JointCommand per RobotState, joint-damping commands while the state is stale, and ServiceHealth
 /// (1 Hz and on mode change).
-/// Returns 0 when stopped.
+/// Returns 0 when stopped; its counters go to stderr and to *options.report.
 int runWbcService(const RunOptions& options, const model::RobotModel& robot,
                   bus::Participant& participant);
 
