@@ -85,8 +85,16 @@ void expectWalksTwentySeconds(const std::string& planner, const std::string& dds
   EXPECT_EQ(countAfter(planner_log, "failed plans"), 0) << planner_log;
   EXPECT_GE(countAfter(planner_log, "plans out"), 990) << planner_log;
   const std::string wbc_log = ts::readFile((r.folder / "logs" / "wbc.log").string());
-  EXPECT_EQ(countBefore(wbc_log, "QP failures"), 0)
-      << wbc_log.substr(wbc_log.size() > 600 ? wbc_log.size() - 600 : 0);
+  const std::string wbc_tail = wbc_log.substr(wbc_log.size() > 600 ? wbc_log.size() - 600 : 0);
+  EXPECT_EQ(countBefore(wbc_log, "QP failures"), 0) << wbc_tail;
+  EXPECT_EQ(countBefore(wbc_log, "QP hand-overs"), 0) << wbc_tail;
+  EXPECT_EQ(countBefore(wbc_log, "plan-wait timeouts"), 0) << wbc_tail;
+  EXPECT_EQ(countBefore(wbc_log, "plan losses"), 0) << wbc_tail;
+  // its only fallback cycles: joint damping before its first state and clock (start-up)
+  EXPECT_EQ(countBefore(wbc_log, "fallback cycles"),
+            countBefore(wbc_log, "damping cycles before the first state and clock"))
+      << wbc_tail;
+  EXPECT_EQ(s["invalid_commands"].get<int>(), 0);
 }
 
 // measured (lockstep; the same on both vendors, and in stride-sim): WMG 0.398 m/s, tilt 0.060 rad;

@@ -20,29 +20,45 @@ namespace {
 namespace ts = stride::test_support;
 constexpr auto kDomains = stride::bus::test_domains::kIntegration;
 
-// the number after a key in a service's log line, e.g. "... 12 QP failures ..."
-long countBefore(const std::string& log, const std::string& what) {
-  const auto at = log.rfind(" " + what);
-  if (at == std::string::npos) return -1;
-  auto start = log.rfind(' ', at - 1);
-  return std::stol(log.substr(start + 1, at - start - 1));
-}
-
 struct WalkChecks {
   double vx{0.0}, vy{0.0}, yaw_rate{0.0};
-  double velocity_tolerance{0.10};  // relative, on the commanded components
-  double max_tilt{0.08};            // rad, |roll| and |pitch| after 2 s (measured 0.049-0.055)
+  double velocity_tolerance{0.05};  // relative, on the commanded components (1.5 %)
+  // the defaults are the forward walk's: about twice its measured values (docs/walking.md)
+  double max_tilt{0.08};               // rad, |roll| and |pitch| after 2 s (0.048-0.056)
+  double max_pitch{0.07};              // rad, |pitch| after 2 s (0.033)
+  double max_height_deviation{0.012};  // m, torso after 1 s (5-6 mm)
+  double max_placement{0.012};         // m, median foot placement error (6.0 mm)
   bool check_placement{true};
 };
+
+// the number before the first `what` in a service's "stopped:" line; -1 if absent
+long stoppedCount(const std::string& log, const std::string& service, const std::string& what) {
+  const auto line_at = log.rfind(service + ": stopped:");
+  if (line_at == std::string::npos) return -1;
+  const std::string line = log.substr(line_at, log.find('\n', line_at) - line_at);
+  const auto at = line.find(" " + what);
+  if (at == std::string::npos) return -1;
+  const auto start = line.rfind(' ', at - 1);
+  return std::stol(line.substr(start + 1, at - start - 1));
+}
 
 void expectNoControllerFailures(const ts::LaunchRun& run) {
   const std::string wbc = ts::readFile((run.folder / "logs" / "wbc.log").string());
   const std::string mpc = ts::readFile((run.folder / "logs" / "mpc.log").string());
-  EXPECT_EQ(countBefore(wbc, "QP failures"), 0)
-      << wbc.substr(wbc.size() > 600 ? wbc.size() - 600 : 0);
-  EXPECT_EQ(countBefore(wbc, "plan-wait timeouts"), 0);
-  EXPECT_EQ(countBefore(mpc, "solver failures"), 0)
-      << mpc.substr(mpc.size() > 600 ? mpc.size() - 600 : 0);
+  const std::string wbc_tail = wbc.substr(wbc.size() > 600 ? wbc.size() - 600 : 0);
+  for (const char* counter : {"QP failures", "QP hand-overs", "rejected,", "stale plans rejected",
+                              "plan-wait timeouts", "plan losses"})
+    EXPECT_EQ(stoppedCount(wbc, "stride-wbc", counter), 0) << counter << "\n" << wbc_tail;
+  // stride-wbc starts before the plant: its only fallback cycles are damping before its first
+  // state and clock
+  EXPECT_EQ(stoppedCount(wbc, "stride-wbc", "fallback cycles"),
+            stoppedCount(wbc, "stride-wbc", "damping cycles before the first state and clock"))
+      << wbc_tail;
+  const std::string mpc_tail = mpc.substr(mpc.size() > 600 ? mpc.size() - 600 : 0);
+  // (its "fallbacks" are not asserted: over DDS they depend on the wall clock, 0-53 per run)
+  for (const char* counter : {"solver failures", "rejected"})
+    EXPECT_EQ(stoppedCount(mpc, "stride-mpc", counter), 0) << counter << "\n" << mpc_tail;
+  EXPECT_EQ(run.summary["invalid_commands"].get<int>(), 0);
   const auto& plans = run.summary["plans"];
   EXPECT_GT(plans["count"].get<int>(), 0);
   EXPECT_EQ(plans["not_solved"].get<int>(), 0) << plans.dump();
@@ -71,17 +87,20 @@ void expectWalks(const ts::LaunchRun& run, const WalkChecks& c) {
   for (const char* col : {"roll", "pitch"})
     for (double x : log.values(col, 2.0)) tilt = std::max(tilt, std::abs(x));
   EXPECT_LE(tilt, c.max_tilt) << "max |roll|, |pitch| after 2 s";
+  double pitch = 0.0;
+  for (double x : log.values("pitch", 2.0)) pitch = std::max(pitch, std::abs(x));
+  EXPECT_LE(pitch, c.max_pitch) << "max |pitch| after 2 s";
   // soft touchdowns and a held torso height
   const double weight_multiple =
       s["touchdown_impacts"]["max_peak_force_body_weights"].get<double>();
   EXPECT_LE(weight_multiple, 2.5) << s["touchdown_impacts"].dump();
-  EXPECT_LE(s["max_torso_height_deviation_after_1s_m"].get<double>(), 0.03);
+  EXPECT_LE(s["max_torso_height_deviation_after_1s_m"].get<double>(), c.max_height_deviation);
   EXPECT_EQ(s["slips"].get<int>(), 0);
   const auto& g = s["gait"];
   EXPECT_GT(g["steps"].get<int>(), 0);
   EXPECT_EQ(g["forced_touchdowns"].get<int>(), 0) << g.dump();
   if (c.check_placement) {
-    EXPECT_LE(g["median_foot_placement_error_m"].get<double>(), 0.02) << g.dump();
+    EXPECT_LE(g["median_foot_placement_error_m"].get<double>(), c.max_placement) << g.dump();
   }
   expectNoControllerFailures(run);
 }
@@ -104,14 +123,17 @@ TEST(Walking, ForwardAtThePapersSpeedForTwentySeconds) {
 }
 
 TEST(Walking, SidewaysBackwardAndTurning) {
-  expectWalks(walk("walk_sideways", 1), {.vy = 0.2, .velocity_tolerance = 0.15});
-  expectWalks(walk("walk_backward", 1), {.vx = -0.2, .velocity_tolerance = 0.15});
-  expectWalks(walk("walk_turn", 1), {.yaw_rate = 0.3, .velocity_tolerance = 0.15});
+  // measured: v_y 0.202, pitch 0.0045 rad, placement 2.0 mm; v_x -0.180 (10 % under), pitch
+  // 0.015, placement 1.4 mm; yaw rate 0.298, pitch 0.018, placement 1.1 mm
+  expectWalks(walk("walk_sideways", 1), {.vy = 0.2, .max_pitch = 0.015, .max_placement = 0.005});
+  expectWalks(walk("walk_backward", 1),
+              {.vx = -0.2, .velocity_tolerance = 0.15, .max_pitch = 0.03, .max_placement = 0.004});
+  expectWalks(walk("walk_turn", 1), {.yaw_rate = 0.3, .max_pitch = 0.04, .max_placement = 0.003});
 }
 
 TEST(Walking, StartsFromStandingAndStopsStanding) {
   const auto run = walk("start_stop", 2);
-  expectWalks(run, {.check_placement = true});
+  expectWalks(run, {.max_pitch = 0.08, .check_placement = true});  // pitch 0.039, placement 6.1 mm
   // standing again at the end: both feet loaded for the last second
   const ts::CsvTable log = ts::readCsv(run.summary["csv"].get<std::string>());
   const auto r = log.values("right_fn", 11.0), l = log.values("left_fn", 11.0);
@@ -139,6 +161,19 @@ TEST(Walking, SurvivesThePapersPushWhileStepping) {
   EXPECT_LE(s["max_abs_pitch_after_1s_rad"].get<double>(), 0.6);
   EXPECT_LE(s["max_abs_roll_after_1s_rad"].get<double>(), 0.15);
   EXPECT_EQ(s["gait"]["forced_touchdowns"].get<int>(), 0) << s["gait"].dump();
+  // recovering: 2.5 s after the push ends the pitch is back under a quarter of its peak and the
+  // torso at its height (measured after 6 s: |pitch| 0.091 rad, |roll| 0.013, height within 3 mm)
+  const ts::CsvTable log = ts::readCsv(s["csv"].get<std::string>());
+  double pitch = 0.0, roll = 0.0;
+  for (double x : log.values("pitch", 6.0)) pitch = std::max(pitch, std::abs(x));
+  for (double x : log.values("roll", 6.0)) roll = std::max(roll, std::abs(x));
+  EXPECT_LE(pitch, 0.18) << "max |pitch| after 6 s";
+  EXPECT_LE(roll, 0.03) << "max |roll| after 6 s";
+  const double h0 = s["initial_torso_height_m"].get<double>();
+  double sink = 0.0;
+  for (double h : log.values("torso_height", 6.0)) sink = std::max(sink, std::abs(h - h0));
+  EXPECT_LE(sink, 0.008) << "torso height error after 6 s (m)";
+  expectNoControllerFailures(run);
 }
 
 TEST(Walking, TheTaskSpaceControllerAloneFallsUnderThePapersPush) {

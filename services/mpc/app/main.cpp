@@ -153,15 +153,23 @@ int main(int argc, char** argv) {
         (void)health_out.write(node.health());
       }
     }
+    {
+      const auto s = state_in.status(), g = gait_in.status(), c = command_in.status(),
+                 t = terrain_in.status();
+      node.setBusCounters(
+          s.rejected_invalid + g.rejected_invalid + c.rejected_invalid + t.rejected_invalid,
+          s.deadline_missed + g.deadline_missed + plan_out.status().deadline_missed);
+    }
     const auto& h = node.health();
     std::fprintf(stderr,
                  "stride-mpc: stopped: %llu solves, %llu plans out, %llu fallbacks, %llu solver "
-                 "failures, %llu terrain fallbacks\n",
+                 "failures, %llu terrain fallbacks, %llu rejected\n",
                  static_cast<unsigned long long>(node.solves()),
                  static_cast<unsigned long long>(h.messages_out),
                  static_cast<unsigned long long>(h.fallbacks),
                  static_cast<unsigned long long>(h.solver_failures),
-                 static_cast<unsigned long long>(node.terrainFallbacks()));
+                 static_cast<unsigned long long>(node.terrainFallbacks()),
+                 static_cast<unsigned long long>(h.rejected_invalid));
     return app::kExitOk;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "stride-mpc: %s\n", e.what());

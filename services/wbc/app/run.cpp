@@ -38,14 +38,19 @@ int runWbcService(const RunOptions& options, const model::RobotModel& robot,
   msg::SimClock clock;
   msg::JointCommand damping;
   std::uint64_t plan_waits = 0, plan_wait_timeouts = 0;
-  std::uint64_t damping_before_first_state = 0;  // of the fallback cycles: waiting for the plant
+  // of the fallback cycles: joint damping at start-up, before the first RobotState and SimClock
+  std::uint64_t start_up_damping = 0;
+  bool state_seen = false, clock_seen = false;
   constexpr std::int64_t kHealthPeriodNs = 1'000'000'000;
   constexpr std::int64_t kStalePeriodNs = 10'000'000;  // damping commands at 100 Hz while stale
   // lockstep: how long to wait for an announced plan before answering without it
   const auto plan_wait_limit = std::chrono::duration<double>(options.plan_wait_timeout_s);
 
   auto takeInputs = [&] {
-    if (clock_in.takeLatest(clock)) node.onSimClock(clock);
+    if (clock_in.takeLatest(clock)) {
+      node.onSimClock(clock);
+      clock_seen = true;
+    }
     while (command_in.takeLatest(velocity)) node.onVelocityCommand(velocity);
     if (plan_in.takeLatest(plan)) node.onPlan(plan);
   };
@@ -53,6 +58,7 @@ int runWbcService(const RunOptions& options, const model::RobotModel& robot,
   while (!(options.stop && options.stop->load())) {
     takeInputs();
     if (state_in.waitFor(state, std::chrono::milliseconds(2))) {
+      state_seen = true;
       plan_in.advance(state.header.sim_time_ns);  // the link's sim clock (lockstep faults)
       takeInputs();                               // a plan or command published for this tick
       if (await_plans && node.planMissingFor(state)) {
@@ -84,7 +90,7 @@ int runWbcService(const RunOptions& options, const model::RobotModel& robot,
       last_stale_ns = now;
       if (node.checkStale(now, damping)) {
         command_out.write(damping);
-        if (node.health().messages_in == 0) ++damping_before_first_state;
+        if (!state_seen || !clock_seen) ++start_up_damping;
       }
     }
     if (now - last_health_ns >= kHealthPeriodNs || node.mode() != last_mode) {
@@ -111,7 +117,7 @@ int runWbcService(const RunOptions& options, const model::RobotModel& robot,
     *options.report = {.messages_in = h.messages_in,
                        .messages_out = h.messages_out,
                        .fallback_cycles = h.fallbacks,
-                       .damping_before_first_state = damping_before_first_state,
+                       .start_up_damping = start_up_damping,
                        .qp_failures = h.solver_failures,
                        .qp_hand_overs = node.workspace().qp_fallbacks,
                        .rejected_invalid = h.rejected_invalid,
@@ -124,14 +130,15 @@ int runWbcService(const RunOptions& options, const model::RobotModel& robot,
   }
   if (!options.quiet) {
     std::cerr << "stride-wbc: stopped: " << h.messages_in << " in, " << h.messages_out << " out, "
-              << h.fallbacks << " fallback cycles, " << damping_before_first_state
-              << " damping cycles before the first state, " << h.solver_failures << " QP failures, "
-              << node.workspace().qp_fallbacks << " QP hand-overs (active set to interior point), "
-              << h.rejected_invalid << " rejected, " << h.deadline_missed << " deadline misses, "
-              << node.plansRejected() << " stale plans rejected, " << plan_waits
-              << " lockstep plan waits, " << plan_wait_timeouts << " plan-wait timeouts, "
-              << node.planLosses() << " plan losses, " << node.gait().steps << " steps, mode "
-              << toString(node.mode()) << "\n";
+              << h.fallbacks << " fallback cycles, " << start_up_damping
+              << " damping cycles before the first state and clock, " << h.solver_failures
+              << " QP failures, " << node.workspace().qp_fallbacks
+              << " QP hand-overs (active set to interior point), " << h.rejected_invalid
+              << " rejected, " << h.deadline_missed << " deadline misses, " << node.plansRejected()
+              << " stale plans rejected, " << plan_waits << " lockstep plan waits, "
+              << plan_wait_timeouts << " plan-wait timeouts, " << node.planLosses()
+              << " plan losses, " << node.gait().steps << " steps, mode " << toString(node.mode())
+              << "\n";
   }
   return 0;
 }

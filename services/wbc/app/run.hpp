@@ -17,8 +17,8 @@ namespace stride::wbc {
 /// runs the loop in a thread and asserts them.
 struct RunReport {
   std::uint64_t messages_in{0}, messages_out{0};
-  std::uint64_t fallback_cycles{0};  // ticks not tracking a fresh plan or standing (ServiceHealth)
-  std::uint64_t damping_before_first_state{0};  // of them: joint damping while no state came yet
+  std::uint64_t fallback_cycles{0};   // ticks not tracking a fresh plan or standing (ServiceHealth)
+  std::uint64_t start_up_damping{0};  // of them: damping before the first RobotState and SimClock
   std::uint64_t qp_failures{0};       // TscWorkspace::qp_failures: gravity compensation answered
   std::uint64_t qp_hand_overs{0};     // TscWorkspace::qp_fallbacks: active set to interior point
   std::uint64_t rejected_invalid{0};  // by the node and by the bus readers

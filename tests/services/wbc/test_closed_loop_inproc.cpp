@@ -94,14 +94,14 @@ void expectCleanController(const Outcome& out) {
   EXPECT_EQ(out.wbc.qp_failures, 0u);
   EXPECT_EQ(out.wbc.qp_hand_overs, 0u) << "docs/wbc.md: 0 in every closed-loop test";
   // the only fallback cycles: joint damping while the wbc thread waited for the plant's first
-  // state (the wbc thread starts first, and the wall clock says its state is stale)
-  EXPECT_EQ(out.wbc.fallback_cycles, out.wbc.damping_before_first_state);
+  // state and clock (the wbc starts first; until the clock says lockstep, the wall clock says its
+  // state is stale)
+  EXPECT_EQ(out.wbc.fallback_cycles, out.wbc.start_up_damping);
   EXPECT_EQ(out.wbc.rejected_invalid, 0u);
   EXPECT_EQ(out.wbc.plan_wait_timeouts, 0u);
-  // the plant's side: every command valid, none late (lockstep waits for each)
+  // the plant's side: every command valid (its QoS deadline misses are wall-clock counts, even on
+  // the in-process bus: 0 on an idle machine, 2-4 under 4 busy loops; not asserted)
   EXPECT_EQ(out.summary["invalid_commands"].get<std::uint64_t>(), 0u) << out.summary.dump(2);
-  for (const auto& [name, count] : out.summary["deadline_misses"].items())
-    EXPECT_EQ(count.get<std::uint64_t>(), 0u) << name;
 }
 
 TEST(WbcClosedLoopInproc, StandsInLockstep) {

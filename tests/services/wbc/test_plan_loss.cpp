@@ -134,6 +134,13 @@ TEST_P(WbcPlanLoss, StepsInPlaceStandsAndWalksAgainWhenPlansReturn) {
   const auto summary =
       plant.finish(1.0, plant.run().fell() ? "fell" : "duration", {}, summary_path);
   ASSERT_FALSE(summary.fell) << "fell at " << summary.fall_time;
+  // the torso through the loss, the standing and the new start (measured at kill times 1.3 / 2.7
+  // / 4.0 s: |pitch| 0.101 / 0.080 / 0.032 rad, |roll| 0.057 / 0.078 / 0.056 rad, torso height
+  // within 21 / 38 / 12 mm after 1 s); bounds about twice the largest
+  EXPECT_LE(summary.max_abs_pitch_after_1s, 0.2);
+  EXPECT_LE(summary.max_abs_roll_after_1s, 0.16);
+  EXPECT_LE(summary.max_torso_height_deviation_after_1s, 0.08);
+  EXPECT_EQ(summary.invalid_commands, 0u);
 
   // one loss, counted, logged; not lost at the end; no QP failure on the way
   EXPECT_EQ(wbc.planLosses(), 1u);

@@ -54,9 +54,9 @@ void standOverDds(const std::string& dds, int domain, const std::string& tag) {
   const std::string wbc =
       stride::test_support::readFile((run.folder / "logs" / "wbc.log").string());
   // stride-wbc starts before the plant: its only fallback cycles are joint damping before the
-  // first state
+  // first state and clock
   EXPECT_EQ(countBefore(wbc, "fallback cycles"),
-            countBefore(wbc, "damping cycles before the first state"))
+            countBefore(wbc, "damping cycles before the first state and clock"))
       << wbc;
   for (const char* counter :
        {"QP failures", "QP hand-overs", "rejected,", "stale plans rejected", "plan-wait timeouts"})
