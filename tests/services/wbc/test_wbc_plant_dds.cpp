@@ -42,7 +42,8 @@ void standOverDds(const std::string& dds, int domain, const std::string& tag) {
                                                  .domain = domain,
                                                  .scenario = "stand_30s",
                                                  .sim_seconds = 3.0,
-                                                 .tag = "wbc_" + tag});
+                                                 .tag = "wbc_" + tag,
+                                                 .extra = {}});
   ASSERT_FALSE(run.summary.is_null());
   const auto& summary = run.summary;
   EXPECT_NEAR(summary["sim_time_s"].get<double>(), 3.0, 0.01);
