@@ -361,8 +361,9 @@ stop_all() {
 
 # The services that take part in the plant's lockstep handshake with a LockstepAck (docs/gait.md
 # "Lockstep"): the plant waits for those of them that run. The planners: the MPC and the two
-# baselines (they share the MPC's planning protocol, stride/interface/planner_cycle.hpp).
-LOCKSTEP_ACKERS=(mpc wmg hlip)
+# baselines (they share the MPC's planning protocol, stride/interface/planner_cycle.hpp); and
+# perception, which acks each HeightScan once its TerrainEstimate is out.
+LOCKSTEP_ACKERS=(mpc wmg hlip perception)
 plant_ack_from() {
   local svc list=""
   for svc in "${LOCKSTEP_ACKERS[@]}"; do

@@ -132,6 +132,8 @@ int runPlantService(const ServiceOptions& options, const model::RobotModel& robo
         if (now >= deadline) break;
         if (now >= next_resend) {
           if (state_out.write(out.state_msg)) node.statePublished(state_out.lastSeq());
+          // and the tick's scan: perception acks scans, and a late-matched reader missed it
+          if (out.scan) (void)scan_out.write(out.scan_msg);
           next_resend = now + republish;
         }
         const auto wait = std::min(

@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "stride/interface/command.hpp"
 #include "stride/interface/gait.hpp"
@@ -49,7 +51,12 @@ const char* statusName(msg::SolveStatus s) {
 
 PlantNode::PlantNode(const Scenario& scenario, const model::RobotModel& robot)
     : scenario_(scenario), model_(robot, scenario.physics), run_(scenario_, model_) {
-  acks_.setServices(scenario_.lockstep.ack_from);
+  // perception acks the HeightScans it fuses (docs/gait.md "Lockstep"): with scanning off it owes
+  // nothing, and a plant that waited for it would wait for the timeout at the first tick
+  std::vector<std::string> ack_from;
+  for (const std::string& service : scenario_.lockstep.ack_from)
+    if (service != "perception" || run_.scanPeriodTicks() > 0) ack_from.push_back(service);
+  acks_.setServices(ack_from);
   command_ = run_.plant().makeCommand();
   incoming_ = run_.plant().makeCommand();
   damping_ = run_.plant().makeCommand();
@@ -277,7 +284,12 @@ void PlantNode::collectOutputs(bool force_state, double wall_seconds, PlantOutpu
     out.clock_msg.real_time_factor = wall_seconds > 0.0 ? s.time / wall_seconds : 0.0;
   }
   out.scan = run_.scanDue();
-  if (out.scan) writeHeightScan(run_.scan(), out.scan_msg);
+  if (out.scan) {
+    writeHeightScan(run_.scan(), out.scan_msg);
+    // lockstep: perception acks this tick and announces the next scan's (docs/gait.md)
+    out.scan_msg.tick = s.tick;
+    out.scan_msg.next_tick = s.tick + run_.scanPeriodTicks();
+  }
   // the velocity schedule: each entry once, kCommandLead ahead of the time it applies (so that in
   // lockstep every service switches at that tick), one per tick; the newest repeated at the rate
   out.velocity = false;

@@ -189,6 +189,11 @@ bool ScenarioRun::dueAtRate(double hz) const {
 bool ScenarioRun::scanDue() const {
   return scenario_.height_scan.enabled && dueAtRate(scenario_.height_scan.rate_hz);
 }
+std::uint64_t ScenarioRun::scanPeriodTicks() const {
+  if (!scenario_.height_scan.enabled) return 0;
+  return std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(scenario_.rates.physics_hz /
+                                                                  scenario_.height_scan.rate_hz)));
+}
 bool ScenarioRun::healthDue() const { return dueAtRate(scenario_.rates.health_hz); }
 bool ScenarioRun::velocityCommandDue() const {
   return dueAtRate(scenario_.rates.velocity_command_hz);

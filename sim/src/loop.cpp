@@ -175,7 +175,9 @@ LoopResult runLoop(const LoopOptions& options, const model::RobotModel& robot) {
       planner.with([&](auto& p) {
         p.onRobotState(state, wall);
         p.onGaitState(gait);
-        if (p.step(wall)) {
+        // the wall clock only bounds a lockstep wait for an input that never comes (the MPC's
+        // for a TerrainEstimate when no scan is made); it does not change a plan
+        if (p.step(interface::wallNowNs())) {
           plan = p.planMessage();
           plan.header.seq = ++plan_seq;
           plan_pending = true;

@@ -67,7 +67,8 @@ if(TARGET stride-perception)
   target_compile_definitions(test_terrain_walking PRIVATE STRIDE_SOURCE_DIR="${STRIDE_SOURCE_DIR}"
                                                           STRIDE_BINARY_DIR="${CMAKE_BINARY_DIR}")
   add_dependencies(test_terrain_walking stride-plant stride-mpc stride-wbc stride-perception)
-  foreach(case IN ITEMS ThePapersWaveFieldOnPerception AFrozenPerceptionFallsBackAndTheWalkGoesOn)
+  foreach(case IN ITEMS ThePapersWaveFieldOnPerception AFrozenPerceptionFallsBackAndTheWalkGoesOn
+                       TwoLockstepRunsOnPerceptionAreByteIdentical)
     add_test(NAME terrain_walking.${case}
              COMMAND test_terrain_walking --gtest_filter=TerrainWalking.${case})
     stride_label_test(terrain_walking.${case} integration perception)

@@ -1,10 +1,12 @@
 // Walking on what perception senses (issue #12): stride-plant, stride-mpc, stride-wbc and
 // stride-perception as four processes over DDS, started by deploy/launch.sh, in lockstep (the plant
-// waits for the MPC; perception runs beside it and its TerrainEstimate reaches the MPC when it
-// comes). The MPC takes the next foothold's plane from perception (--terrain-source estimate).
+// waits for the MPC and for perception, whose TerrainEstimate of each scan the MPC waits for; docs/
+// gait.md "Perception in the handshake"). The MPC takes the next foothold's plane from perception
+// (--terrain-source estimate).
 //
 //  - the paper's wave field (Fig. 3, ±22°, 0.4 m/s), 20 s: no fall, velocity within 15 %, and the
 //    tracking figures near what was measured (docs/perception.md "Walking on it");
+//  - two 5 s runs of it, one per vendor, give byte-identical logs;
 //  - perception frozen mid-walk on flat ground (SIGSTOP: no estimates, the process alive, so the
 //    supervisor does not stop the run), then resumed: the MPC falls back to the stance foot's
 //    plane, says DEGRADED and counts it, the robot walks on, and the MPC is healthy again once the
@@ -49,61 +51,79 @@ double maxAbs(const ts::CsvTable& log, const char* column, double t0) {
 }
 
 TEST(TerrainWalking, ThePapersWaveFieldOnPerception) {
-  const auto attempt = [] {
-    return ts::launch({.services = "plant,mpc,wbc,perception",
-                       .domain = kDomains.first + 3,
-                       .scenario = "wave_field_22",
-                       .sim_seconds = 20.0,
-                       .tag = "terrain_wave22",
-                       .extra = {"--arg", "mpc=--terrain-source=estimate"}});
-  };
-  ts::LaunchRun run = attempt();
+  // perception is in the lockstep handshake, so this run is deterministic (the next test checks
+  // it): its figures are bounded near their measured values
+  const ts::LaunchRun run = ts::launch({.services = "plant,mpc,wbc,perception",
+                                        .domain = kDomains.first + 3,
+                                        .scenario = "wave_field_22",
+                                        .sim_seconds = 20.0,
+                                        .tag = "terrain_wave22",
+                                        .extra = {"--arg", "mpc=--terrain-source=estimate"}});
   ASSERT_FALSE(run.summary.is_null());
-  // Perception is not in the lockstep handshake, so a DDS run depends on when its estimates
-  // arrive: the first CI run of this test (a clean 2-core machine running ctest -j2) fell, where
-  // a dozen runs at loads 5-25 had walked. A fall is reported and the walk made once more; two
-  // falls in a row fail (docs/perception.md, "Walking on it").
-  if (run.summary["fell"].get<bool>()) {
-    std::cout << "wave-field run 1 fell at " << run.summary["fall_time_s"].dump()
-              << " s; running it once more\n";
-    run = attempt();
-    ASSERT_FALSE(run.summary.is_null());
-  }
   const auto& s = run.summary;
   EXPECT_FALSE(s["fell"].get<bool>()) << s.dump(2);
   EXPECT_EQ(s["end_reason"].get<std::string>(), "duration");
   EXPECT_NEAR(s["terrain_max_slope_deg"].get<double>(), 22.0, 0.1);
-  // over the summary's window (the last 10 s: on the waves from x ≈ 1.9 m to 5.9 m)
+  // over the summary's window (the last 10 s: on the waves from x ≈ 1.9 m to 5.9 m); measured
+  // 0.399 m/s
   const auto& v = s["velocity"];
-  EXPECT_NEAR(v["achieved_vx_vy_yaw_rate"][0].get<double>(), 0.4, 0.15 * 0.4) << v.dump();
-  // measured (docs/perception.md): |roll| 0.19 rad (0.21-0.47 in stride-sim over four scanner
-  // seeds), |pitch| 0.03 rad after 2 s, torso height
-  // within 6 cm, median placement 7 mm, no forced touchdown, 5 wbc QP failures at early
-  // touchdowns, no MPC solver failure
+  EXPECT_NEAR(v["achieved_vx_vy_yaw_rate"][0].get<double>(), 0.4, 0.05 * 0.4) << v.dump();
+  // measured (2026-12-18, docs/perception.md): |roll| 0.117 rad and |pitch| 0.032 rad after 2 s,
+  // torso height within 6.5 cm, 48 steps, median placement 7.9 mm, no forced touchdown, 8 wbc QP
+  // failures at early touchdowns, 3 terrain fallbacks (the first plans, standing), no MPC solver
+  // failure; bounds about 2x
   const ts::CsvTable log = ts::readCsv(s["csv"].get<std::string>());
-  // perception is not in the lockstep handshake, so DDS runs differ with the timing of the
-  // estimates: over runs at loads 5-25 the roll peaked at 0.12-0.60 rad, the pitch at up to
-  // 0.122 rad, the controller's QP failures (at early touchdowns) 5-38
-  EXPECT_LE(maxAbs(log, "roll", 2.0), 0.8);
-  EXPECT_LE(maxAbs(log, "pitch", 2.0), 0.2);
+  EXPECT_LE(maxAbs(log, "roll", 2.0), 0.25);
+  EXPECT_LE(maxAbs(log, "pitch", 2.0), 0.07);
   EXPECT_LE(s["max_torso_height_deviation_after_1s_m"].get<double>(), 0.10);
   const auto& g = s["gait"];
-  EXPECT_GE(g["steps"].get<int>(), 40) << g.dump();  // measured 48
+  EXPECT_GE(g["steps"].get<int>(), 46) << g.dump();
   EXPECT_EQ(g["forced_touchdowns"].get<int>(), 0) << g.dump();
   EXPECT_LE(g["median_foot_placement_error_m"].get<double>(), 0.015) << g.dump();
   EXPECT_EQ(s["plans"]["not_solved"].get<int>(), 0) << s["plans"].dump();
   const std::string mpc = ts::readFile((run.folder / "logs" / "mpc.log").string());
   const std::string wbc = ts::readFile((run.folder / "logs" / "wbc.log").string());
   const std::string perception = ts::readFile((run.folder / "logs" / "perception.log").string());
+  const std::string plant = ts::readFile((run.folder / "logs" / "plant.log").string());
   EXPECT_EQ(countBefore(mpc, "solver failures"), 0) << tail(mpc);
-  EXPECT_LE(countBefore(wbc, "QP failures"), 80) << tail(wbc);
-  // the planes came from perception: at most the first 3 s of sim time (150 plans) on the
-  // fallback, while the services discover each other (measured: 6 of 1000)
+  EXPECT_LE(countBefore(wbc, "QP failures"), 16) << tail(wbc);
   const long fallbacks = countBefore(mpc, "terrain fallbacks");
   EXPECT_GE(fallbacks, 0) << tail(mpc);
-  EXPECT_LE(fallbacks, 150) << tail(mpc);
-  EXPECT_GE(countBefore(perception, "estimates,"), 400) << tail(perception);  // 25 Hz × 20 s = 500
+  EXPECT_LE(fallbacks, 6) << tail(mpc);
+  // one estimate per scan at 25 Hz (and the one of tick 0), none lost, none waited out
+  EXPECT_EQ(countBefore(perception, "estimates,"), 501) << tail(perception);
   EXPECT_EQ(countBefore(perception, "regions without a plane"), 0) << tail(perception);
+  EXPECT_EQ(mpc.find("no TerrainEstimate for the scan"), std::string::npos) << tail(mpc);
+  EXPECT_EQ(plant.find("no LockstepAck from"), std::string::npos) << tail(plant);
+}
+
+// Perception is in the lockstep handshake (docs/gait.md "Perception in the handshake"): two runs
+// of the same scenario on perception's terrain, one on each vendor, give byte-identical logs.
+TEST(TerrainWalking, TwoLockstepRunsOnPerceptionAreByteIdentical) {
+  if (!ts::canMakeNetworkNamespace()) GTEST_SKIP() << "needs unshare -n (root): no netns here";
+  auto run = [](const std::string& dds) {
+    return ts::launch({.services = "plant,mpc,wbc,perception",
+                       .dds = dds,
+                       .scenario = "wave_field_22",
+                       .sim_seconds = 5.0,
+                       .tag = "terrain_twice_" + dds,
+                       .extra = {"--arg", "mpc=--terrain-source=estimate"},
+                       .own_network = true});
+  };
+  const ts::LaunchRun a = run("fast"), b = run("cyclone");
+  ASSERT_FALSE(a.summary.is_null());
+  ASSERT_FALSE(b.summary.is_null());
+  const std::string la = ts::readFile(a.summary["csv"].get<std::string>());
+  const std::string lb = ts::readFile(b.summary["csv"].get<std::string>());
+  EXPECT_GT(la.size(), 100000u);
+  EXPECT_TRUE(la == lb) << "the CSV logs of two lockstep runs on perception differ";
+  EXPECT_EQ(ts::readFile(a.runFile("_touchdowns.csv").string()),
+            ts::readFile(b.runFile("_touchdowns.csv").string()));
+  // perception took part: the plant waited for its acks and never dropped it
+  const std::string plant = ts::readFile((a.folder / "logs" / "plant.log").string());
+  EXPECT_EQ(plant.find("no LockstepAck from 'perception'"), std::string::npos) << tail(plant);
+  EXPECT_NE(ts::readFile((a.folder / "launch.out").string()).find("--ack-from mpc,perception"),
+            std::string::npos);
 }
 
 TEST(TerrainWalking, AFrozenPerceptionFallsBackAndTheWalkGoesOn) {

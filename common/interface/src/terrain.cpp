@@ -78,6 +78,8 @@ void readTerrainEstimate(const msg::TerrainEstimate& in, TerrainEstimate& out) {
   out.scans_fused = in.scans_fused;
   out.state_t = in.state_sim_time_ns;
   out.ground_truth = in.ground_truth;
+  out.scan_tick = in.scan_tick;
+  out.next_scan_tick = in.next_scan_tick;
 }
 
 void writeTerrainEstimate(const TerrainEstimate& in, msg::TerrainEstimate& out) {
@@ -111,6 +113,8 @@ void writeTerrainEstimate(const TerrainEstimate& in, msg::TerrainEstimate& out) 
   out.scans_fused = in.scans_fused;
   out.state_sim_time_ns = in.state_t;
   out.ground_truth = in.ground_truth;
+  out.scan_tick = in.scan_tick;
+  out.next_scan_tick = in.next_scan_tick;
 }
 
 }  // namespace stride::interface

@@ -147,9 +147,16 @@ void MpcNode::onTerrain(const msg::TerrainEstimate& terrain) {
   have_terrain_ = true;
 }
 
+bool MpcNode::terrainMissing() const {
+  if (!lockstep() || settings_.terrain_source != TerrainSource::kEstimate) return false;
+  if (!have_terrain_) return !terrain_first_given_up_;
+  const std::uint64_t announced = terrain_.next_scan_tick;
+  return announced != 0 && announced <= state_.tick && announced != terrain_given_up_tick_;
+}
+
 bool MpcNode::readyToSolve() const {
   return have_state_ && !state_solved_ && state_.tick >= next_solve_tick_ && have_gait_ &&
-         gait_.tick == state_.tick;
+         gait_.tick == state_.tick && !terrainMissing();
 }
 
 bool MpcNode::step(std::int64_t now_wall_ns) {
@@ -159,13 +166,35 @@ bool MpcNode::step(std::int64_t now_wall_ns) {
     return false;
   }
   if (lockstep()) {
-    if (!readyToSolve()) {
+    const bool due = !state_solved_ && state_.tick >= next_solve_tick_;
+    const bool gait_in = have_gait_ && gait_.tick == state_.tick;
+    if (due && gait_in && terrainMissing()) {
+      // perception's estimate of a scan at or before this tick is owed: wait for it, bounded (it
+      // may be gone)
+      if (!terrain_waiting_) {
+        terrain_waiting_ = true;
+        terrain_wait_start_ns_ = now_wall_ns;
+      }
+      if (static_cast<double>(now_wall_ns - terrain_wait_start_ns_) * 1e-9 < kTerrainWaitS)
+        return false;
+      ++terrain_waits_given_up_;
+      if (have_terrain_)
+        terrain_given_up_tick_ = terrain_.next_scan_tick;
+      else
+        terrain_first_given_up_ = true;
+      std::fprintf(stderr,
+                   "stride-%s: lockstep: no TerrainEstimate for the scan announced at tick %llu "
+                   "within %.1f s: planning without it\n",
+                   name_.c_str(),
+                   static_cast<unsigned long long>(have_terrain_ ? terrain_.next_scan_tick : 0),
+                   kTerrainWaitS);
+    } else if (!readyToSolve()) {
       if (!have_gait_ || gait_.tick < state_.tick) {
-        if (state_.tick >= next_solve_tick_ && !state_solved_)
-          setHealth(msg::HealthMode::HEALTH_DEGRADED, "waiting for GaitState");
+        if (due) setHealth(msg::HealthMode::HEALTH_DEGRADED, "waiting for GaitState");
       }
       return false;
     }
+    terrain_waiting_ = false;
   } else {
     const double age = static_cast<double>(now_wall_ns - last_state_wall_ns_) * 1e-9;
     if (age > settings_.input_timeout_s) {

@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <iostream>
+#include <memory>
+#include <mutex>
 
 #include "stride/perception/node.hpp"
 
@@ -20,18 +22,30 @@ int runPerceptionService(const RunOptions& options, const model::RobotModel& rob
   namespace topics = bus::topics;
   PerceptionNode node(robot, options.settings);
   node.setGroundTruth(options.ground_truth);
+  // Every plan reaches the node (not only the newest): in lockstep the regions of a scan come from
+  // the newest plan of a tick before the scan's, which a keep-latest read could skip. The node is
+  // used under `node_mutex` from here on (the plan callback runs on a middleware thread).
+  std::mutex node_mutex;
   bus::Reader<msg::HeightScan> scan_in(participant, topics::kHeightScan);
   bus::Reader<msg::RobotState> state_in(participant, topics::kRobotState);
   bus::Reader<msg::LocomotionPlan> plan_in(participant, topics::kLocomotionPlan);
   bus::Reader<msg::SimClock> clock_in(participant, topics::kSimClock);
   bus::Writer<msg::TerrainEstimate> estimate_out(participant, topics::kTerrainEstimate);
   bus::Writer<msg::ServiceHealth> health_out(participant, topics::kServiceHealth);
+  bus::Writer<msg::LockstepAck> ack_out(participant, topics::kLockstepAck);
+  plan_in.onData([&](const msg::LocomotionPlan& plan) {
+    std::lock_guard lock(node_mutex);
+    node.onPlan(plan, nowNs());
+  });
+  std::unique_lock lock(node_mutex);
 
   // large messages live here, not on the stack of every iteration
   auto scan = std::make_unique<msg::HeightScan>();
-  auto plan = std::make_unique<msg::LocomotionPlan>();
   msg::RobotState state;
   msg::SimClock clock;
+  // lockstep: how long a scan waits for its tick's state and the plans announced before it (the
+  // plant waits lockstep.timeout_s, 5 s by default, for this service's ack)
+  constexpr auto kLockstepInputWait = std::chrono::milliseconds(1000);
 
   const std::int64_t start_ns = nowNs();
   const auto health_period_ns = static_cast<std::int64_t>(options.settings.health.period_s * 1e9);
@@ -48,15 +62,44 @@ int runPerceptionService(const RunOptions& options, const model::RobotModel& rob
     health_out.write(node.health());
   };
 
+  // lockstep: the tick acked last; a re-sent state of it means the plant is still waiting (the
+  // ack went out before its reader had matched), so the estimate and the ack go out again
+  bool acked = false;
+  std::uint64_t acked_tick = 0;
   while (!(options.stop && options.stop->load())) {
     if (clock_in.takeLatest(clock)) node.setLockstep(clock.lockstep);
-    if (plan_in.takeLatest(*plan)) node.onPlan(*plan, nowNs());
-    if (state_in.takeLatest(state)) node.onRobotState(state, nowNs());
-    if (scan_in.waitFor(*scan, std::chrono::milliseconds(5))) {
-      // the plant writes a tick's state before its scan: take that state first
+    if (state_in.takeLatest(state)) {
+      node.onRobotState(state, nowNs());
+      if (clock.lockstep && acked && state.tick == acked_tick) {
+        write_failures += estimate_out.write(node.estimate()) ? 0 : 1;
+        (void)ack_out.write(node.ack());
+      }
+    }
+    lock.unlock();
+    const bool have_scan = scan_in.waitFor(*scan, std::chrono::milliseconds(5));
+    lock.lock();
+    if (have_scan) {
+      // the plant writes a tick's state before its scan: take that state first; in lockstep wait
+      // (bounded) for the state of the scan's tick and the plans announced before it
       if (state_in.takeLatest(state)) node.onRobotState(state, nowNs());
-      if (const msg::TerrainEstimate* estimate = node.onHeightScan(*scan, nowNs()))
+      const auto give_up = std::chrono::steady_clock::now() + kLockstepInputWait;
+      while (!node.inputsReadyFor(scan->tick) && std::chrono::steady_clock::now() < give_up &&
+             !(options.stop && options.stop->load())) {
+        lock.unlock();
+        const bool got = state_in.waitFor(state, std::chrono::milliseconds(1));
+        lock.lock();
+        if (got) node.onRobotState(state, nowNs());
+      }
+      if (!node.inputsReadyFor(scan->tick)) node.inputsMissed();
+      if (const msg::TerrainEstimate* estimate = node.onHeightScan(*scan, nowNs())) {
         write_failures += estimate_out.write(*estimate) ? 0 : 1;
+        // after the estimate: the plant steps on once every ack of this tick is in
+        if (clock.lockstep) {
+          (void)ack_out.write(node.ack());
+          acked = true;
+          acked_tick = node.ack().tick;
+        }
+      }
     }
     const std::int64_t now = nowNs();
     node.checkStale(now);

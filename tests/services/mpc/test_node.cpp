@@ -135,7 +135,10 @@ TEST(MpcNode, AMissingTerrainEstimateFallsBackToTheStancePlaneAndSaysSo) {
   node.onSimClock(clock(true));
   node.onRobotState(state(0), 0);
   node.onGaitState(walking(0, 0));
-  ASSERT_TRUE(node.step(0));
+  // in lockstep the first estimate is awaited for kTerrainWaitS of wall time, then given up
+  EXPECT_FALSE(node.step(0));
+  ASSERT_TRUE(node.step(1'100'000'000));
+  EXPECT_EQ(node.terrainWaitsGivenUp(), 1u);
   EXPECT_EQ(node.planMessage().stats.status, msg::SolveStatus::SOLVE_SOLVED);
   EXPECT_EQ(node.health().mode, msg::HealthMode::HEALTH_DEGRADED);
   EXPECT_NE(node.health().reason.view().find("terrain"), std::string_view::npos);
@@ -174,9 +177,9 @@ TEST(MpcNode, TheFootholdLiesOnPerceptionsLandingPlane) {
   node.onSimClock(clock(true));
   const Vec3 n = Vec3(-std::sin(0.3), 0.0, std::cos(0.3));  // 17° up along x
   const Vec3 on(0.1, 0.1, 0.03);
-  node.onTerrain(landingSlope(0, n, on));
-  node.onRobotState(state(0), 0);
-  node.onGaitState(walking(0, 0));
+  node.onTerrain(landingSlope(0, n, on));  // the scan of tick 0, used from the next plan on
+  node.onRobotState(state(20), 0);
+  node.onGaitState(walking(20, 0));
   ASSERT_TRUE(node.step(0));
   EXPECT_EQ(node.planMessage().stats.status, msg::SolveStatus::SOLVE_SOLVED);
   EXPECT_EQ(node.health().mode, msg::HealthMode::HEALTH_OK) << node.health().reason.view();
@@ -189,8 +192,8 @@ TEST(MpcNode, TheFootholdLiesOnPerceptionsLandingPlane) {
   EXPECT_LT((step->normal - n).norm(), 1e-9);
   EXPECT_EQ(node.terrainFallbacks(), 0u);
   // 0.6 s later the same estimate is stale (terrain_timeout_s 0.5): the stance plane, DEGRADED
-  node.onRobotState(state(600), 0);
-  node.onGaitState(walking(600, 0));
+  node.onRobotState(state(620), 0);
+  node.onGaitState(walking(620, 0));
   ASSERT_TRUE(node.step(0));
   EXPECT_EQ(node.terrainSource(), perception::StepPlaneSource::kKinematics);
   EXPECT_EQ(node.terrainFallbacks(), 1u);
@@ -198,6 +201,76 @@ TEST(MpcNode, TheFootholdLiesOnPerceptionsLandingPlane) {
   ifc::readPlan(node.planMessage(), plan);
   ASSERT_NE(plan.footstepFor(1), nullptr);
   EXPECT_NEAR(plan.footstepFor(1)->normal.z(), 1.0, 1e-9);
+}
+
+// Lockstep on perception's terrain (docs/gait.md "Perception in the handshake"): a plan at tick t
+// waits, bounded by kTerrainWaitS of wall time, for the estimate of every scan announced at or
+// before t (the first one included), and uses the newest.
+msg::TerrainEstimate scanned(std::uint64_t tick, const Eigen::Vector3d& n, const Vec3& at) {
+  msg::TerrainEstimate m = landingSlope(static_cast<ifc::TimeNs>(tick) * 1'000'000, n, at);
+  m.scan_tick = tick;
+  m.next_scan_tick = tick + 40;
+  return m;
+}
+
+TEST(MpcNode, InLockstepWaitsForTheEstimateOfEachScanUpToItsTickAndPlansFromIt) {
+  MpcSettings settings;
+  settings.terrain_source = TerrainSource::kEstimate;
+  // the foothold the landing regions are centred on: a first plan on flat ground
+  Vec3 foothold;
+  {
+    MpcNode flat(MpcSettings{}, ifc::GaitSettings{}, robot());
+    flat.onSimClock(clock(true));
+    flat.onRobotState(state(0), 0);
+    flat.onGaitState(walking(0, 0));
+    ASSERT_TRUE(flat.step(0));
+    ifc::Plan p;
+    ifc::readPlan(flat.planMessage(), p);
+    ASSERT_NE(p.footstepFor(1), nullptr);
+    foothold = p.footstepFor(1)->position;
+  }
+  MpcNode node(settings, ifc::GaitSettings{}, robot());
+  node.onSimClock(clock(true));
+  const Vec3 n0 = Vec3(-std::sin(0.2), 0.0, std::cos(0.2));
+  const Vec3 n40 = Vec3(std::sin(0.2), 0.0, std::cos(0.2));
+  ifc::Plan plan;
+  auto planAt = [&](std::uint64_t tick, std::int64_t wall) {
+    node.onRobotState(state(tick), wall);
+    node.onGaitState(walking(tick, 0));
+    const bool planned = node.step(wall);
+    if (planned) ifc::readPlan(node.planMessage(), plan);
+    return planned;
+  };
+  auto landingNormal = [&] { return plan.footstepFor(1)->normal; };
+  const std::int64_t s = 1'000'000'000;
+  // tick 0: the first estimate is awaited
+  EXPECT_FALSE(planAt(0, s));
+  EXPECT_FALSE(node.readyToSolve());
+  node.onTerrain(scanned(0, n0, foothold));
+  EXPECT_TRUE(node.readyToSolve());
+  ASSERT_TRUE(node.step(s));
+  ifc::readPlan(node.planMessage(), plan);
+  EXPECT_LT((landingNormal() - n0).norm(), 1e-9);
+  ASSERT_TRUE(planAt(20, s));
+  EXPECT_LT((landingNormal() - n0).norm(), 1e-9);
+  // tick 40: the scan of tick 40 was announced; the plan waits for its estimate and uses it
+  EXPECT_FALSE(planAt(40, 2 * s));
+  node.onTerrain(scanned(40, n40, foothold));
+  ASSERT_TRUE(node.step(2 * s));
+  ifc::readPlan(node.planMessage(), plan);
+  EXPECT_LT((landingNormal() - n40).norm(), 1e-9);
+  ASSERT_TRUE(planAt(60, 2 * s));
+  EXPECT_LT((landingNormal() - n40).norm(), 1e-9);
+  // tick 80: that scan's estimate never comes; the node waits kTerrainWaitS, then plans without it
+  EXPECT_FALSE(planAt(80, 5 * s));
+  EXPECT_FALSE(node.step(5 * s + s / 2));
+  EXPECT_EQ(node.terrainWaitsGivenUp(), 0u);
+  EXPECT_TRUE(node.step(5 * s + s + s / 10));
+  EXPECT_EQ(node.terrainWaitsGivenUp(), 1u);
+  // given up: the next plan does not wait again for the same scan
+  EXPECT_TRUE(planAt(100, 7 * s));
+  EXPECT_EQ(node.terrainWaitsGivenUp(), 1u);
+  EXPECT_EQ(node.planMessage().stats.status, msg::SolveStatus::SOLVE_SOLVED);
 }
 
 TEST(MpcNode, RejectsNonFiniteInput) {

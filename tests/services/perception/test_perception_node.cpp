@@ -302,4 +302,62 @@ TEST(PerceptionMessages, EstimateRoundTripsThroughTheInterface) {
   }
 }
 
+// Lockstep (docs/gait.md "Perception in the handshake"): a scan of tick k is fused with the state
+// of tick k and the newest plan of a tick before k (not the plan of tick k, made at the same time);
+// a plan announced for a tick before k is waited for; the estimate and the ack announce the next
+// scan's tick.
+TEST(PerceptionNode, InLockstepFusesAScanWithThePlanOfAnEarlierTickAndAcksIt) {
+  StandingPlant stand(wave22(), 1.2);
+  PerceptionNode node(robotModel(), PerceptionSettings{});
+  node.setLockstep(true);
+  stand.next();
+  stand.next();
+  const std::uint64_t tick = stand.state().tick;
+  ASSERT_GE(tick, 80u);
+  stand.scan().tick = tick;
+  stand.scan().next_tick = tick + 40;
+  EXPECT_FALSE(node.inputsReadyFor(tick));  // no state of the scan's tick yet
+  node.onRobotState(stand.state(), 0);
+  EXPECT_TRUE(node.inputsReadyFor(tick));
+  auto plan = std::make_unique<msg::LocomotionPlan>();
+  auto planOf = [&](std::uint64_t observed, double x) {
+    *plan = msg::LocomotionPlan{};
+    plan->observation_tick = observed;
+    plan->next_observation_tick = observed + 20;
+    plan->header.sim_time_ns = static_cast<std::int64_t>(observed) * kMs;
+    plan->contact_mode = msg::ContactMode::CONTACT_RIGHT_STANCE;
+    plan->next_footstep_count = 1;
+    plan->next_footsteps[0].foot = 1;
+    plan->next_footsteps[0].position = {x, 0.1, 0.0};
+    return *plan;
+  };
+  node.onPlan(planOf(tick - 40, 1.30), 0);  // announces tick - 20, before the scan: owed
+  EXPECT_FALSE(node.inputsReadyFor(tick));
+  node.onPlan(planOf(tick - 20, 1.35), 0);
+  EXPECT_TRUE(node.inputsReadyFor(tick));
+  node.onPlan(planOf(tick, 1.40), 0);  // the plan of the scan's own tick came first
+  const msg::TerrainEstimate* e = node.onHeightScan(stand.scan(), 0);
+  ASSERT_NE(e, nullptr);
+  const msg::TerrainPlane* landing =
+      findPlane(*e, 1, msg::TerrainRegionRole::TERRAIN_REGION_LANDING);
+  ASSERT_NE(landing, nullptr);
+  EXPECT_NEAR(landing->center[0], 1.35, 1e-9);  // the plan of tick - 20, not of tick
+  EXPECT_EQ(e->scan_tick, tick);
+  EXPECT_EQ(e->next_scan_tick, tick + 40);
+  EXPECT_EQ(node.ack().tick, tick);
+  EXPECT_EQ(node.ack().next_tick, tick + 40);
+  EXPECT_EQ(std::string(node.ack().service.view()), "perception");
+  // realtime: the newest plan, and nothing is waited for
+  PerceptionNode realtime(robotModel(), PerceptionSettings{});
+  EXPECT_TRUE(realtime.inputsReadyFor(tick));
+  realtime.onRobotState(stand.state(), 0);
+  realtime.onPlan(planOf(tick, 1.40), 0);
+  e = realtime.onHeightScan(stand.scan(), 0);
+  ASSERT_NE(e, nullptr);
+  landing = findPlane(*e, 1, msg::TerrainRegionRole::TERRAIN_REGION_LANDING);
+  ASSERT_NE(landing, nullptr);
+  EXPECT_NEAR(landing->center[0], 1.40, 1e-9);
+  EXPECT_EQ(e->next_scan_tick, 0u);
+}
+
 }  // namespace

@@ -120,6 +120,8 @@ class ScenarioRun {
   bool contactDue() const { return dueEvery(scenario_.rates.contact_decimation); }
   bool clockDue() const { return dueEvery(scenario_.rates.clock_decimation); }
   bool scanDue() const;
+  /// Ticks between two HeightScans (0: scanning is off).
+  std::uint64_t scanPeriodTicks() const;
   bool healthDue() const;
   bool velocityCommandDue() const;
   const HeightScanData& scan() { return scanner_.scan(*plant_); }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "stride/interface/lockstep.hpp"
 #include "stride/model/algorithms.hpp"
 #include "stride/perception/messages.hpp"
 
@@ -67,6 +68,8 @@ void PerceptionNode::onPlan(const msg::LocomotionPlan& plan, std::int64_t /*now_
   PlanSummary p;
   p.valid = true;
   p.sim_time_ns = plan.header.sim_time_ns;
+  p.tick = plan.observation_tick;
+  p.next_tick = plan.next_observation_tick;
   p.contact_mode = plan.contact_mode;
   const auto n = std::min<std::uint32_t>(plan.next_footstep_count, 2);
   for (std::uint32_t k = 0; k < n; ++k) {
@@ -80,7 +83,15 @@ void PerceptionNode::onPlan(const msg::LocomotionPlan& plan, std::int64_t /*now_
     ++rejected_invalid_;
     return;
   }
+  if (plan_.valid && p.tick != plan_.tick) plan_before_ = plan_;
   plan_ = p;
+}
+
+bool PerceptionNode::inputsReadyFor(std::uint64_t tick) const {
+  if (!lockstep_) return true;
+  if (!have_state_ || state_.tick < tick) return false;
+  // a plan announced for a tick before the scan's has not arrived
+  return !(plan_.valid && plan_.next_tick != 0 && plan_.next_tick < tick);
 }
 
 void PerceptionNode::updateKinematics() {
@@ -111,12 +122,13 @@ void PerceptionNode::placeRegions() {
   landing_nominal_ = false;
   if (!have_state_) return;
   updateKinematics();
+  const PlanSummary& plan = *plan_used_;  // lockstep: of a tick before the scan's
   const bool plan_fresh =
-      plan_.valid && std::abs(seconds(state_.header.sim_time_ns - plan_.sim_time_ns)) <=
-                         settings_.landing.plan_timeout_s;
+      plan.valid && std::abs(seconds(state_.header.sim_time_ns - plan.sim_time_ns)) <=
+                        settings_.landing.plan_timeout_s;
   std::array<bool, 2> stance{state_.foot_contact[0], state_.foot_contact[1]};
   if (plan_fresh) {
-    switch (plan_.contact_mode) {
+    switch (plan.contact_mode) {
       case msg::ContactMode::CONTACT_DOUBLE_SUPPORT:
         stance = {true, true};
         break;
@@ -138,11 +150,11 @@ void PerceptionNode::placeRegions() {
         f, RegionRole::kStance, RegionSource::kKinematics,
         sole_p_[static_cast<std::size_t>(f)].head<2>()};
   }
-  if (plan_fresh && plan_.next_count > 0) {
-    for (int k = 0; k < plan_.next_count && region_count_ < kMaxRegions; ++k)
+  if (plan_fresh && plan.next_count > 0) {
+    for (int k = 0; k < plan.next_count && region_count_ < kMaxRegions; ++k)
       regions_[static_cast<std::size_t>(region_count_++)] = {
-          plan_.next_foot[static_cast<std::size_t>(k)], RegionRole::kLanding, RegionSource::kPlan,
-          plan_.next_xy[static_cast<std::size_t>(k)]};
+          plan.next_foot[static_cast<std::size_t>(k)], RegionRole::kLanding, RegionSource::kPlan,
+          plan.next_xy[static_cast<std::size_t>(k)]};
     return;
   }
   // the nominal step: each foot that will step lands ahead of the other foot
@@ -169,6 +181,11 @@ const msg::TerrainEstimate* PerceptionNode::onHeightScan(const msg::HeightScan& 
     ++rejected_invalid_;
     return nullptr;
   }
+  // lockstep: the plant re-sends a tick's scan while it waits (a reader that matched late missed
+  // it); a scan already fused is answered with the same estimate and ack, not fused twice
+  if (lockstep_ && scans_fused_ > 0 && scan.tick == ack_.tick &&
+      scan.header.sim_time_ns == scan_sim_ns_)
+    return &estimate_;
   // a plant that restarted: its sim time runs from zero again, and the old map is another run's
   if (have_scan_ && scan.header.sim_time_ns < scan_sim_ns_) {
     estimator_.map().clear();
@@ -176,6 +193,8 @@ const msg::TerrainEstimate* PerceptionNode::onHeightScan(const msg::HeightScan& 
     ++map_resets_;
   }
   const ScanView view = readHeightScan(scan, scan_buffer_);
+  plan_used_ = &plan_;
+  if (lockstep_ && plan_.valid && plan_.tick >= scan.tick) plan_used_ = &plan_before_;
   Eigen::Vector2d center = view.sensor_position.head<2>();
   if (have_state_) {
     updateKinematics();
@@ -219,8 +238,15 @@ const msg::TerrainEstimate* PerceptionNode::onHeightScan(const msg::HeightScan& 
   e.scans_fused = scans_fused_;
   e.state_t = have_state_ ? state_.header.sim_time_ns : 0;
   e.ground_truth = truth_ != nullptr;
+  e.scan_tick = scan.tick;
+  e.next_scan_tick = lockstep_ ? scan.next_tick : 0;
   interface::writeTerrainEstimate(e, estimate_);
-  estimate_.header.source_id.assign("perception");
+  estimate_.header.source_id.assign(name_);
+  if (lockstep_) {
+    interface::writeLockstepAck({scan.tick, name_, scan.next_tick}, ack_);
+    ack_.header.sim_time_ns = scan.header.sim_time_ns;
+    ack_.header.source_id.assign(name_);
+  }
   if (landing_nominal_ && have_state_) ++fallbacks_;
   ++messages_out_;
   checkStale(now_ns);

@@ -61,9 +61,10 @@ inline constexpr std::string_view kPlannerOut[] = {
 inline constexpr std::string_view kPlannerIn[] = {t::kRobotState.spec.name, t::kGaitState.spec.name,
                                                   t::kSimClock.spec.name,
                                                   t::kVelocityCommand.spec.name};
-// issue #12: HeightScan and RobotState in, TerrainEstimate out
-inline constexpr std::string_view kPerceptionOut[] = {t::kTerrainEstimate.spec.name,
-                                                      t::kServiceHealth.spec.name};
+// issue #12: HeightScan and RobotState in, TerrainEstimate out (and, in lockstep, its ack of each
+// scan)
+inline constexpr std::string_view kPerceptionOut[] = {
+    t::kTerrainEstimate.spec.name, t::kServiceHealth.spec.name, t::kLockstepAck.spec.name};
 inline constexpr std::string_view kPerceptionIn[] = {
     t::kHeightScan.spec.name, t::kRobotState.spec.name, t::kLocomotionPlan.spec.name,
     t::kSimClock.spec.name};

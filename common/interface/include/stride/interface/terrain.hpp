@@ -54,6 +54,9 @@ struct TerrainEstimate {
   std::uint64_t scans_fused{0};
   TimeNs state_t{0};         // sim time of the RobotState that placed the regions
   bool ground_truth{false};  // from the plant's terrain (A/B experiments only)
+  // lockstep: the tick of the scan fused last, and the tick of the next scan (0: realtime)
+  std::uint64_t scan_tick{0};
+  std::uint64_t next_scan_tick{0};
 
   /// The usable plane whose region centre is nearest to `near` in (x, y).
   [[nodiscard]] std::optional<TerrainPlane> planeNear(const Eigen::Vector3d& near) const;

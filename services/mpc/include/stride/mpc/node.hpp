@@ -66,8 +66,13 @@ class MpcNode {
     external_torque_ = torque;
   }
 
-  /// Lockstep: a due tick's state and gait are in, so step() will solve.
+  /// Lockstep: a due tick's state and gait are in (and, on perception's terrain, the estimate of
+  /// every scan announced at or before that tick), so step() will solve.
   [[nodiscard]] bool readyToSolve() const;
+  /// Lockstep, terrain_source estimate: how long of wall time a solve waits for an announced
+  /// TerrainEstimate before it plans without it (below the plant's 5 s lockstep.timeout_s, so the
+  /// plant does not drop this service while perception is the one that is gone).
+  static constexpr double kTerrainWaitS = 1.0;
   /// Lockstep: the tick step() is waiting on (0 before the first state).
   [[nodiscard]] std::uint64_t pendingTick() const { return state_.tick; }
 
@@ -93,6 +98,8 @@ class MpcNode {
   [[nodiscard]] const MpcWorkspace& workspace() const { return workspace_; }
   [[nodiscard]] std::uint64_t solves() const { return solves_; }
   [[nodiscard]] std::uint64_t terrainFallbacks() const { return terrain_fallbacks_; }
+  /// Lockstep: solves that stopped waiting for an announced TerrainEstimate (kTerrainWaitS).
+  [[nodiscard]] std::uint64_t terrainWaitsGivenUp() const { return terrain_waits_given_up_; }
   /// terrain_source estimate: where the last solve's plane came from (landing, stance, fallback).
   [[nodiscard]] perception::StepPlaneSource terrainSource() const { return terrain_source_used_; }
   void setBusCounters(std::uint64_t rejected_invalid, std::uint64_t deadline_missed) {
@@ -102,6 +109,9 @@ class MpcNode {
 
  private:
   void solve(std::int64_t now_wall_ns);
+  /// Lockstep, terrain_source estimate: an estimate announced for a scan at or before the state's
+  /// tick (or, before any, the first one) has not arrived, and the wait for it was not given up.
+  [[nodiscard]] bool terrainMissing() const;
   void setHealth(msg::HealthMode mode, std::string_view reason);
 
   MpcSettings settings_;
@@ -127,8 +137,15 @@ class MpcNode {
   interface::GaitState gait_ {};
   bool have_gait_{false};
   interface::VelocityCommandSchedule commands_ {};
+  // lockstep: a solve at tick t waits for the estimate of every scan announced at or before t
+  // (docs/gait.md "Perception in the handshake")
   interface::TerrainEstimate terrain_ {};
   bool have_terrain_{false};
+  bool terrain_waiting_{false};
+  std::int64_t terrain_wait_start_ns_{0};   // wall time the current wait began
+  std::uint64_t terrain_given_up_tick_{0};  // the announced scan tick no longer waited for
+  bool terrain_first_given_up_{false};
+  std::uint64_t terrain_waits_given_up_{0};
   perception::StepPlaneSource terrain_source_used_{perception::StepPlaneSource::kKinematics};
   bool terrain_on_fallback_{false};
   std::uint64_t next_solve_tick_{0};

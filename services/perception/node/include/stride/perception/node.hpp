@@ -54,8 +54,19 @@ class PerceptionNode {
 
   void onRobotState(const msg::RobotState& state, std::int64_t now_ns);
   void onPlan(const msg::LocomotionPlan& plan, std::int64_t now_ns);
+  /// Lockstep: the inputs a scan of tick `tick` is fused with are in: the RobotState of that tick,
+  /// and every plan announced for a tick before it (the regions come from the newest plan of a
+  /// tick before the scan's, never the one planned at the same tick, which races the scan).
+  /// Always true in realtime.
+  [[nodiscard]] bool inputsReadyFor(std::uint64_t tick) const;
   /// Fuses the scan and returns the estimate to publish; nullptr when the scan was rejected.
+  /// In lockstep the ack of the scan's tick is then in ack().
   const msg::TerrainEstimate* onHeightScan(const msg::HeightScan& scan, std::int64_t now_ns);
+  /// Lockstep: the LockstepAck of the last scan fused (announces the next scan's tick).
+  [[nodiscard]] const msg::LockstepAck& ack() const { return ack_; }
+  /// Lockstep: a scan fused without its inputs after the app's bounded wait (counted as a
+  /// fallback).
+  void inputsMissed() { ++fallbacks_; }
   /// The watchdog: re-evaluates the mode at wall time now_ns. True when it changed.
   bool checkStale(std::int64_t now_ns);
 
@@ -105,11 +116,14 @@ class PerceptionNode {
   struct PlanSummary {
     bool valid{false};
     std::int64_t sim_time_ns{0};
+    std::uint64_t tick{0}, next_tick{0};  // observation tick, and the next plan's (lockstep)
     msg::ContactMode contact_mode{msg::ContactMode::CONTACT_DOUBLE_SUPPORT};
     int next_count{0};
     std::array<int, 2> next_foot{};
     std::array<Eigen::Vector2d, 2> next_xy{};
-  } plan_{};
+  } plan_{}, plan_before_{};  // the newest plan, and the one before it
+  const PlanSummary* plan_used_{&plan_};
+  msg::LockstepAck ack_{};
   bool have_scan_{false};
   std::int64_t scan_wall_ns_{0}, scan_sim_ns_{0};
 
