@@ -66,8 +66,14 @@ int runPerceptionService(const RunOptions& options, const model::RobotModel& rob
   // ack went out before its reader had matched), so the estimate and the ack go out again
   bool acked = false;
   std::uint64_t acked_tick = 0;
+  // no scan is fused before the plant's SimClock says lockstep or realtime (it is transient-local:
+  // it comes with discovery); in lockstep the plant re-sends the scan it waits on
+  bool clock_seen = false;
   while (!(options.stop && options.stop->load())) {
-    if (clock_in.takeLatest(clock)) node.setLockstep(clock.lockstep);
+    if (clock_in.takeLatest(clock)) {
+      node.setLockstep(clock.lockstep);
+      clock_seen = true;
+    }
     if (state_in.takeLatest(state)) {
       node.onRobotState(state, nowNs());
       if (clock.lockstep && acked && state.tick == acked_tick) {
@@ -76,7 +82,15 @@ int runPerceptionService(const RunOptions& options, const model::RobotModel& rob
       }
     }
     lock.unlock();
-    const bool have_scan = scan_in.waitFor(*scan, std::chrono::milliseconds(5));
+    bool have_scan = false;
+    if (clock_seen) {
+      have_scan = scan_in.waitFor(*scan, std::chrono::milliseconds(5));
+    } else if (clock_in.waitFor(clock, std::chrono::milliseconds(5))) {
+      lock.lock();
+      node.setLockstep(clock.lockstep);
+      clock_seen = true;
+      continue;
+    }
     lock.lock();
     if (have_scan) {
       // the plant writes a tick's state before its scan: take that state first; in lockstep wait
@@ -94,7 +108,7 @@ int runPerceptionService(const RunOptions& options, const model::RobotModel& rob
       if (const msg::TerrainEstimate* estimate = node.onHeightScan(*scan, nowNs())) {
         write_failures += estimate_out.write(*estimate) ? 0 : 1;
         // after the estimate: the plant steps on once every ack of this tick is in
-        if (clock.lockstep) {
+        if (clock.lockstep && node.acked()) {
           (void)ack_out.write(node.ack());
           acked = true;
           acked_tick = node.ack().tick;

@@ -44,7 +44,13 @@ TEST(PerceptionServiceInproc, EstimatesPerScanDegradedWithoutScansAndRecovers) {
   options.stop = &stop;
   options.quiet = true;
   std::thread service([&] { runPerceptionService(options, robotModel(), *participant); });
+  // the plant's SimClock (realtime): perception fuses no scan before it knows the time mode
+  bus::Writer<msg::SimClock> clock_out(*participant, bus::topics::kSimClock);
+  msg::SimClock clock{};
+  clock.step_s = 0.001;
+  clock_out.write(clock);
   std::this_thread::sleep_for(100ms);
+  clock_out.write(clock);  // again, once the service's reader surely exists
 
   StandingPlant stand(wave22(), 1.2);
   auto feed = [&](int scans) {

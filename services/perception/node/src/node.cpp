@@ -183,8 +183,7 @@ const msg::TerrainEstimate* PerceptionNode::onHeightScan(const msg::HeightScan& 
   }
   // lockstep: the plant re-sends a tick's scan while it waits (a reader that matched late missed
   // it); a scan already fused is answered with the same estimate and ack, not fused twice
-  if (lockstep_ && scans_fused_ > 0 && scan.tick == ack_.tick &&
-      scan.header.sim_time_ns == scan_sim_ns_)
+  if (lockstep_ && acked_ && scan.tick == ack_.tick && scan.header.sim_time_ns == scan_sim_ns_)
     return &estimate_;
   // a plant that restarted: its sim time runs from zero again, and the old map is another run's
   if (have_scan_ && scan.header.sim_time_ns < scan_sim_ns_) {
@@ -244,6 +243,7 @@ const msg::TerrainEstimate* PerceptionNode::onHeightScan(const msg::HeightScan& 
   estimate_.header.source_id.assign(name_);
   if (lockstep_) {
     interface::writeLockstepAck({scan.tick, name_, scan.next_tick}, ack_);
+    acked_ = true;
     ack_.header.sim_time_ns = scan.header.sim_time_ns;
     ack_.header.source_id.assign(name_);
   }

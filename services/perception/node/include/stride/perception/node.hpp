@@ -62,8 +62,10 @@ class PerceptionNode {
   /// Fuses the scan and returns the estimate to publish; nullptr when the scan was rejected.
   /// In lockstep the ack of the scan's tick is then in ack().
   const msg::TerrainEstimate* onHeightScan(const msg::HeightScan& scan, std::int64_t now_ns);
-  /// Lockstep: the LockstepAck of the last scan fused (announces the next scan's tick).
+  /// Lockstep: the LockstepAck of the last scan fused (announces the next scan's tick); valid
+  /// once acked().
   [[nodiscard]] const msg::LockstepAck& ack() const { return ack_; }
+  [[nodiscard]] bool acked() const { return acked_; }
   /// Lockstep: a scan fused without its inputs after the app's bounded wait (counted as a
   /// fallback).
   void inputsMissed() { ++fallbacks_; }
@@ -124,6 +126,7 @@ class PerceptionNode {
   } plan_{}, plan_before_{};  // the newest plan, and the one before it
   const PlanSummary* plan_used_{&plan_};
   msg::LockstepAck ack_{};
+  bool acked_{false};  // ack_ holds the ack of a fused scan
   bool have_scan_{false};
   std::int64_t scan_wall_ns_{0}, scan_sim_ns_{0};
 
