@@ -219,7 +219,7 @@ TEST(MpcNode, InLockstepWaitsForTheEstimateOfEachScanUpToItsTickAndPlansFromIt) 
   // the foothold the landing regions are centred on: a first plan on flat ground
   Vec3 foothold;
   {
-    MpcNode flat(MpcSettings{}, ifc::GaitSettings{}, robot());
+    MpcNode flat(MpcSettings{}, ifc::GaitSettings{}, robotModel());
     flat.onSimClock(clock(true));
     flat.onRobotState(state(0), 0);
     flat.onGaitState(walking(0, 0));
@@ -229,7 +229,7 @@ TEST(MpcNode, InLockstepWaitsForTheEstimateOfEachScanUpToItsTickAndPlansFromIt) 
     ASSERT_NE(p.footstepFor(1), nullptr);
     foothold = p.footstepFor(1)->position;
   }
-  MpcNode node(settings, ifc::GaitSettings{}, robot());
+  MpcNode node(settings, ifc::GaitSettings{}, robotModel());
   node.onSimClock(clock(true));
   const Vec3 n0 = Vec3(-std::sin(0.2), 0.0, std::cos(0.2));
   const Vec3 n40 = Vec3(std::sin(0.2), 0.0, std::cos(0.2));
