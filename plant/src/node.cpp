@@ -78,7 +78,10 @@ void PlantNode::onJointCommand(const msg::JointCommand& command, ifc::TimeNs now
   }
   if (lockstep()) {
     // only an answer to a copy of this tick's state counts (answers to older ticks are late)
-    if (answered_ || command.state_seq < first_seq_ || command.state_seq > last_seq_) return;
+    if (answered_ || command.state_seq < first_seq_ || command.state_seq > last_seq_) {
+      ++ignored_answers_;
+      return;
+    }
   }
   ifc::JointCommandData c;
   ifc::readJointCommand(command, c);
@@ -179,6 +182,10 @@ void PlantNode::onPlan(const msg::LocomotionPlan& plan) {
 }
 
 void PlantNode::statePublished(std::uint64_t seq) {
+  if (lockstep() && first_seq_ != 0) {  // a copy of this tick's state: a re-send
+    ++state_resends_;
+    if (run_.state().tick > 0) ++state_resends_after_start_;
+  }
   if (first_seq_ == 0 || seq < first_seq_) first_seq_ = seq;
   last_seq_ = std::max(last_seq_, seq);
 }
@@ -343,6 +350,9 @@ RunSummary PlantNode::finish(double wall_seconds, const std::string& end_reason,
   summary.late_touchdowns = gait_.late_touchdowns;
   summary.forced_touchdowns = gait_.forced_touchdowns;
   summary.lockstep_acks_dropped = acks_dropped_;
+  summary.lockstep_state_resends = state_resends_;
+  summary.lockstep_state_resends_after_start = state_resends_after_start_;
+  summary.lockstep_ignored_answers = ignored_answers_;
   path = run_.writeSummary(summary);
   return summary;
 }

@@ -362,6 +362,9 @@ std::string ScenarioRun::writeSummary(const RunSummary& r) const {
   }
   j["slips"] = r.slips;
   j["lockstep_acks_dropped"] = r.lockstep_acks_dropped;
+  j["lockstep_state_resends"] = r.lockstep_state_resends;
+  j["lockstep_state_resends_after_start"] = r.lockstep_state_resends_after_start;
+  j["lockstep_ignored_answers"] = r.lockstep_ignored_answers;
   j["max_slip_distance_m"] = r.max_slip_distance;
   {
     std::vector<double> errors;

@@ -360,5 +360,71 @@ TEST(PlantNode, InLockstepOnlyAnAnswerToThisTicksStateCounts) {
   EXPECT_FALSE(node.commandReady()) << "a non-finite command is refused";
 }
 
+// docs/plant.md "Modes": with lockstep.ack_from the plant also waits, each tick, for a LockstepAck
+// of that tick from every listed service. An acker that acks each tick 20 ms after its state makes
+// 20 ticks last at least 0.4 s of wall time, with nothing dropped; with no acker the plant waits
+// the whole timeout at tick 0, then steps on without it (counted), and the run ends normally.
+TEST(PlantService, LockstepWaitsForTheAcksOfAckFrom) {
+  const fs::path dir = scratchDir("ack_from");
+  Scenario sc = scenarioFor("acked", dir, RunMode::kLockstep, 0.02);  // 20 ticks
+  sc.disturbances.clear();
+  sc.lockstep.ack_from = {"mpc"};
+  sc.lockstep.timeout_s = 5.0;
+  {
+    PdController controller(61);
+    auto acker_participant =
+        bus::makeParticipant({.vendor = bus::Vendor::kInproc, .domain_id = 61, .name = "mpc"});
+    bus::Reader<msg::RobotState> state_in(*acker_participant, bus::topics::kRobotState);
+    bus::Writer<msg::LockstepAck> ack_out(*acker_participant, bus::topics::kLockstepAck);
+    std::atomic<bool> stop{false};
+    std::atomic<int> acked{0};
+    std::thread acker([&] {
+      msg::RobotState s{};
+      std::uint64_t last = ~0ULL;
+      while (!stop) {
+        if (!state_in.waitFor(s, std::chrono::milliseconds(20)) || s.tick == last) continue;
+        last = s.tick;  // a re-sent copy of the same tick is acked once
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        msg::LockstepAck a{};
+        a.tick = s.tick;
+        a.service.assign("mpc");
+        a.next_tick = 0;  // every tick
+        ack_out.write(a);
+        ++acked;
+      }
+    });
+    const auto t0 = std::chrono::steady_clock::now();
+    const int code = runService(sc, 61);
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    stop = true;
+    acker.join();
+    ASSERT_EQ(code, kExitOk);
+    const nlohmann::json j = summaryOf(sc);
+    EXPECT_EQ(j["ticks"], 20);
+    EXPECT_EQ(j["lockstep_acks_dropped"], 0) << j.dump();
+    EXPECT_GE(acked.load(), 20);
+    EXPECT_GE(wall, 20 * 0.020) << "the plant stepped without waiting for the acks";
+  }
+  // nobody acks: tick 0 waits the timeout (0.3 s), then the plant drops 'mpc' and steps on
+  Scenario lone = scenarioFor("unacked", dir, RunMode::kLockstep, 0.02);
+  lone.disturbances.clear();
+  lone.lockstep.ack_from = {"mpc"};
+  lone.lockstep.timeout_s = 0.3;
+  {
+    PdController controller(62);
+    const auto t0 = std::chrono::steady_clock::now();
+    ASSERT_EQ(runService(lone, 62), kExitOk);
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_GE(wall, 0.3) << "the plant did not wait for the missing ack";
+  }
+  const nlohmann::json j = summaryOf(lone);
+  EXPECT_EQ(j["ticks"], 20);
+  EXPECT_EQ(j["end_reason"], "duration");
+  EXPECT_EQ(j["lockstep_acks_dropped"], 1) << j.dump();
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace stride::plant

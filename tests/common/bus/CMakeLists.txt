@@ -6,7 +6,8 @@ stride_add_test(NAME test_bus_messages SOURCES test_messages.cpp
 stride_add_test(NAME test_bus SOURCES test_bus.cpp LIBS stride::bus stride::test_support KIND unit AREA bus TIMEOUT 180)
 stride_add_test(NAME test_bus_bad_input SOURCES test_bad_input.cpp
                 LIBS stride::bus stride_idl_cyclone KIND unit AREA bus TIMEOUT 120)
-stride_add_test(NAME test_bus_no_alloc SOURCES test_no_alloc.cpp LIBS stride::bus
+stride_add_test(NAME test_bus_no_alloc SOURCES test_no_alloc.cpp LIBS stride::bus stride::test_support
+                Eigen3::Eigen
                 KIND unit AREA bus TIMEOUT 60)
 stride_add_test(NAME test_bus_local_deadline SOURCES test_local_deadline.cpp LIBS stride::bus stride::test_support
                 KIND unit AREA bus TIMEOUT 60)

@@ -280,16 +280,18 @@ TEST(ModelLoadingErrors, UnreadableFile) {
 }
 
 TEST(ModelLoadingErrors, TheReferenceFileIsRejectedWithItsFirstBadValue) {
-  // the public reference URDF has "0.842752"-style values with spaces: say where
-  const std::string reference = "/work/shared/reference/mit_humanoid/humanoid_R_ht.urdf";
-  if (!std::ifstream(reference)) GTEST_SKIP() << "reference file not present: " << reference;
+  // the public reference URDF has "0.842752"-style values with spaces: say where. Its head (the
+  // base, the first hip link and joint, verbatim) is committed under tests/data.
+  const std::string reference = STRIDE_SOURCE_DIR "/tests/data/humanoid_R_ht_head.urdf";
+  ASSERT_TRUE(std::ifstream(reference)) << "missing: " << reference;
   try {
     loadRobotModel(reference);
     ADD_FAILURE() << "the reference file loaded";
   } catch (const ModelError& e) {
     const std::string message = e.what();
-    EXPECT_NE(message.find("humanoid_R_ht.urdf"), std::string::npos) << message;
+    EXPECT_NE(message.find("humanoid_R_ht_head.urdf"), std::string::npos) << message;
     EXPECT_NE(message.find("link \"left_hip_yaw\""), std::string::npos) << message;
+    EXPECT_NE(message.find("0.842752"), std::string::npos) << message;
   }
 }
 

@@ -31,8 +31,13 @@ add_test(NAME test_qp_tool_active_set
          COMMAND stride-qp solve ${STRIDE_SOURCE_DIR}/tests/data/qp_tsc_double_support.json --active-set)
 set_tests_properties(test_qp_tool_active_set PROPERTIES PASS_REGULAR_EXPRESSION "dense active set \\([0-9]+ active constraints\\)\nstatus +solved")
 stride_label_test(test_qp_tool_active_set unit qp)
-add_test(NAME test_qp_tool_bad_file COMMAND stride-qp solve ${STRIDE_SOURCE_DIR}/tests/data/does_not_exist.json)
-set_tests_properties(test_qp_tool_bad_file PROPERTIES WILL_FAIL TRUE)
+# a missing file: exit code 2 (bad usage or file) and the one-line message naming it; a crash or
+# any other exit code fails (the wrapper prints the code after the tool's output)
+add_test(NAME test_qp_tool_bad_file
+         COMMAND sh -c "\"$0\" solve \"$1\" 2>&1; echo \"exit code $?\""
+                 $<TARGET_FILE:stride-qp> ${STRIDE_SOURCE_DIR}/tests/data/does_not_exist.json)
+set_tests_properties(test_qp_tool_bad_file PROPERTIES TIMEOUT 30 PASS_REGULAR_EXPRESSION
+                     "stride-qp: [^\n]*tests/data/does_not_exist.json: cannot open file\nexit code 2\n")
 stride_label_test(test_qp_tool_bad_file unit qp)
 stride_add_test(NAME test_qp_warm_start SOURCES test_qp_warm_start.cpp LIBS stride::qp KIND unit AREA qp)
 stride_add_test(NAME test_qp_scaling SOURCES test_qp_scaling.cpp LIBS stride::qp KIND unit AREA qp)

@@ -334,6 +334,40 @@ TEST(Mpc, SolverFailureReturnsThePreviousPlanShiftedAndDumpsTheQp) {
   EXPECT_EQ(ws.solver_failures, 1);
 }
 
+TEST(Mpc, SolverFailureWithoutAPreviousPlanHoldsTheControlAndDumpsAtMostMaxFailureDumps) {
+  // docs/mpc.md "Failure": with no previous plan, a failed QP gives kHoldControl (u_t held on every
+  // stage, x(t) on every knot, no footsteps, degraded), and only the first max_failure_dumps
+  // failures are written
+  const MpcModel model = testModel();
+  MpcSettings s;
+  s.max_failure_dumps = 2;
+  const std::filesystem::path dir =
+      std::filesystem::path(STRIDE_BINARY_DIR) / "test_output" / "mpc_failure_dump_limit";
+  std::filesystem::remove_all(dir);
+  s.failure_dump_dir = dir.string();
+  MpcWorkspace ws(s, model);
+  MpcPlan plan;
+  MpcInput bad = midStanceInput(model);
+  bad.terrain = TerrainPlane::flat(1.0);  // out of reach: infeasible (as above)
+  for (int attempt = 1; attempt <= 4; ++attempt) {
+    SCOPED_TRACE(attempt);
+    bad.time += s.T_s;
+    ASSERT_EQ(runMpc(s, model, bad, ws, plan), MpcStatus::kHoldControl);
+    EXPECT_TRUE(plan.degraded);
+    EXPECT_TRUE(plan.valid);
+    EXPECT_NE(plan.qp_status, qp::QpStatus::kSolved);
+    EXPECT_EQ(plan.footstep_count, 0);
+    for (int k = 0; k < s.N; ++k) EXPECT_EQ(plan.u[static_cast<std::size_t>(k)], bad.u_applied);
+    for (int k = 0; k <= s.N; ++k) EXPECT_EQ(plan.x[static_cast<std::size_t>(k)], bad.x);
+    EXPECT_EQ(ws.solver_failures, attempt);
+    EXPECT_EQ(ws.failure_dumps, std::min(attempt, 2));
+  }
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    files += entry.path().extension() == ".json" ? 1 : 0;
+  EXPECT_EQ(files, 2) << dir;
+}
+
 TEST(Mpc, NonFiniteInputIsRejectedWithADegradedPlan) {
   const MpcModel model = testModel();
   const MpcSettings s;

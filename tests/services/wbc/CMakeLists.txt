@@ -25,9 +25,28 @@ if(TARGET stride::wbc_app AND TARGET stride::plant_io)
 endif()
 # interface contract of the running stride-wbc binary over both DDS vendors
 if(TARGET stride::contract AND TARGET stride-wbc)
-  stride_add_test(NAME test_wbc_contract SOURCES test_wbc_contract.cpp LIBS stride::contract stride::test_support
-                  stride::model KIND conformance AREA wbc TIMEOUT 120)
+  stride_add_test(NAME test_wbc_contract SOURCES test_wbc_contract.cpp LIBS stride::contract
+                  stride::test_support stride::model stride_idl_cyclone KIND conformance AREA wbc
+                  TIMEOUT 120)
   add_dependencies(test_wbc_contract stride-wbc)
+endif()
+# docs/wbc.md: bad settings or vendor give one line naming the file, key and value, and exit 2;
+# the wrapper prints the exit code after the output, so a crash or a run (--duration bounds it)
+# does not match
+if(TARGET stride-wbc)
+  add_test(NAME test_wbc_bad_settings
+           COMMAND sh -c "sed 's/^K_P_q: 20 /K_P_q: stiff/' \"$2\" > \"$1\" && \"$0\" --dds inproc --config \"$1\" --duration 2 2>&1; echo \"exit code $?\""
+                   $<TARGET_FILE:stride-wbc> ${CMAKE_CURRENT_BINARY_DIR}/bad_tsc.yaml
+                   ${STRIDE_SOURCE_DIR}/deploy/config/tsc.yaml)
+  set_tests_properties(test_wbc_bad_settings PROPERTIES TIMEOUT 30 PASS_REGULAR_EXPRESSION
+                       "stride-wbc: [^\n]*bad_tsc.yaml[^\n]*K_P_q[^\n]*stiff[^\n]*\nexit code 2\n")
+  stride_label_test(test_wbc_bad_settings unit wbc)
+  add_test(NAME test_wbc_bad_vendor
+           COMMAND sh -c "\"$0\" --dds rti --duration 2 2>&1; echo \"exit code $?\""
+                   $<TARGET_FILE:stride-wbc>)
+  set_tests_properties(test_wbc_bad_vendor PROPERTIES TIMEOUT 30 PASS_REGULAR_EXPRESSION
+                       "stride-wbc: [^\n]*'rti'[^\n]*\nexit code 2\n")
+  stride_label_test(test_wbc_bad_vendor unit wbc)
 endif()
 # plant and wbc as separate processes over DDS through deploy/launch.sh (lockstep, 3 s of sim)
 if(TARGET stride-wbc AND TARGET stride-plant)

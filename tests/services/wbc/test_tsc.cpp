@@ -10,6 +10,7 @@
 
 #include "perturbed_ticks.hpp"
 #include "stride/qp/problem_file.hpp"
+#include "stride/qp/solver.hpp"
 #include "tsc_fixture.hpp"
 
 namespace {
@@ -263,6 +264,31 @@ TEST_F(TscTest, InfeasibleQpFallsBackCountsAndDumps) {
   ASSERT_TRUE(std::filesystem::exists(w.last_dump_path));
   const qp::ProblemFile file = qp::readProblemFile(w.last_dump_path);
   EXPECT_EQ(file.problem.q.size(), tsc.numVariables(ContactState::kDoubleSupport));
+  // replayed: the file, solved again by the controller's solver with the controller's settings
+  // (tsc.cpp solverSettings), gives the recorded answer: same status and iterations, same x
+  ASSERT_TRUE(file.answer.has_value());
+  EXPECT_EQ(file.answer->status, w.solution.qp_status);
+  const qp::DenseQpProblem replay = qp::toDense(file.problem);
+  qp::QpSettings qs;
+  qs.max_iterations = s.qp_max_iterations;
+  qs.primal_tolerance = qs.dual_tolerance = qs.gap_tolerance = s.qp_tolerance;
+  qs.check_convexity = false;
+  qp::QpResult again;
+  if (s.qp_solver == TscSettings::QpSolver::kActiveSet) {
+    qp::ActiveSetQpSolver solver(replay.dimensions(), qs);
+    (void)solver.solve(replay);
+    again = solver.result();
+  } else {
+    qp::DenseQpSolver solver(replay.dimensions(), qs);
+    (void)solver.solve(replay);
+    again = solver.result();
+  }
+  EXPECT_EQ(again.status, file.answer->status)
+      << qp::toString(again.status) << " vs " << qp::toString(file.answer->status);
+  EXPECT_EQ(again.iterations, file.answer->iterations);
+  ASSERT_EQ(again.x.size(), file.answer->x.size());
+  EXPECT_LE((again.x - file.answer->x).lpNorm<Eigen::Infinity>(),
+            1e-9 * (1.0 + file.answer->x.lpNorm<Eigen::Infinity>()));
   // a second failure is counted too
   EXPECT_EQ(bad.solve(ref, w), TscStatus::kQpFailed);
   EXPECT_EQ(w.qp_failures, 2u);

@@ -1,7 +1,10 @@
 // The interface contract of stride-wbc, checked on the running binary over real DDS (Fast DDS and
 // Cyclone DDS): the declared topics with the table's QoS; exactly one JointCommand per RobotState,
-// answering its seq; joint damping (and HEALTH_SAFE_STOP) once the state stream goes stale; NaN
-// states never reach the controller (refused at the bus boundary) and do not disturb the answers.
+// answering its seq; joint damping (and HEALTH_SAFE_STOP) once the state stream goes stale; a NaN
+// state, sent by a raw Cyclone writer (a stride Writer refuses to send one), never reaches the
+// controller: stride-wbc's reader drops it at the bus boundary, the heartbeat counts it in
+// rejected_invalid, and the answers go on.
+#include <dds/dds.h>
 #include <gtest/gtest.h>
 
 #include <map>
@@ -9,9 +12,11 @@
 #include <set>
 #include <thread>
 
+#include "stride.h"  // Cyclone's generated C types: the raw writer of the NaN case
 #include "stride/bus/test_domains.hpp"
 #include "stride/contract/contract.hpp"
 #include "stride/model/model.hpp"
+#include "stride/msg/cyclone_convert.hpp"
 #include "stride/test_support/robot_messages.hpp"
 #include "stride/test_support/wait.hpp"
 
@@ -100,6 +105,31 @@ TEST_P(WbcContract, OneCommandPerStateSafeModesAndNan) {
   ASSERT_GE(state_out.status().matched, 1) << "stride-wbc never subscribed, see " << logFile();
   ASSERT_TRUE(wbc.running());
 
+  // the raw writer of the NaN case (2. below), matched before the exchange starts; a Cyclone bus
+  // participant first, so that the raw one shares its loopback configuration
+  auto cyclone = bus::makeParticipant(
+      {.vendor = bus::Vendor::kCyclone, .domain_id = domain(), .name = "wbc-contract-raw"});
+  const dds_entity_t raw_participant = dds_create_participant(domain(), nullptr, nullptr);
+  ASSERT_GT(raw_participant, 0);
+  const dds_entity_t raw_topic = dds_create_topic(raw_participant, &stride_RobotState_desc,
+                                                  "stride/robot_state", nullptr, nullptr);
+  ASSERT_GT(raw_topic, 0);
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);
+  dds_qset_deadline(qos, DDS_MSECS(20));  // the table's offer; a longer one would not match
+  const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
+  dds_qset_data_representation(qos, 1, &xcdr1);
+  const dds_entity_t raw_writer = dds_create_writer(raw_participant, raw_topic, qos, nullptr);
+  dds_delete_qos(qos);
+  ASSERT_GT(raw_writer, 0);
+  dds_publication_matched_status_t matched{};
+  for (int i = 0; i < 500 && matched.current_count < 1; ++i) {
+    (void)dds_get_publication_matched_status(raw_writer, &matched);
+    if (matched.current_count < 1) std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_GE(matched.current_count, 1u) << "the raw writer never matched stride-wbc's reader";
+
   // 1. lockstep-like exchange: each state waits for its answer
   constexpr int kStates = 200;
   std::int64_t sim = 0;
@@ -126,11 +156,30 @@ TEST_P(WbcContract, OneCommandPerStateSafeModesAndNan) {
     std::lock_guard lock(mutex);
     health_mark = health.size();
   }
-  // 2. NaN: refused at the bus boundary, never answered, and the next good state is answered
+  // 2. NaN on the wire: a raw Cyclone writer (for the Fast DDS case too: the vendors interoperate)
+  // sends the IDL sample directly, past the finite check of a stride Writer. stride-wbc's reader
+  // drops it and counts it (heartbeat rejected_invalid), never answers it, and answers the next
+  // good state.
+  std::uint64_t rejected_before = 0;  // what the heartbeats counted before the NaN
+  {
+    std::lock_guard lock(mutex);
+    for (const auto& h : health) rejected_before = std::max(rejected_before, h.rejected_invalid);
+  }
+  constexpr std::uint64_t kNanSeq = 900'000;  // a seq the test's own writer never reaches
   msg::RobotState bad = standingState(sim + 1'000'000);
-  bad.joint_velocity[2] = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_FALSE(state_out.write(bad));
-  EXPECT_EQ(state_out.status().rejected_invalid, 1u);
+  bad.header.seq = kNanSeq;
+  bad.header.source_id.assign("contract-raw");
+  stride_RobotState raw{};
+  stride::msg::cyclone::toVendor(bad, raw);
+  raw.joint_velocity[2] = std::numeric_limits<double>::quiet_NaN();
+  ASSERT_EQ(dds_write(raw_writer, &raw), DDS_RETCODE_OK);
+  // counted by stride-wbc: a heartbeat (1 Hz, or at a mode change) reports one more rejection
+  const bool counted = waitUntil(
+      mutex,
+      [&] { return !health.empty() && health.back().rejected_invalid >= rejected_before + 1; },
+      10000ms);
+  EXPECT_TRUE(counted) << "stride-wbc's heartbeat never counted the NaN state (rejected_invalid "
+                       << rejected_before << " before it)";
   sim += 2'000'000;
   ASSERT_TRUE(state_out.write(standingState(sim)));
   const std::uint64_t good_seq = state_out.lastSeq();
@@ -138,13 +187,16 @@ TEST_P(WbcContract, OneCommandPerStateSafeModesAndNan) {
   std::this_thread::sleep_for(100ms);  // a (wrong) answer to the NaN state would show up here
   {
     std::lock_guard lock(mutex);
+    EXPECT_EQ(answers.count(kNanSeq), 0u) << "stride-wbc answered the NaN state";
     EXPECT_EQ(answers.count(good_seq), 1u) << "the state after a NaN state was not answered";
     EXPECT_EQ(answers.size(), static_cast<std::size_t>(kStates + 1));
+    EXPECT_EQ(health.back().rejected_invalid, rejected_before + 1) << "one NaN state was sent";
     // standing balance while the states flowed: standing is a mode of the gait (no velocity
     // command), not a fallback, so the heartbeat is OK without a planner
     EXPECT_TRUE(anyHealth(health, 0, msg::HealthMode::HEALTH_OK, ""));
     damping_commands = 0;
   }
+  dds_delete(raw_participant);
 
   // 3. stale state: joint damping (100 Hz) and SAFE_STOP once the stream is older than the
   // configured 50 ms; waited for with the loaded-machine limit of waitUntil, not a fixed sleep

@@ -75,30 +75,62 @@ TEST(WbcLockstepDeterminism, SameLogsOnRepeatAndAcrossVendors) {
                                   << firstDifference(reference, csv);
   }
 
-  // The timing paths: the wbc starts 0.5 s after the plant, so the plant re-sends tick 0's state
-  // every 100 ms until the wbc has matched, and the wbc misses the first SimClock (its wall-clock
-  // stale check is on until the next one); then the wbc is stopped for 0.3 s mid-run, so the
-  // plant re-sends that tick's state to a matched reader and gets several answers to copies of
-  // it. The trajectory must not notice.
+  // The timing paths: the wbc starts 0.4 s after the plant is up, so the plant re-sends tick 0's
+  // state every 100 ms until the wbc has matched, and the wbc misses the first SimClock (its
+  // wall-clock stale check is on until the next one); then, once a quarter of the run is logged,
+  // the wbc is stopped for 0.4 s, so the plant re-sends that tick's state to a matched reader.
+  // The trajectory must not notice. Both pauses start on an event (the plant's first line, the
+  // log's size), not after a fixed sleep, and the plant's summary shows that they happened.
   namespace fs = std::filesystem;
   const fs::path folder = fs::temp_directory_path() / "stride_wbc_det_late_wbc";
   fs::remove_all(folder);
   fs::create_directories(folder);
   const std::string bin = std::string(STRIDE_BINARY_DIR) + "/bin/",
                     domain_arg = " --dds cyclone --domain " + std::to_string(kLateWbcDomain);
-  const std::string cmd =
+  const std::string csv = (folder / "run" / "push_xy.csv").string(),
+                    plant_log = (folder / "plant.log").string();
+  const std::string script =
       "env -u STRIDE_LOG_DIR " + bin + "stride-plant" + domain_arg + " --scenario " +
       STRIDE_SOURCE_DIR + "/deploy/scenarios/push_xy.yaml --duration 2 --log-dir " +
-      (folder / "run").string() + " > " + (folder / "plant.log").string() +
-      " 2>&1 & p=$!; sleep 0.5; " + bin + "stride-wbc" + domain_arg + " --duration 120 > " +
-      (folder / "wbc.log").string() +
-      " 2>&1 & w=$!; sleep 0.8; kill -STOP $w; sleep 0.3; kill -CONT $w; wait $p; rc=$?; "
-      "kill $w; wait $w; exit $rc";
-  const int status = std::system(("/bin/bash -c '" + cmd + "'").c_str());
-  EXPECT_EQ(status, 0) << cmd;
-  const std::string late = readFile((folder / "run" / "push_xy.csv").string());
+      (folder / "run").string() + " > " + plant_log +
+      " 2>&1 & p=$!\n"
+      // the plant is up: its first line (the scenario) is out, tick 0's state with it
+      "n=0; until grep -q scenario " +
+      plant_log +
+      " || [ $n -ge 3000 ]; do sleep 0.02; n=$((n+1)); done\n"
+      "sleep 0.4\n" +
+      bin + "stride-wbc" + domain_arg + " --duration 120 > " + (folder / "wbc.log").string() +
+      " 2>&1 & w=$!\n"
+      // a quarter of the run is logged (the CSV is written through a 4 KiB stdio buffer)
+      "n=0; until [ $(stat -c %s " +
+      csv + " 2>/dev/null || echo 0) -ge " + std::to_string(reference.size() / 4) +
+      " ] || ! kill -0 $p 2>/dev/null || [ $n -ge 12000 ]; do sleep 0.005; n=$((n+1)); done\n"
+      "kill -STOP $w; sleep 0.4; kill -CONT $w\n"
+      "wait $p; rc=$?; kill $w; wait $w; exit $rc\n";
+  {
+    std::ofstream out(folder / "late_wbc.sh");
+    out << script;
+  }
+  const int status = std::system(("/bin/bash " + (folder / "late_wbc.sh").string()).c_str());
+  EXPECT_EQ(status, 0) << script;
+  const std::string late = readFile(csv);
   EXPECT_TRUE(late == reference) << "late wbc differs from " << reference_tag << " at "
                                  << firstDifference(reference, late) << "\nsee " << folder;
+  // the pauses happened: tick 0's state went out again while the wbc was not there yet (0.4 s:
+  // about 4 copies), and a later tick's while it was stopped (0.4 s: about 4)
+  const auto summary =
+      stride::wbc::testing::readJson((folder / "run" / "push_xy_summary.json").string());
+  ASSERT_FALSE(summary.is_null());
+  EXPECT_EQ(summary["ticks"].get<int>(), 2000);
+  const int resends = summary["lockstep_state_resends"].get<int>(),
+            resends_later = summary["lockstep_state_resends_after_start"].get<int>();
+  RecordProperty("tick0_resends", resends - resends_later);
+  RecordProperty("paused_resends", resends_later);
+  std::printf("re-sent states: %d of tick 0, %d later; %d answers ignored\n",
+              resends - resends_later, resends_later,
+              summary["lockstep_ignored_answers"].get<int>());
+  EXPECT_GE(resends - resends_later, 2) << "the wbc did not start late; see " << folder;
+  EXPECT_GE(resends_later, 2) << "the wbc was not stopped mid-run; see " << folder;
 }
 
 }  // namespace

@@ -91,6 +91,9 @@ class PlantNode {
                     std::string& path);
 
   [[nodiscard]] std::uint64_t messagesIn() const { return messages_in_; }
+  /// The mode and reason the next ServiceHealth carries.
+  [[nodiscard]] msg::HealthMode healthMode() const { return health_mode_; }
+  [[nodiscard]] const std::string& healthReason() const { return health_reason_; }
 
  private:
   void say(const std::string& line) const;
@@ -104,6 +107,9 @@ class PlantNode {
   // lockstep: the seqs of the copies of this tick's state
   std::uint64_t first_seq_{0}, last_seq_{0};
   bool answered_{false};
+  // lockstep: copies of a tick's state re-sent (all, and after tick 0), and commands answering a
+  // tick already answered or an older one
+  std::uint64_t state_resends_{0}, state_resends_after_start_{0}, ignored_answers_{0};
   // realtime
   bool have_command_{false};
   interface::TimeNs last_command_wall_ {

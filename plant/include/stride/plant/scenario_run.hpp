@@ -91,6 +91,10 @@ struct RunSummary {
       forced_touchdowns{0};
   std::vector<PlanRecord> plans;
   uint64_t lockstep_acks_dropped{0};  // lockstep: ackers stepped on without (docs/reliability.md)
+  // lockstep: copies of a tick's state re-sent while waiting (all; after tick 0, i.e. once the
+  // controller had answered), and commands ignored as answers to an answered or older tick
+  uint64_t lockstep_state_resends{0}, lockstep_state_resends_after_start{0};
+  uint64_t lockstep_ignored_answers{0};
 };
 
 class ScenarioRun {
