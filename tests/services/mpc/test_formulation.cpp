@@ -10,6 +10,7 @@
 #include "stride/math/rotation.hpp"
 #include "stride/mpc/mpc.hpp"
 #include "stride/qp/problem_file.hpp"
+#include "stride/qp/solver.hpp"
 #include "test_support.hpp"
 
 namespace stride::mpc {
@@ -361,6 +362,39 @@ TEST(Mpc, SolverFailureWithoutAPreviousPlanHoldsTheControlAndDumpsAtMostMaxFailu
     for (int k = 0; k <= s.N; ++k) EXPECT_EQ(plan.x[static_cast<std::size_t>(k)], bad.x);
     EXPECT_EQ(ws.solver_failures, attempt);
     EXPECT_EQ(ws.failure_dumps, std::min(attempt, 2));
+    if (attempt == 1) {
+      // the dump replays: the same solver (sparse interior point on the Riccati stage structure,
+      // the MPC's settings; warm start is off) gives the recorded status, iterations and x
+      const qp::ProblemFile file = qp::readProblemFile(ws.last_dump);
+      ASSERT_TRUE(file.answer.has_value());
+      EXPECT_EQ(file.answer->status, plan.qp_status);
+      ASSERT_FALSE(s.warm_start);
+      qp::QpSettings qs;
+      qs.max_iterations = s.qp_max_iterations;
+      qs.primal_tolerance = qs.dual_tolerance = qs.gap_tolerance = s.qp_tolerance;
+      qs.check_convexity = false;
+      qp::SparseQpSolver solver(file.problem, qs);
+      if (s.qp_solver == QpSolverKind::kRiccati) {
+        qp::StageStructure stages;
+        stages.nx = kNx;
+        stages.nu = kNu;
+        stages.np = 3 * kMaxFootsteps;
+        for (int k = 0; k < ws.layout.N; ++k) {
+          stages.u_start.push_back(ws.layout.u(k));
+          stages.x_start.push_back(ws.layout.x(k + 1));
+        }
+        stages.p_start = ws.layout.dc(0);
+        ASSERT_EQ(solver.setStageStructure(stages), "");
+      }
+      (void)solver.solve(file.problem);
+      const qp::QpResult& again = solver.result();
+      EXPECT_EQ(again.status, file.answer->status)
+          << qp::toString(again.status) << " vs " << qp::toString(file.answer->status);
+      EXPECT_EQ(again.iterations, file.answer->iterations);
+      ASSERT_EQ(again.x.size(), file.answer->x.size());
+      EXPECT_LE((again.x - file.answer->x).lpNorm<Eigen::Infinity>(),
+                1e-9 * (1.0 + file.answer->x.lpNorm<Eigen::Infinity>()));
+    }
   }
   int files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir))
