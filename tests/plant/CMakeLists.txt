@@ -13,5 +13,5 @@ if(TARGET stride::plant_io)
                   LIBS stride::plant_io stride::test_support nlohmann_json::nlohmann_json KIND integration AREA plant
                   TIMEOUT 120)
 endif()
-stride_add_test(NAME test_plant_node SOURCES test_plant_node.cpp LIBS stride::plant KIND unit
+stride_add_test(NAME test_plant_node SOURCES test_plant_node.cpp LIBS stride::plant stride::test_support KIND unit
                 AREA plant TIMEOUT 60)

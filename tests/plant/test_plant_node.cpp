@@ -14,11 +14,12 @@
 #include "stride/interface/time.hpp"
 #include "stride/plant/node.hpp"
 #include "stride/plant/scenario.hpp"
+#include "stride/test_support/robot.hpp"
 
 namespace stride::plant {
 namespace {
 
-using test::robotModel;
+using test_support::robotModel;
 constexpr int kNj = 18;
 constexpr double kTauFf = 1.5;  // N m on every joint: the command the plant holds
 

@@ -119,7 +119,7 @@ TEST(WbcLockstepDeterminism, SameLogsOnRepeatAndAcrossVendors) {
   // the pauses happened: tick 0's state went out again while the wbc was not there yet (0.4 s:
   // about 4 copies), and a later tick's while it was stopped (0.4 s: about 4)
   const auto summary =
-      stride::wbc::testing::readJson((folder / "run" / "push_xy_summary.json").string());
+      stride::test_support::readJson((folder / "run" / "push_xy_summary.json").string());
   ASSERT_FALSE(summary.is_null());
   EXPECT_EQ(summary["ticks"].get<int>(), 2000);
   const int resends = summary["lockstep_state_resends"].get<int>(),
