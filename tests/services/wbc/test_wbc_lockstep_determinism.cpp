@@ -59,7 +59,8 @@ TEST(WbcLockstepDeterminism, SameLogsOnRepeatAndAcrossVendors) {
                                                    .domain = domain++,
                                                    .scenario = "push_xy",
                                                    .sim_seconds = 2.0,
-                                                   .tag = std::string("wbc_") + c.tag});
+                                                   .tag = std::string("wbc_") + c.tag,
+                                                   .extra = {}});
     ASSERT_FALSE(run.summary.is_null());
     ASSERT_EQ(run.summary["end_reason"].get<std::string>(), "duration") << run.summary.dump(2);
     ASSERT_EQ(run.summary["ticks"].get<int>(), 2000);
