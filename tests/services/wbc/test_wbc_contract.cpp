@@ -130,9 +130,29 @@ TEST_P(WbcContract, OneCommandPerStateSafeModesAndNan) {
   }
   ASSERT_GE(matched.current_count, 1u) << "the raw writer never matched stride-wbc's reader";
 
+  // Discovery is not symmetric: our reader can have matched stride-wbc's command writer before that
+  // writer has matched our reader, and an answer written then never reaches us (CI saw the first
+  // of 200 answers missing). So states go out until one answer comes back, and the exchange
+  // counts from the next state on.
+  std::int64_t sim = 0;
+  bool answering = false;
+  for (int attempt = 0; attempt < 50 && !answering; ++attempt) {
+    sim += 1'000'000;
+    ASSERT_TRUE(state_out.write(standingState(sim)));
+    const std::uint64_t seq = state_out.lastSeq();
+    answering = waitUntil(
+        mutex, [&] { return answers.count(seq) > 0; }, 200ms);
+  }
+  ASSERT_TRUE(answering) << "stride-wbc never answered a state, see " << logFile();
+  std::this_thread::sleep_for(200ms);  // a late answer to an earlier warm-up state lands here
+  const std::uint64_t first_seq = state_out.lastSeq() + 1;
+  {
+    std::lock_guard lock(mutex);
+    answers.clear();
+  }
+
   // 1. lockstep-like exchange: each state waits for its answer
   constexpr int kStates = 200;
-  std::int64_t sim = 0;
   int unanswered = 0;
   for (int i = 0; i < kStates; ++i) {
     sim += 1'000'000;
@@ -147,8 +167,8 @@ TEST_P(WbcContract, OneCommandPerStateSafeModesAndNan) {
     EXPECT_EQ(unanswered, 0);
     EXPECT_EQ(answers.size(), static_cast<std::size_t>(kStates));
     for (const auto& [seq, count] : answers) EXPECT_EQ(count, 1) << "state seq " << seq;
-    EXPECT_EQ(answers.begin()->first, 1u);
-    EXPECT_EQ(answers.rbegin()->first, static_cast<std::uint64_t>(kStates));
+    EXPECT_EQ(answers.begin()->first, first_seq);
+    EXPECT_EQ(answers.rbegin()->first, first_seq + kStates - 1);
   }
 
   std::size_t health_mark = 0;  // heartbeats before the stream first pauses
