@@ -6,18 +6,22 @@ compensation) and reports the largest delay and loss survived, as a table and a 
 usage: deploy/tolerance_curve.py [--scenario FILE] [--services plant,mpc,wbc] [--place SPEC]
            [--dds SPEC] [--domain ID] [--duration S] [--sim-duration S] [--delays MS,...] [--losses P,...]
            [--kinds bernoulli,bursty] [--burst-length N] [--grid] [--vx M/S] [--vx-from S]
-           [--compensation-arg NAME=ARG] [--at reader|writer] [--seed N] [--out DIR] [--bin DIR]
+           [--compensation-arg NAME=ARG] [--arg NAME=ARG]... [--at reader|writer] [--seed N]
+           [--out DIR] [--bin DIR]
 
 Every point is one launch (the faults go in as --faults 'stride/locomotion_plan: {...}', read by
 the service that owns the plan reader or writer, stride::bus::loadLinkFaults). Without --grid the
 sweep is a cross: every delay at zero loss, every loss (of each kind) at zero delay, and every loss
 at 20 ms; with --grid every delay x loss pair. With --compensation-arg (e.g.
-"mpc=--delay-compensation") each point runs again with that argument. A point survives when the
+"mpc=--delay-compensation={delay_s}": {delay_s} and {delay_ms} become the point's one-way delay)
+each point runs again with that argument. --arg passes NAME=ARG to deploy/launch.sh for every run
+(e.g. "wbc=--config=FILE"). A point survives when the
 plant's summary says the run reached its duration without a fall. A point *walks* when it
 survived, the whole-body controller never lost its plans (its "N plan losses" exit line: a stop on
 its fallback stepper survives without walking, docs/reliability.md) and, with --vx, the mean
 forward speed (from --vx-from s on) is within 15 % of it. Costs: the mean forward speed's error against --vx,
-and the minimum torso height. The faults each service applied are read from
+and the minimum torso height; in realtime the plant's real-time factor is reported too (judge a
+realtime point only where it is near 1). The faults each service applied are read from
 its $STRIDE_LOG_DIR/faults-<service>.json; a point whose faults no service reported is marked
 "not applied" (the services do not wire the layer yet), so the table never claims a tolerance that
 was not tested.
@@ -70,7 +74,9 @@ def parse_args():
     p.add_argument("--grid", action="store_true")
     p.add_argument("--vx", type=float, default=0.0, help="commanded forward speed, m/s")
     p.add_argument("--vx-from", type=float, default=1.0, help="sim time from which the speed is averaged, s")
-    p.add_argument("--compensation-arg", default="", help="NAME=ARG that turns delay compensation on")
+    p.add_argument("--compensation-arg", default="",
+                   help="NAME=ARG that turns delay compensation on ({delay_s}, {delay_ms}: the point's delay)")
+    p.add_argument("--arg", action="append", default=[], help="NAME=ARG for deploy/launch.sh, every run")
     p.add_argument("--at", default="reader", choices=["reader", "writer"])
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--out", default="")
@@ -162,8 +168,11 @@ def run_point(a, index, delay_ms, kind, loss, compensation):
     if a.sim_duration > 0:
         cmd += ["--arg", f"plant=--duration={a.sim_duration:g}"]
     cmd += ["--faults", fault_text(a, delay_ms, kind, loss)]
+    for extra in a.arg:
+        cmd += ["--arg", extra]
     if compensation:
-        cmd += ["--arg", a.compensation_arg]
+        cmd += ["--arg", a.compensation_arg.replace("{delay_s}", f"{delay_ms / 1000:g}")
+                .replace("{delay_ms}", f"{delay_ms:g}")]
     proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     row = {"point": name, "delay_ms": delay_ms, "loss_kind": kind, "loss": loss,
            "compensation": "on" if compensation else "off", "launch_status": proc.returncode}
@@ -196,12 +205,14 @@ def run_point(a, index, delay_ms, kind, loss, compensation):
     row["plans_dropped"] = applied["dropped"]
     if summary is None:
         row.update(judged="no", survived="", walked="", end_reason="no plant summary", fell="",
-                   sim_time_s="",
-                   min_torso_height_m="", vx_mean="", vx_error="")
+                   sim_time_s="", real_time_factor="",
+                   min_torso_height_m="", vx_mean="", vx_error="", foot_error_median_m="",
+                   foot_error_max_m="", off_time_touchdowns="", max_pitch_rad="")
         tail = "\n".join(proc.stdout.strip().splitlines()[-3:])
         print(f"  {name}: no plant summary (launch exit {proc.returncode}): {tail}", file=sys.stderr)
         return row
     vx = mean_forward_speed(summary.get("csv", ""), a.vx_from)
+    gait = summary.get("gait") or {}
     ended_ok = summary.get("end_reason") == "duration"
     survived = ended_ok and not summary.get("fell")
     tracks = a.vx == 0 or (vx is not None and abs(vx - a.vx) <= 0.15 * abs(a.vx))
@@ -209,9 +220,15 @@ def run_point(a, index, delay_ms, kind, loss, compensation):
                walked="yes" if survived and losses == 0 and tracks else "no",
                end_reason=summary.get("end_reason"), fell=summary.get("fell"),
                sim_time_s=round(summary.get("sim_time_s", 0.0), 3),
+               real_time_factor=round(summary.get("real_time_factor", 0.0), 3),
                min_torso_height_m=round(summary.get("min_torso_height_m", 0.0), 4),
                vx_mean="" if vx is None else round(vx, 4),
-               vx_error="" if vx is None else round(abs(vx - a.vx), 4))
+               vx_error="" if vx is None else round(abs(vx - a.vx), 4),
+               foot_error_median_m=round(gait.get("median_foot_placement_error_m", 0.0), 4),
+               foot_error_max_m=round(gait.get("max_foot_placement_error_m", 0.0), 4),
+               off_time_touchdowns=sum(gait.get(k, 0) for k in
+                                       ("early_touchdowns", "late_touchdowns", "forced_touchdowns")),
+               max_pitch_rad=round(summary.get("max_abs_pitch_after_1s_rad", 0.0), 4))
     return row
 
 
@@ -236,13 +253,16 @@ def write_outputs(a, rows):
         w.writeheader()
         w.writerows(rows)
     lines = ["| delay ms | loss | kind | compensation | faults | survived | end | min torso m | vx error m/s "
-             "| plans dropped | plan losses | walked | vx m/s |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| plans dropped | plan losses | walked | vx m/s | foot error median/max m | off-time touchdowns "
+             "| max pitch rad | real-time factor |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['delay_ms']:g} | {r['loss']:g} | {r['loss_kind']} | {r['compensation']} | "
                      f"{r['faults_applied']} | {r['survived']} | {r['end_reason']} | "
                      f"{r['min_torso_height_m']} | {r['vx_error']} | {r['plans_dropped']} of {r['plans_offered']} | "
-                     f"{r['plan_losses']} | {r['walked']} | {r['vx_mean']} |")
+                     f"{r['plan_losses']} | {r['walked']} | {r['vx_mean']} | "
+                     f"{r['foot_error_median_m']}/{r['foot_error_max_m']} | {r['off_time_touchdowns']} | "
+                     f"{r['max_pitch_rad']} | {r['real_time_factor']} |")
     lines.append("")
     for comp in sorted({r["compensation"] for r in rows}):
         sub = [r for r in rows if r["compensation"] == comp and r["faults_applied"] == "yes"]

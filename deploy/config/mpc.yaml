@@ -58,3 +58,6 @@ rate_hz: 50.0          # LocomotionPlan rate of stride-mpc: sim time in lockstep
 input_timeout_s: 0.1   # realtime: a RobotState older than this (wall time) makes the service degraded
 terrain_timeout_s: 0.5 # a TerrainEstimate older than this (sim time) is not used: the MPC falls back
                        # to the plane of the stance foot at its touchdown
+delay_compensation_s: 0.0  # one-way delay of the plan link to the controller, s: each solve starts
+                           # from the state predicted this far ahead (SRB model, the last plans'
+                           # wrench, touchdowns included); 0 = off (docs/mpc.md "Delay compensation")

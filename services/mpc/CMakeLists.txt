@@ -1,5 +1,6 @@
 # stride_mpc: the orientation-aware MPC as a plain library (no DDS inside).
 add_library(stride_mpc
+  src/delay_compensation.cpp
   src/mpc.cpp
   src/reference.cpp
   src/settings.cpp

@@ -4,6 +4,7 @@
 //   stride-mpc [--config deploy/config/mpc.yaml] [--gait deploy/config/gait.yaml] [--rate HZ]
 //              [--duration S] [--dds fast|cyclone|inproc] [--domain N] [--model URDF]
 //              [--scenario FILE (accepted, unused)] [--terrain-source stance_plane|estimate]
+//              [--delay-compensation S]
 //
 // Subscribes SimClock, RobotState, GaitState, VelocityCommand and TerrainEstimate; publishes
 // LocomotionPlan, LockstepAck (lockstep) and ServiceHealth. In lockstep it plans every 1/rate of
@@ -34,9 +35,11 @@ int main(int argc, char** argv) {
   app::CommandLine cli("stride-mpc",
                        "[--config FILE] [--gait FILE] [--rate HZ] [--duration S]\n"
                        "                  [--dds fast|cyclone|inproc] [--domain N] [--model URDF]\n"
-                       "                  [--terrain-source stance_plane|estimate]");
+                       "                  [--terrain-source stance_plane|estimate]\n"
+                       "                  [--delay-compensation S]");
   cli.option("config").option("gait").option("rate").option("duration").option("dds");
   cli.option("domain").option("model").option("scenario").option("terrain-source");
+  cli.option("delay-compensation");
   if (!cli.parse(argc, argv)) return cli.exitCode();
   const app::StopFlag stop;
 
@@ -64,6 +67,12 @@ int main(int argc, char** argv) {
                                "': expected stance_plane or estimate");
       }
     }
+    if (cli.has("delay-compensation")) {
+      // mpc.yaml's delay_compensation_s for this run: the one-way plan delay to predict over
+      settings.delay_compensation_s =
+          cli.seconds("delay-compensation", settings.delay_compensation_s);
+      mpc::validateMpcSettings(settings, "--delay-compensation");
+    }
     gait = interface::loadGaitSettings(cli.value("gait", interface::defaultGaitConfigPath()));
     duration = cli.seconds("duration", 0.0);
     robot = std::make_unique<model::RobotModel>(
@@ -87,6 +96,11 @@ int main(int argc, char** argv) {
     bus::Writer<msg::LocomotionPlan> plan_out(*participant, topics::kLocomotionPlan);
     bus::Writer<msg::LockstepAck> ack_out(*participant, topics::kLockstepAck);
     bus::Writer<msg::ServiceHealth> health_out(*participant, topics::kServiceHealth);
+    if (settings.delay_compensation_s > 0.0)
+      std::fprintf(stderr,
+                   "stride-mpc: delay compensation: planning from the state predicted %.1f ms "
+                   "ahead of each observation\n",
+                   settings.delay_compensation_s * 1e3);
     std::fprintf(stderr, "stride-mpc: planning at %.1f Hz on %s, domain %d\n", settings.rate_hz,
                  std::string(bus::toString(participant->vendor())).c_str(),
                  participant->domainId());

@@ -218,22 +218,13 @@ bool MpcNode::step(std::int64_t now_wall_ns) {
 void MpcNode::solve(std::int64_t now_wall_ns) {
   (void)now_wall_ns;
   const auto t_begin = std::chrono::steady_clock::now();
-  const double t = ifc::toSeconds(state_.t);
-  const GaitPhase gait = gaitPhaseOf(gait_, gait_settings_, t);
+  const double t_obs = ifc::toSeconds(state_.t);
+  GaitPhase gait = gaitPhaseOf(gait_, gait_settings_, t_obs);
   const Observation obs = observeState(robot_, data_, state_, gait.stance_foot, last_yaw_, q_, v_);
   last_yaw_ = obs.x(state::kRpy + 2);
+  gait.stance_yaw = obs.stance_yaw;
 
   MpcInput in;
-  in.time = t;
-  in.x = obs.x;
-  if (plan_.valid) {
-    in.u_applied = plan_.controlAt(t, gait.stance_foot);  // u_t: the previous plan's u at t
-  } else {
-    in.u_applied.setZero();
-    in.u_applied(control::kForce + 2) = model_.mass * model_.gravity;
-  }
-  in.gait = gait;
-  in.gait.stance_yaw = obs.stance_yaw;
   in.external_force = external_force_;
   in.external_torque = external_torque_;
   if (settings_.use_external_wrench_estimate) {
@@ -241,13 +232,38 @@ void MpcNode::solve(std::int64_t now_wall_ns) {
     in.external_force += gait_.external_force;
     in.external_torque += gait_.external_torque;
   }
+  // delay compensation: solve from the state at the plan's arrival, t + d, predicted with the
+  // wrench of the plans in force meanwhile (d = 0: the observation itself)
+  const DelayPrediction predicted =
+      predictOverDelay(model_, obs.x, gait, t_obs, settings_.delay_compensation_s, settings_.T_st,
+                       history_, {in.external_force, in.external_torque},
+                       workspace_.unmodeled_linear_accel, workspace_.unmodeled_rpy_accel);
+  const double t = predicted.time;
+  if (predicted.predicted && gait_.mode == ifc::GaitMode::kStanding) {
+    // standing: the weight shift is planned as if it began at the plan's start
+    predicted_gait_ = gaitPhaseOf(gait_, gait_settings_, t);
+    predicted_gait_.stance_yaw = obs.stance_yaw;
+  } else {
+    predicted_gait_ = predicted.gait;
+  }
+  predicted_touchdowns_ += static_cast<std::uint64_t>(predicted.touchdowns);
+  in.time = t;
+  in.x = predicted.x;
+  in.gait = predicted_gait_;
+  if (plan_.valid) {
+    in.u_applied = plan_.controlAt(t, in.gait.stance_foot);  // u_t: the previous plan's u at t
+  } else {
+    in.u_applied.setZero();
+    in.u_applied(control::kForce + 2) = model_.mass * model_.gravity;
+  }
   const ifc::VelocityCommand& c = commands_.at(state_.t);
   in.command = {c.vx, c.vy, c.yaw_rate};
   // terrain: the plane of the stance foot at its touchdown (the paper's tangent plane of the
   // current contact), or perception's estimate near the stance foot when configured and fresh
   const Vec3& n = gait_.stance_surface_normal;
-  const Vec3 p = gait_.mode == ifc::GaitMode::kWalking ? gait_.stance_foot_position
-                                                       : obs.x.segment<3>(state::kFoot).eval();
+  const Vec3 p = gait_.mode == ifc::GaitMode::kWalking && predicted.touchdowns == 0
+                     ? gait_.stance_foot_position
+                     : in.x.segment<3>(state::kFoot).eval();
   TerrainPlane stance_plane{n.z() > 0.1 ? n.normalized() : Vec3::UnitZ(), 0.0};
   stance_plane.offset = stance_plane.normal.dot(p);
   in.terrain = stance_plane;
@@ -255,13 +271,13 @@ void MpcNode::solve(std::int64_t now_wall_ns) {
   if (settings_.terrain_source == TerrainSource::kEstimate) {
     // perception's plane for the next foothold (eq. (terrain_plane)): the swing foot's landing
     // region, else the stance foot's region, else the stance plane above (DEGRADED, counted)
-    const auto stance = static_cast<std::uint32_t>(gait.stance_foot);
+    const auto stance = static_cast<std::uint32_t>(in.gait.stance_foot);
     const std::uint32_t swing = 1 - stance;
     perception::PlaneSelectionSettings select;
     select.max_age_s = settings_.terrain_timeout_s;
     // where the MPC wants the swing foot: its last plan's foothold (perception centred the
     // landing region there); no such plan yet: any landing region of that foot
-    Vec3 foothold = obs.x.segment<3>(state::kFoot);
+    Vec3 foothold = in.x.segment<3>(state::kFoot);
     bool have_foothold = false;
     for (int j = 0; plan_.valid && j < plan_.footstep_count && !have_foothold; ++j) {
       const PlannedFootstep& f = plan_.footsteps[static_cast<std::size_t>(j)];
@@ -275,7 +291,7 @@ void MpcNode::solve(std::int64_t now_wall_ns) {
     fallback.offset = stance_plane.offset;
     const perception::StepPlane chosen =
         perception::chooseStepPlane(terrain_, stance, swing, foothold,
-                                    obs.x.segment<3>(state::kFoot), state_.t, select, fallback);
+                                    in.x.segment<3>(state::kFoot), state_.t, select, fallback);
     terrain_source_used_ = chosen.source;
     if (chosen.degraded() != terrain_on_fallback_) {
       // one line per change (the health mode also changes for other reasons every tick)
@@ -297,6 +313,7 @@ void MpcNode::solve(std::int64_t now_wall_ns) {
   }
 
   const MpcStatus status = runMpc(settings_, model_, in, workspace_, plan_);
+  history_.push(plan_);
   ++solves_;
   state_solved_ = true;
   const std::uint64_t period = std::max<std::uint64_t>(

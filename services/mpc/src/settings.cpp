@@ -58,6 +58,7 @@ MpcSettings loadMpcSettings(const std::filesystem::path& path) {
   r.read("rate_hz", s.rate_hz);
   r.read("input_timeout_s", s.input_timeout_s);
   r.read("terrain_timeout_s", s.terrain_timeout_s);
+  r.read("delay_compensation_s", s.delay_compensation_s);
   config.finish();
   validateMpcSettings(s, file);
   return s;
@@ -105,6 +106,8 @@ void validateMpcSettings(const MpcSettings& s, const std::string& source) {
   require(s.rate_hz > 0.0 && s.rate_hz <= 1000.0, "rate_hz", s.rate_hz, "must be in (0, 1000]");
   require(s.input_timeout_s > 0.0, "input_timeout_s", s.input_timeout_s, "must be > 0");
   require(s.terrain_timeout_s > 0.0, "terrain_timeout_s", s.terrain_timeout_s, "must be > 0");
+  require(s.delay_compensation_s >= 0.0 && s.delay_compensation_s <= 0.5, "delay_compensation_s",
+          s.delay_compensation_s, "must be in [0, 0.5] s");
   require(s.max_failure_dumps >= 0, "max_failure_dumps", s.max_failure_dumps, "must be >= 0");
 }
 

@@ -29,3 +29,8 @@ stride_add_test(NAME test_mpc_riccati
   LIBS stride::mpc_sim stride::test_support
   KIND unit AREA mpc TIMEOUT 120)
 target_include_directories(test_mpc_riccati PRIVATE ${STRIDE_SOURCE_DIR}/tests/bench/mpc)
+
+stride_add_test(NAME test_mpc_delay_compensation
+  SOURCES test_delay_compensation.cpp
+  LIBS stride::mpc_sim stride::test_support
+  KIND unit AREA mpc TIMEOUT 60)

@@ -89,6 +89,41 @@ TEST(MpcNode, InLockstepPlansAtEachPeriodOfSimTimeAndAnnouncesTheNext) {
   EXPECT_EQ(node.solves(), 2u);
 }
 
+TEST(MpcNode, DelayCompensationStartsThePlanAtItsArrivalAndPlansTheTouchdownInsideTheWindow) {
+  EXPECT_EQ(MpcSettings{}.delay_compensation_s, 0.0) << "off by default";
+  MpcSettings on;
+  on.delay_compensation_s = 0.06;
+  MpcNode off_node(MpcSettings{}, ifc::GaitSettings{}, robotModel());
+  MpcNode on_node(on, ifc::GaitSettings{}, robotModel());
+  // the left foot's touchdown is scheduled at 50 ms: outside the observation at 0 and 20 ms, inside
+  // the window [20, 80] ms that the compensated solve at 20 ms predicts over
+  const ifc::TimeNs stance_start = 50'000'000 - 380'000'000;
+  for (MpcNode* node : {&off_node, &on_node}) {
+    node->onSimClock(clock(true));
+    for (std::uint64_t t = 0; t <= 20; ++t) {
+      node->onRobotState(state(t), 0);
+      node->onGaitState(walking(t, stance_start));
+      (void)node->step(0);
+    }
+    ASSERT_EQ(node->solves(), 2u);
+    EXPECT_EQ(node->planMessage().observation_tick, 20u);
+    EXPECT_EQ(node->planMessage().observation_sim_time_ns, 20'000'000);
+  }
+  // off: the plan starts at its observation, on the gait's stance
+  EXPECT_EQ(off_node.planMessage().horizon_start_ns, 20'000'000);
+  EXPECT_EQ(off_node.planMessage().stance_start_ns, stance_start);
+  EXPECT_EQ(off_node.predictedTouchdowns(), 0u);
+  // on: the plan starts 60 ms later, when it arrives; its provenance is still the observation (the
+  // controller judges freshness by it); the stance it plans from began at the predicted touchdown
+  EXPECT_EQ(on_node.planMessage().horizon_start_ns, 80'000'000);
+  EXPECT_EQ(on_node.predictedTouchdowns(), 1u);
+  EXPECT_EQ(on_node.plannedGait().stance_foot, 1);
+  EXPECT_EQ(on_node.planMessage().stance_start_ns, 50'000'000);
+  EXPECT_EQ(on_node.planMessage().current_stance.foot, 1u);
+  EXPECT_EQ(on_node.planMessage().stats.status, msg::SolveStatus::SOLVE_SOLVED);
+  EXPECT_EQ(on_node.health().mode, msg::HealthMode::HEALTH_OK);
+}
+
 TEST(MpcNode, InLockstepAResentStateOfASolvedTickAsksForTheSameAnswerAgain) {
   // the plant re-sends the state it waits on every 100 ms; an ack sent before the plant's reader
   // matched the MPC's writer is lost, so a re-sent state of a solved tick is answered again

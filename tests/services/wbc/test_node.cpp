@@ -163,6 +163,29 @@ TEST(WbcNode, AWalkStartsOnlyWithAPlanAndGoesThroughTheWeightShift) {
   EXPECT_EQ(node.health().mode, msg::HealthMode::HEALTH_OK);
 }
 
+TEST(WbcNode, APlanAgesFromItsObservationNotFromItsArrival) {
+  // the plan observed at 0 s arrives 100 ms late: it is fresh until safety.plan_stale_s (0.15 s)
+  // after its observation, whenever it arrived, and delivering it again does not renew it
+  WbcNode node = makeNode();
+  node.onSimClock(clock(false));
+  const Eigen::Vector3d com = node.workspace().data.com;
+  for (std::uint64_t seq = 1; seq <= 100; ++seq) (void)node.onRobotState(standingState(seq), 0);
+  node.onPlan(standingPlan(com, 0, 0));
+  for (std::uint64_t seq = 101; seq <= 150; ++seq) (void)node.onRobotState(standingState(seq), 0);
+  EXPECT_EQ(node.planLosses(), 0u) << "150 ms after its observation: fresh";
+  for (std::uint64_t seq = 151; seq <= 160; ++seq) (void)node.onRobotState(standingState(seq), 0);
+  EXPECT_EQ(node.planLosses(), 1u) << "160 ms after its observation: stale, 60 ms after arrival";
+  node.onPlan(standingPlan(com, 0, 0));  // the same plan again
+  for (std::uint64_t seq = 161; seq <= 170; ++seq) (void)node.onRobotState(standingState(seq), 0);
+  EXPECT_EQ(node.planLosses(), 1u);
+  EXPECT_NE(node.health().reason.view().find("plans lost"), std::string_view::npos)
+      << node.health().reason.view();
+  // a newer observation ends the loss
+  node.onPlan(standingPlan(com, 165, 0));
+  (void)node.onRobotState(standingState(171), 0);
+  EXPECT_EQ(node.health().reason.view().find("plans lost"), std::string_view::npos);
+}
+
 TEST(WbcNode, InLockstepAnAnnouncedPlanIsAwaitedAndOlderPlansAreRejected) {
   WbcNode node = makeNode();
   node.onSimClock(clock(true));
@@ -177,6 +200,9 @@ TEST(WbcNode, InLockstepAnAnnouncedPlanIsAwaitedAndOlderPlansAreRejected) {
   node.onPlan(standingPlan(com, 0, 20));  // a replayed old plan
   EXPECT_EQ(node.plansRejected(), 1u);
   EXPECT_FALSE(node.planMissingFor(standingState(22)));
+  // a plan of the same observation delivered again (a duplicate on the link) is the same plan
+  node.onPlan(standingPlan(com, 20, 40));
+  EXPECT_EQ(node.plansRejected(), 1u);
   // realtime: never waits
   WbcNode rt = makeNode();
   rt.onSimClock(clock(false));

@@ -159,6 +159,16 @@ TEST_F(PlanTest, InterpolatesKnotsAtTheCurrentTime) {
   EXPECT_EQ(ref.foot_wrench[1].norm(), 0.0);
 }
 
+TEST_F(PlanTest, ALatePlanIsEvaluatedAtTheControllersTimeNotReplayedFromItsStart) {
+  // the plan arrives 100 ms after its horizon began (a slow link): the reference is its knots at
+  // 2.1 s, halfway between knots 2 and 3, and the wrench is knot 2's, not knot 0's
+  TscReference ref;
+  ASSERT_EQ(tracker.evaluate(plan, gait, 2'100'000'000, ws, SwingShape{}, ref), PlanStatus::kOk);
+  EXPECT_NEAR(ref.com_position.x(), 0.25, 1e-12);
+  EXPECT_NEAR(ref.com_velocity.x(), 3.5, 1e-12);
+  EXPECT_NEAR(ref.foot_wrench[0](2), 242.0, 1e-12);
+}
+
 TEST_F(PlanTest, ContactComesFromTheGaitAndTheWrenchFromAKnotOfThatStance) {
   TscReference ref;
   // the left foot landed early (before knot 5): the gait says left stance at knot 3's time

@@ -23,6 +23,7 @@
 #include "stride/interface/state.hpp"
 #include "stride/interface/terrain.hpp"
 #include "stride/model/model.hpp"
+#include "stride/mpc/delay_compensation.hpp"
 #include "stride/mpc/mpc.hpp"
 #include "stride/msg/messages.hpp"
 #include "stride/perception/terrain_planes.hpp"
@@ -97,6 +98,10 @@ class MpcNode {
   [[nodiscard]] const MpcPlan& plan() const { return plan_; }
   [[nodiscard]] const MpcWorkspace& workspace() const { return workspace_; }
   [[nodiscard]] std::uint64_t solves() const { return solves_; }
+  /// Delay compensation (MpcSettings::delay_compensation_s): the stance the last solve planned
+  /// from (at the observation + d), and the touchdowns the predictions crossed so far.
+  [[nodiscard]] const GaitPhase& plannedGait() const { return predicted_gait_; }
+  [[nodiscard]] std::uint64_t predictedTouchdowns() const { return predicted_touchdowns_; }
   [[nodiscard]] std::uint64_t terrainFallbacks() const { return terrain_fallbacks_; }
   /// Lockstep: solves that stopped waiting for an announced TerrainEstimate (kTerrainWaitS).
   [[nodiscard]] std::uint64_t terrainWaitsGivenUp() const { return terrain_waits_given_up_; }
@@ -123,6 +128,9 @@ class MpcNode {
   MpcModel model_;
   MpcWorkspace workspace_;
   MpcPlan plan_{};
+  PlanHistory history_{};  // the last plans: the wrench in force over the delay window
+  GaitPhase predicted_gait_{};
+  std::uint64_t predicted_touchdowns_{0};
   interface::Plan plan_out_ {};
   // inputs
   interface::TimeMode time_mode_ {

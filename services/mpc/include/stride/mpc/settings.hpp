@@ -106,6 +106,12 @@ struct MpcSettings {
   double rate_hz{50.0};           // plan publishing rate
   double input_timeout_s{0.1};    // realtime: a RobotState older than this (wall time) is stale
   double terrain_timeout_s{0.5};  // a TerrainEstimate older than this (sim time) is not used
+  // delay compensation (issue #14 §3; not in the paper; 0 = off): the one-way delay, s, of the
+  // plan link to the whole-body controller. Each solve starts from the state predicted that far
+  // ahead of the observation (stride/mpc/delay_compensation.hpp), and the plan's horizon starts
+  // there: the controller, which evaluates a plan at its own sim time, then receives a plan that
+  // begins when it arrives.
+  double delay_compensation_s{0.0};
 };
 
 /// Reads a YAML file; keys absent from the file keep their defaults. Unknown keys and bad values
