@@ -6,7 +6,8 @@ compensation) and reports the largest delay and loss survived, as a table and a 
 usage: deploy/tolerance_curve.py [--scenario FILE] [--services plant,mpc,wbc] [--place SPEC]
            [--dds SPEC] [--domain ID] [--duration S] [--sim-duration S] [--delays MS,...] [--losses P,...]
            [--kinds bernoulli,bursty] [--burst-length N] [--grid] [--vx M/S] [--vx-from S]
-           [--compensation-arg NAME=ARG] [--arg NAME=ARG]... [--at reader|writer] [--seed N]
+           [--compensation-arg NAME=ARG] [--arg NAME=ARG]... [--at reader|writer]
+           [--clock auto|sim|wall] [--seed N]
            [--out DIR] [--bin DIR]
 
 Every point is one launch (the faults go in as --faults 'stride/locomotion_plan: {...}', read by
@@ -78,10 +79,13 @@ def parse_args():
                    help="NAME=ARG that turns delay compensation on ({delay_s}, {delay_ms}: the point's delay)")
     p.add_argument("--arg", action="append", default=[], help="NAME=ARG for deploy/launch.sh, every run")
     p.add_argument("--at", default="reader", choices=["reader", "writer"])
+    p.add_argument("--clock", default="auto", choices=["auto", "sim", "wall"],
+                   help="the delays' clock (auto: sim under a lockstep scenario, wall under a realtime one)")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--out", default="")
     p.add_argument("--bin", default=os.environ.get("STRIDE_BIN_DIR", os.path.join(ROOT, "build/bin")))
     p.add_argument("--launch", default=os.path.join(HERE, "launch.sh"), help=argparse.SUPPRESS)
+    p.add_argument("--replot", action="store_true", help="table and plot again from --out's points.csv")
     a = p.parse_args()
     a.delays = csv_floats(a.delays, "--delays")
     a.losses = csv_floats(a.losses, "--losses")
@@ -129,7 +133,7 @@ def points(a):
 
 
 def fault_text(a, delay_ms, kind, loss):
-    parts = [f"at: {a.at}", f"delay_ms: {delay_ms:g}", f"seed: {a.seed}"]
+    parts = [f"at: {a.at}", f"clock: {a.clock}", f"delay_ms: {delay_ms:g}", f"seed: {a.seed}"]
     if kind == "bernoulli":
         parts.append(f"loss: {loss:g}")
     elif kind == "bursty":
@@ -219,16 +223,16 @@ def run_point(a, index, delay_ms, kind, loss, compensation):
     row.update(judged="yes", survived="yes" if survived else "no",
                walked="yes" if survived and losses == 0 and tracks else "no",
                end_reason=summary.get("end_reason"), fell=summary.get("fell"),
-               sim_time_s=round(summary.get("sim_time_s", 0.0), 3),
-               real_time_factor=round(summary.get("real_time_factor", 0.0), 3),
-               min_torso_height_m=round(summary.get("min_torso_height_m", 0.0), 4),
+               sim_time_s=round(summary.get("sim_time_s") or 0.0, 3),
+               real_time_factor=round(summary.get("real_time_factor") or 0.0, 3),
+               min_torso_height_m=round(summary.get("min_torso_height_m") or 0.0, 4),
                vx_mean="" if vx is None else round(vx, 4),
                vx_error="" if vx is None else round(abs(vx - a.vx), 4),
-               foot_error_median_m=round(gait.get("median_foot_placement_error_m", 0.0), 4),
-               foot_error_max_m=round(gait.get("max_foot_placement_error_m", 0.0), 4),
-               off_time_touchdowns=sum(gait.get(k, 0) for k in
+               foot_error_median_m=round(gait.get("median_foot_placement_error_m") or 0.0, 4),
+               foot_error_max_m=round(gait.get("max_foot_placement_error_m") or 0.0, 4),
+               off_time_touchdowns=sum(gait.get(k) or 0 for k in
                                        ("early_touchdowns", "late_touchdowns", "forced_touchdowns")),
-               max_pitch_rad=round(summary.get("max_abs_pitch_after_1s_rad", 0.0), 4))
+               max_pitch_rad=round(summary.get("max_abs_pitch_after_1s_rad") or 0.0, 4))
     return row
 
 
@@ -296,45 +300,85 @@ def plot(a, rows):
         print("tolerance_curve: matplotlib is missing (python3-matplotlib): no plot", file=sys.stderr)
         return
     comps = sorted({r["compensation"] for r in rows})
-    kinds = [k for k in a.kinds]
-    fig, axes = plt.subplots(1, 1 + len(kinds), figsize=(5 * (1 + len(kinds)), 4), squeeze=False)
-    style = {"yes": ("o", "tab:green"), "no": ("x", "tab:red"), "": ("s", "tab:gray")}
+    kinds = [k for k in a.kinds if any(r["loss_kind"] == k for r in rows)]
+    # the walk's cost: its forward speed against --vx; stepping in place: the minimum torso height
+    metric, metric_label = (("vx_mean", "mean forward speed (m/s)") if a.vx
+                            else ("min_torso_height_m", "minimum torso height (m)"))
+    fig, axes = plt.subplots(1, 2 + len(kinds), figsize=(4.6 * (2 + len(kinds)), 4.2), squeeze=False)
+
+    def mark(ax, x, y, r):
+        if r["faults_applied"] != "yes" or r["judged"] != "yes":
+            ax.plot(x, y, "s", color="tab:gray")
+        elif r["survived"] != "yes":
+            ax.plot(x, y, "x", color="tab:red", markersize=9, mew=2)
+        elif r["walked"] != "yes":
+            ax.plot(x, y, "^", color="tab:orange")
+        else:
+            ax.plot(x, y, "o", color="tab:green")
+
+    def val(r, key):
+        v = r.get(key)
+        return float(v) if v not in ("", None) else float("nan")
+
     for comp in comps:
         ls = "-" if comp == "off" else "--"
+        color = "k" if comp == "off" else "tab:blue"
         sub = [r for r in rows if r["compensation"] == comp]
-        ax = axes[0][0]
         dl = sorted((r for r in sub if r["loss"] == 0), key=lambda r: r["delay_ms"])
-        ax.plot([r["delay_ms"] for r in dl], [r["min_torso_height_m"] or 0 for r in dl], ls, color="k",
-                label=f"compensation {comp}")
-        for r in dl:
-            m, c = style.get(r["survived"], style[""]) if r["faults_applied"] == "yes" else ("s", "tab:gray")
-            ax.plot(r["delay_ms"], r["min_torso_height_m"] or 0, m, color=c)
+        for ax, key in ((axes[0][0], metric), (axes[0][1], "foot_error_median_m")):
+            # no steps (standing), no placement error: left out of the log axis
+            pts = [r for r in dl if key != "foot_error_median_m" or val(r, key) > 0]
+            ax.plot([r["delay_ms"] for r in pts], [val(r, key) for r in pts], ls, color=color,
+                    label=f"compensation {comp}")
+            for r in pts:
+                mark(ax, r["delay_ms"], val(r, key), r)
         for i, k in enumerate(kinds):
-            ax = axes[0][1 + i]
+            ax = axes[0][2 + i]
             for base, mk in ((0.0, ls), (20.0, ls + ".")):
                 pts = sorted((r for r in sub if r["delay_ms"] == base and (r["loss_kind"] == k or r["loss"] == 0)),
                              key=lambda r: r["loss"])
-                if not pts:
+                if len(pts) < 2:
                     continue
-                ax.plot([100 * r["loss"] for r in pts], [r["min_torso_height_m"] or 0 for r in pts], mk,
+                ax.plot([100 * r["loss"] for r in pts], [val(r, metric) for r in pts], mk, color=color,
                         label=f"{base:g} ms, compensation {comp}")
                 for r in pts:
-                    m, c = style.get(r["survived"], style[""]) if r["faults_applied"] == "yes" else ("s", "tab:gray")
-                    ax.plot(100 * r["loss"], r["min_torso_height_m"] or 0, m, color=c)
+                    mark(ax, 100 * r["loss"], val(r, metric), r)
+    if a.vx:
+        for ax in (axes[0][0], *axes[0][2:]):
+            ax.axhline(a.vx, color="tab:green", lw=0.8, alpha=0.5)
+            ax.axhspan(0.85 * a.vx, 1.15 * a.vx, color="tab:green", alpha=0.07)
     axes[0][0].set_xlabel("one-way plan delay (ms), no loss")
+    axes[0][0].set_ylabel(metric_label)
+    axes[0][1].set_xlabel("one-way plan delay (ms), no loss")
+    axes[0][1].set_ylabel("median foot placement error (m), log")
+    axes[0][1].set_yscale("log")
     for i, k in enumerate(kinds):
-        axes[0][1 + i].set_xlabel(f"{k} plan loss (%)" + (f", mean burst {a.burst_length:g}" if k == "bursty" else ""))
+        axes[0][2 + i].set_xlabel(f"{k} plan loss (%)" + (f", mean burst {a.burst_length:g}" if k == "bursty" else ""))
+        axes[0][2 + i].set_ylabel(metric_label)
     for ax in axes[0]:
-        ax.set_ylabel("minimum torso height (m)")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7)
-    fig.suptitle("plan-link tolerance: o survived, x fell or stopped, grey square: faults not applied", fontsize=9)
+    fig.suptitle(f"plan-link tolerance, {os.path.basename(a.scenario)}: o walked, ^ survived without walking "
+                 "(plans lost or speed off by > 15 %), x fell, grey: faults not applied", fontsize=9)
     fig.tight_layout()
     fig.savefig(os.path.join(a.out, "tolerance.png"), dpi=110)
 
 
+def replot(a):
+    """--replot DIR: the table and plot again from DIR/points.csv (no runs)."""
+    with open(os.path.join(a.out, "points.csv")) as f:
+        rows = list(csv.DictReader(f))
+    for r in rows:
+        r["delay_ms"] = float(r["delay_ms"])
+        r["loss"] = float(r["loss"])
+    write_outputs(a, rows)
+
+
 def main():
     a = parse_args()
+    if a.replot:
+        replot(a)
+        return 0
     os.makedirs(a.out, exist_ok=True)
     comps = [False] + ([True] if a.compensation_arg else [])
     rows = []

@@ -43,6 +43,21 @@ endforeach()
 set_tests_properties(plan_loss.RealtimeMpcKilledMidWalkTheRobotStandsAndWalksAgainAfterItsRestart
                      PROPERTIES RUN_SERIAL TRUE)
 
+# delay compensation behind a 250 ms plan link, lockstep (tests/integration/test_delay_compensation.cpp,
+# docs/reliability.md "Delay compensation"): with it the robot walks, without it it falls
+add_executable(test_delay_compensation test_delay_compensation.cpp)
+target_link_libraries(test_delay_compensation PRIVATE stride::bus stride::test_support GTest::gtest
+                                                      GTest::gtest_main)
+target_compile_definitions(test_delay_compensation PRIVATE STRIDE_SOURCE_DIR="${STRIDE_SOURCE_DIR}"
+                                                           STRIDE_BINARY_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(test_delay_compensation stride-plant stride-mpc stride-wbc stride-link-faults)
+foreach(case IN ITEMS WithItTheRobotWalksBehindTheDelay WithoutItTheWalkBehindTheSameDelayFails)
+  add_test(NAME delay_compensation.${case}
+           COMMAND test_delay_compensation --gtest_filter=DelayCompensation.${case})
+  stride_label_test(delay_compensation.${case} integration mpc)
+  set_tests_properties(delay_compensation.${case} PROPERTIES TIMEOUT 300)
+endforeach()
+
 # The baselines on the full robot (issue #13): plant, WMG or H-LIP, and the whole-body controller.
 if(TARGET stride-wmg AND TARGET stride-hlip)
   add_executable(test_baselines test_baselines.cpp)
