@@ -77,13 +77,16 @@ WalkRun walkBehindTheDelay(const std::string& tag, int domain, bool compensation
   EXPECT_TRUE(fs::exists(summary)) << summary;
   r.launch.summary = ts::readJson(summary.string());
   if (!r.launch.summary.is_null()) r.csv = ts::readCsv(r.launch.summary["csv"].get<std::string>());
-  // the layer held every plan by the delay (sim clock) and dropped none
+  // the layer held every plan by the delay (sim clock) and dropped none: at 50 Hz, the plans of
+  // the sim time run (a fall ends the run early), less the last delay's worth still held
   const auto report = ts::readJson((logs / "faults-wbc.json").string());
   EXPECT_FALSE(report.is_null()) << "no fault report from the controller";
-  if (!report.is_null()) {
+  if (!report.is_null() && !r.launch.summary.is_null()) {
     const auto& c = report["links"][0]["counters"];
-    EXPECT_GT(c["offered"].get<double>(), 300.0) << c.dump();
+    const double sim_s = r.launch.summary["sim_time_s"].get<double>();
+    EXPECT_GT(c["offered"].get<double>(), 0.9 * 50.0 * sim_s) << c.dump();
     EXPECT_EQ(c["dropped_loss"].get<double>(), 0.0) << c.dump();
+    EXPECT_EQ(c["delay_max_ms"].get<double>(), kDelayMs) << c.dump();
   }
   return r;
 }
