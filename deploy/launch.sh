@@ -296,6 +296,7 @@ note() {
 # shellcheck disable=SC2317 # trap handlers
 cleanup() {
   if [[ -n "$timer_pid" ]] && stride_is_running "$timer_pid"; then kill "$timer_pid" 2>/dev/null; fi
+  if [[ -n "${ticker_pid:-}" ]] && stride_is_running "$ticker_pid"; then kill "$ticker_pid" 2>/dev/null; fi
   local t
   for t in "${!restart_timer_of[@]}"; do kill "$t" 2>/dev/null; done
   if ((${#STRIDE_NETNS_CREATED[@]} > 0)); then
@@ -340,9 +341,11 @@ stop_all() {
     waited_ms=$((waited_ms + 50))
   done
   mapfile -t alive < <(live_pids)
+  local -A killed=()
   for pid in "${alive[@]}"; do
     note "${service_of[$pid]} (pid $pid) ignored SIGTERM for ${grace} s: SIGKILL"
     kill -KILL "$pid" 2>/dev/null
+    killed["$pid"]=1
   done
   for pid in "${!service_of[@]}"; do
     svc="${service_of[$pid]}"
@@ -355,6 +358,7 @@ stop_all() {
     else
       note "$svc (pid $pid) stopped"
     fi
+    stride_report_exit "$svc" "$pid" "$status" "$([[ -n "${killed[$pid]:-}" ]] && echo killed_after_grace || echo stopped)"
     unset 'service_of[$pid]'
   done
 }
@@ -461,12 +465,14 @@ start_service() {
   pid=$!
   service_of["$pid"]="$svc"
   stride_restart_started "$svc"
+  stride_report_start "$svc" "$pid"
   printf '%s %s\n' "$svc" "$pid" >>"$log_dir/launch.pids"
   ((use_hosts)) && where=", host ${host_of[$svc]}"
   note "${again:+re}started $svc (pid $pid, dds ${vendor_of[$svc]}, domain $domain$where): ${cmd[*]}"
 }
 
 : >"$log_dir/launch.pids"
+stride_report_begin
 for svc in "${services[@]}"; do
   : >"$log_dir/$svc.log"
   start_service "$svc"
@@ -479,13 +485,34 @@ fi
 
 # Wait for the first process to end (or a signal). `wait -n -p` names the pid that ended.
 status=0
+# A 1 s ticker is waited for too: `wait -n` can miss a service that ended while the launcher was
+# busy elsewhere (bash 5.2 reaped it during a command substitution: seen as a hang of a test that
+# killed a service right after its start, 2 in 17 runs), so each tick looks for services that are
+# gone by /proc and reaps them by pid, and re-checks the stop reason.
+ticker_pid=""
 while [[ -z "$stop_reason" ]]; do
   done_pid=""
-  wait -n -p done_pid "${!service_of[@]}" ${timer_pid:+"$timer_pid"} "${!restart_timer_of[@]}"
+  if [[ -z "$ticker_pid" ]]; then
+    sleep 1 &
+    ticker_pid=$!
+  fi
+  wait -n -p done_pid "${!service_of[@]}" ${timer_pid:+"$timer_pid"} "${!restart_timer_of[@]}" "$ticker_pid"
   status=$?
   [[ -n "$stop_reason" ]] && break
   if [[ -z "$done_pid" ]]; then
     continue # interrupted without a pid: re-check the stop reason
+  fi
+  if [[ "$done_pid" == "$ticker_pid" ]]; then
+    ticker_pid=""
+    for pid in "${!service_of[@]}"; do
+      if ! stride_is_running "$pid"; then
+        done_pid="$pid"
+        wait "$pid" 2>/dev/null
+        status=$?
+        break
+      fi
+    done
+    [[ "$done_pid" == "$ticker_pid" || -z "${service_of[$done_pid]:-}" ]] && continue
   fi
   if [[ "$done_pid" == "$timer_pid" ]]; then
     timer_pid=""
@@ -501,6 +528,7 @@ while [[ -z "$stop_reason" ]]; do
   svc="${service_of[$done_pid]:-?}"
   unset 'service_of[$done_pid]'
   stride_restart_decide "$svc" "$status"
+  stride_report_exit "$svc" "$done_pid" "$status" "$([[ "$STRIDE_RESTART_ACTION" == restart ]] && echo restart || echo stop_run)"
   if [[ "$STRIDE_RESTART_ACTION" == "restart" ]]; then
     note "$svc (pid $done_pid) exited on its own: $STRIDE_RESTART_WHY"
     tail -n 3 "$log_dir/$svc.log" 2>/dev/null | sed "s/^/launch:   $svc| /" >&2
@@ -525,7 +553,9 @@ if stride_restart_any; then
 fi
 if ((first_failure != 0)); then
   note "done, with a failure ($(stride_describe_status "$first_failure"))"
+  stride_report_write "$log_dir/launch_summary.json" "$stop_reason" "$((first_failure > 255 ? 1 : first_failure))"
   exit "$((first_failure > 255 ? 1 : first_failure))"
 fi
 note "done"
+stride_report_write "$log_dir/launch_summary.json" "$stop_reason" 0
 exit 0

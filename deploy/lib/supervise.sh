@@ -151,3 +151,74 @@ stride_restart_summary() {
     fi
   done
 }
+
+# ---- the run summary: LOGS/launch_summary.json ---------------------------------------------------
+# Every start and every end of every service, how it ended (exit status or signal) and what the
+# launcher did about it, in one JSON file written when the launcher ends (docs/deploy.md, "The run
+# summary"); launch.log has the same in prose.
+#
+#   stride_report_begin                           the launcher's clock starts now
+#   stride_report_start SERVICE PID               a (re)start
+#   stride_report_exit SERVICE PID STATUS ACTION  an end; ACTION: restart | stop_run | stopped
+#                                                 (by the launcher) | killed_after_grace
+#   stride_report_write FILE STOP_REASON EXIT_STATUS
+declare -gA STRIDE_REPORT_STARTS=()  # service -> starts
+declare -gA STRIDE_REPORT_EVENTS=()  # service -> JSON objects, comma-separated
+declare -ga STRIDE_REPORT_ORDER=()   # services in the order first started
+STRIDE_REPORT_T0=""
+
+stride_report_begin() { STRIDE_REPORT_T0="$EPOCHREALTIME"; }
+
+stride__report_now() {
+  awk -v a="${STRIDE_REPORT_T0:-$EPOCHREALTIME}" -v b="$EPOCHREALTIME" 'BEGIN { printf "%.3f", b - a }'
+}
+
+# A JSON string (service names, signal names and reasons are plain text; escape \ and ").
+stride__json_string() {
+  local s="${1//\\/\\\\}"
+  s="${s//\"/\\\"}"
+  printf '"%s"' "$s"
+}
+
+stride_report_start() {
+  local svc="$1" pid="$2"
+  [[ -n "${STRIDE_REPORT_STARTS[$svc]:-}" ]] || STRIDE_REPORT_ORDER+=("$svc")
+  STRIDE_REPORT_STARTS["$svc"]=$((${STRIDE_REPORT_STARTS[$svc]:-0} + 1))
+  local event
+  event="{\"event\": \"start\", \"pid\": $pid, \"at_s\": $(stride__report_now)}"
+  STRIDE_REPORT_EVENTS["$svc"]+="${STRIDE_REPORT_EVENTS[$svc]:+, }$event"
+}
+
+stride_report_exit() {
+  local svc="$1" pid="$2" status="$3" action="$4" ran signal="null" code="null" event
+  ran="$(awk -v a="${STRIDE_RESTART_SINCE[$svc]:-$EPOCHREALTIME}" -v b="$EPOCHREALTIME" \
+    'BEGIN { printf "%.3f", b - a }')"
+  if ((status > 128 && status < 128 + 65)); then
+    signal="$(stride__json_string "SIG$(kill -l "$((status - 128))" 2>/dev/null || echo "$((status - 128))")")"
+  else
+    code="$status"
+  fi
+  event="{\"event\": \"exit\", \"pid\": $pid, \"at_s\": $(stride__report_now), \"ran_s\": $ran"
+  event+=", \"how\": $(stride__json_string "$(stride_describe_status "$status")")"
+  event+=", \"exit_status\": $code, \"signal\": $signal, \"action\": $(stride__json_string "$action")"
+  [[ "$action" == restart ]] && event+=", \"restart_in_s\": ${STRIDE_RESTART_DELAY:-0}"
+  event+="}"
+  STRIDE_REPORT_EVENTS["$svc"]+="${STRIDE_REPORT_EVENTS[$svc]:+, }$event"
+}
+
+stride_report_write() {
+  local file="$1" reason="$2" exit_status="$3" svc first=1
+  {
+    printf '{\n  "stop_reason": %s,\n  "exit_status": %d,\n  "wall_s": %s,\n  "services": {' \
+      "$(stride__json_string "$reason")" "$exit_status" "$(stride__report_now)"
+    for svc in "${STRIDE_REPORT_ORDER[@]}"; do
+      ((first)) || printf ','
+      first=0
+      printf '\n    %s: {"policy": %s, "limit": %s, "starts": %d, "restarts": %d,\n      "events": [%s]}' \
+        "$(stride__json_string "$svc")" "$(stride__json_string "${STRIDE_RESTART_POLICY[$svc]:-no}")" \
+        "${STRIDE_RESTART_LIMIT[$svc]:-$STRIDE_RESTART_DEFAULT_LIMIT}" "${STRIDE_REPORT_STARTS[$svc]:-0}" \
+        "${STRIDE_RESTART_TOTAL[$svc]:-0}" "${STRIDE_REPORT_EVENTS[$svc]:-}"
+    done
+    printf '\n  }\n}\n'
+  } >"$file"
+}

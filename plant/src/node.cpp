@@ -63,6 +63,7 @@ PlantNode::PlantNode(const Scenario& scenario, const model::RobotModel& robot)
   damping_.pd_enabled = true;
   damping_.kd.setConstant(scenario_.realtime.fallback_damping);
   touchdowns_.reserve(4096);
+  gaps_.reserve(1024);
   plans_.reserve(1 << 14);
 }
 
@@ -99,8 +100,18 @@ void PlantNode::onJointCommand(const msg::JointCommand& command, ifc::TimeNs now
   if (lockstep()) {
     answered_ = true;
   } else {
-    if (stale_)
+    if (damping_on_ && have_command_ && !gaps_.empty() && gaps_.back().back_at < 0.0) {
+      // the end of a gap that reached damping (the controller died or hung)
+      CommandGapRecord& g = gaps_.back();
+      g.back_at = run_.state().time;
+      g.wall_s = ifc::toSeconds(now_wall - last_command_wall_);
+      say("realtime: JointCommand back at t = " + std::to_string(g.back_at) + " s after " +
+          std::to_string(g.wall_s) + " s without (held from t = " + std::to_string(g.held_from) +
+          " s, damped from t = " + std::to_string(g.damping_from) + " s)");
+    } else if (stale_) {
+      if (!damping_on_) ++hold_only_gaps_;
       say("realtime: JointCommand back at t = " + std::to_string(run_.state().time) + " s");
+    }
     stale_ = damping_on_ = false;
     health_mode_ = msg::HealthMode::HEALTH_OK;
     health_reason_.clear();
@@ -216,15 +227,23 @@ void PlantNode::stepRealtime(ifc::TimeNs now_wall) {
     if (!damping_on_) {
       say("realtime: JointCommand stale beyond the grace period at t = " +
           std::to_string(run_.state().time) + " s: joint damping");
+      if (have_command_ && gaps_.size() < gaps_.capacity()) {
+        CommandGapRecord g;
+        g.held_from = stale_ ? stale_since_ : run_.state().time;
+        g.damping_from = run_.state().time;
+        gaps_.push_back(g);
+      }
       damping_on_ = true;
       health_mode_ = msg::HealthMode::HEALTH_SAFE_STOP;
       health_reason_ = "no JointCommand: joint damping";
     }
     run_.countDampingTick();
+    if (have_command_ && !gaps_.empty() && gaps_.back().back_at < 0.0) ++gaps_.back().damping_ticks;
     apply = &damping_;
   } else if (age > deadline) {
     if (!stale_) {
       stale_ = true;
+      stale_since_ = run_.state().time;
       run_.countDeadlineMiss("stride/joint_command");
       say("realtime: JointCommand missed its deadline at t = " + std::to_string(run_.state().time) +
           " s: holding the last command");
@@ -350,6 +369,8 @@ RunSummary PlantNode::finish(double wall_seconds, const std::string& end_reason,
   summary.late_touchdowns = gait_.late_touchdowns;
   summary.forced_touchdowns = gait_.forced_touchdowns;
   summary.lockstep_acks_dropped = acks_dropped_;
+  summary.command_gaps = gaps_;
+  summary.hold_only_gaps = hold_only_gaps_;
   summary.lockstep_state_resends = state_resends_;
   summary.lockstep_state_resends_after_start = state_resends_after_start_;
   summary.lockstep_ignored_answers = ignored_answers_;

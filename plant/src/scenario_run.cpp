@@ -333,6 +333,24 @@ std::string ScenarioRun::writeSummary(const RunSummary& r) const {
   j["realtime_hold_ticks"] = r.hold_ticks;
   j["realtime_damping_ticks"] = r.damping_ticks;
   j["invalid_commands"] = r.invalid_commands;
+  {
+    // realtime: the JointCommand gaps that reached joint damping (the controller killed or hung)
+    nlohmann::json gaps = nlohmann::json::array();
+    double longest = 0.0;
+    for (const CommandGapRecord& g : r.command_gaps) {
+      const bool back = g.back_at >= 0.0;
+      gaps.push_back({{"held_from_s", g.held_from},
+                      {"damping_from_s", g.damping_from},
+                      {"back_at_s", back ? nlohmann::json(g.back_at) : nlohmann::json(nullptr)},
+                      {"wall_s", back ? nlohmann::json(g.wall_s) : nlohmann::json(nullptr)},
+                      {"damping_ticks", g.damping_ticks}});
+      longest = std::max(longest, (back ? g.back_at : r.sim_time) - g.held_from);
+    }
+    j["realtime_command_gaps"] = {{"count", r.command_gaps.size()},
+                                  {"longest_s", longest},
+                                  {"hold_only", r.hold_only_gaps},
+                                  {"gaps", gaps}};
+  }
   j["failure_torso_height_below_m"] = scenario_.failure.torso_height_below;
   j["terrain"] = toString(scenario_.terrain.type);
   j["terrain_max_slope_deg"] = terrain_->maxSlope() * 180.0 / M_PI;

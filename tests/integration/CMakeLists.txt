@@ -58,6 +58,22 @@ foreach(case IN ITEMS WithItTheRobotWalksBehindTheDelay WithoutItTheWalkBehindTh
   set_tests_properties(delay_compensation.${case} PROPERTIES TIMEOUT 300)
 endforeach()
 
+# services killed mid-walk over DDS, realtime: the controller (held, damped, restarted) and the
+# plant (the others degrade, stop cleanly, start over with a new plant); docs/reliability.md
+add_executable(test_service_kill test_service_kill.cpp)
+target_link_libraries(test_service_kill PRIVATE stride::bus stride::model stride::test_support
+                                                GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_service_kill PRIVATE STRIDE_SOURCE_DIR="${STRIDE_SOURCE_DIR}"
+                                                     STRIDE_BINARY_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(test_service_kill stride-plant stride-mpc stride-wbc)
+foreach(case IN ITEMS RealtimeWbcKilledMidWalkThePlantHoldsThenDampsAndTheControllerComesBack
+                      RealtimePlantKilledTheOthersDegradeStopCleanlyAndWalkAgainOnANewPlant)
+  add_test(NAME service_kill.${case} COMMAND test_service_kill --gtest_filter=ServiceKill.${case})
+  stride_label_test(service_kill.${case} integration wbc)
+  # realtime is paced by the wall clock: it runs alone
+  set_tests_properties(service_kill.${case} PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+endforeach()
+
 # The baselines on the full robot (issue #13): plant, WMG or H-LIP, and the whole-body controller.
 if(TARGET stride-wmg AND TARGET stride-hlip)
   add_executable(test_baselines test_baselines.cpp)

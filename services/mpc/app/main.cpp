@@ -13,12 +13,14 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <memory>
 #include <string>
 #include <thread>
 
 #include "stride/app/cli.hpp"
 #include "stride/app/exit_codes.hpp"
 #include "stride/bus/bus.hpp"
+#include "stride/interface/plant_run.hpp"
 #include "stride/interface/time.hpp"
 #include "stride/model/model.hpp"
 #include "stride/mpc/node.hpp"
@@ -87,7 +89,7 @@ int main(int argc, char** argv) {
 
   try {
     namespace topics = bus::topics;
-    mpc::MpcNode node(settings, gait, *robot);
+    auto node = std::make_unique<mpc::MpcNode>(settings, gait, *robot);
     bus::Reader<msg::SimClock> clock_in(*participant, topics::kSimClock);
     bus::Reader<msg::RobotState> state_in(*participant, topics::kRobotState);
     bus::Reader<msg::GaitState> gait_in(*participant, topics::kGaitState);
@@ -117,73 +119,90 @@ int main(int argc, char** argv) {
     msg::GaitState gait_msg;
     msg::VelocityCommand command;
     msg::TerrainEstimate terrain;
+    // a restarted plant starts at tick 0 again: start over with a fresh node (docs/reliability.md)
+    interface::PlantRunWatch plant_runs;
+    std::uint64_t plant_restarts = 0;
+    auto takeState = [&](const msg::RobotState& s) {
+      if (plant_runs.newRun(s.tick, interface::wallNowNs())) {
+        std::fprintf(stderr,
+                     "stride-mpc: a new plant run (tick %llu after tick %llu and %.1f s without a "
+                     "RobotState): starting over\n",
+                     static_cast<unsigned long long>(s.tick),
+                     static_cast<unsigned long long>(plant_runs.previousTick()),
+                     plant_runs.silenceS());
+        node = std::make_unique<mpc::MpcNode>(settings, gait, *robot);
+        if (clock_seen) node->onSimClock(clock);  // lockstep or realtime: the same plant's
+        ++plant_restarts;
+      }
+      node->onRobotState(s, interface::wallNowNs());
+    };
     auto take = [&] {
       if (clock_in.takeLatest(clock)) {
-        node.onSimClock(clock);
+        node->onSimClock(clock);
         clock_seen = true;
       }
-      if (command_in.takeLatest(command)) node.onVelocityCommand(command);
-      if (terrain_in.takeLatest(terrain)) node.onTerrain(terrain);
-      if (gait_in.takeLatest(gait_msg)) node.onGaitState(gait_msg);
-      if (state_in.takeLatest(state)) node.onRobotState(state, interface::wallNowNs());
+      if (command_in.takeLatest(command)) node->onVelocityCommand(command);
+      if (terrain_in.takeLatest(terrain)) node->onTerrain(terrain);
+      if (gait_in.takeLatest(gait_msg)) node->onGaitState(gait_msg);
+      if (state_in.takeLatest(state)) takeState(state);
     };
     while (!stop.requested()) {
       const auto now = Clock::now();
       if (duration > 0.0 && now - start >= std::chrono::duration<double>(duration)) break;
       bool published = false;
-      if (clock_seen && node.lockstep()) {
+      if (clock_seen && node->lockstep()) {
         // sim time: solve as soon as the due tick's state and gait are in
         take();
-        if (node.step(interface::wallNowNs())) {
-          published = plan_out.write(node.planMessage());
-          (void)ack_out.write(node.ackMessage());
-        } else if (node.takeRepeatOwed()) {
+        if (node->step(interface::wallNowNs())) {
+          published = plan_out.write(node->planMessage());
+          (void)ack_out.write(node->ackMessage());
+        } else if (node->takeRepeatOwed()) {
           // the plant re-sent a state this node answered: a late-matched reader missed the answer
-          published = plan_out.write(node.planMessage());
-          (void)ack_out.write(node.ackMessage());
-        } else if (!node.readyToSolve()) {
+          published = plan_out.write(node->planMessage());
+          (void)ack_out.write(node->ackMessage());
+        } else if (!node->readyToSolve()) {
           // wait for the next input without spinning
-          if (state_in.waitFor(state, std::chrono::milliseconds(1)))
-            node.onRobotState(state, interface::wallNowNs());
-          if (gait_in.takeLatest(gait_msg)) node.onGaitState(gait_msg);
+          if (state_in.waitFor(state, std::chrono::milliseconds(1))) takeState(state);
+          if (gait_in.takeLatest(gait_msg)) node->onGaitState(gait_msg);
         }
       } else {
         // wall time: one cycle per period on the newest inputs
         std::this_thread::sleep_until(next_realtime);
         take();
-        if (clock_seen && node.step(interface::wallNowNs()))
-          published = plan_out.write(node.planMessage());
+        if (clock_seen && node->step(interface::wallNowNs()))
+          published = plan_out.write(node->planMessage());
         next_realtime += period;
         if (next_realtime < Clock::now()) next_realtime = Clock::now();  // no backlog
       }
       (void)published;
-      if (node.healthChanged() || Clock::now() - last_health >= std::chrono::seconds(1)) {
+      if (node->healthChanged() || Clock::now() - last_health >= std::chrono::seconds(1)) {
         last_health = Clock::now();
         const auto s = state_in.status(), g = gait_in.status(), c = command_in.status(),
                    t = terrain_in.status();
-        node.setBusCounters(
+        node->setBusCounters(
             s.rejected_invalid + g.rejected_invalid + c.rejected_invalid + t.rejected_invalid,
             s.deadline_missed + g.deadline_missed + plan_out.status().deadline_missed);
-        (void)health_out.write(node.health());
+        (void)health_out.write(node->health());
       }
     }
     {
       const auto s = state_in.status(), g = gait_in.status(), c = command_in.status(),
                  t = terrain_in.status();
-      node.setBusCounters(
+      node->setBusCounters(
           s.rejected_invalid + g.rejected_invalid + c.rejected_invalid + t.rejected_invalid,
           s.deadline_missed + g.deadline_missed + plan_out.status().deadline_missed);
     }
-    const auto& h = node.health();
+    const auto& h = node->health();
     std::fprintf(stderr,
                  "stride-mpc: stopped: %llu solves, %llu plans out, %llu fallbacks, %llu solver "
-                 "failures, %llu terrain fallbacks, %llu rejected\n",
-                 static_cast<unsigned long long>(node.solves()),
+                 "failures, %llu terrain fallbacks, %llu rejected, %llu new plant runs\n",
+                 static_cast<unsigned long long>(node->solves()),
                  static_cast<unsigned long long>(h.messages_out),
                  static_cast<unsigned long long>(h.fallbacks),
                  static_cast<unsigned long long>(h.solver_failures),
-                 static_cast<unsigned long long>(node.terrainFallbacks()),
-                 static_cast<unsigned long long>(h.rejected_invalid));
+                 static_cast<unsigned long long>(node->terrainFallbacks()),
+                 static_cast<unsigned long long>(h.rejected_invalid),
+                 static_cast<unsigned long long>(plant_restarts));
     return app::kExitOk;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "stride-mpc: %s\n", e.what());

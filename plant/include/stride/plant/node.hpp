@@ -116,6 +116,9 @@ class PlantNode {
     0
   };
   bool stale_{false}, damping_on_{false};
+  double stale_since_{0.0};             // s of sim time: when the held command missed its deadline
+  std::vector<CommandGapRecord> gaps_;  // reserved: no allocation in the loop
+  std::uint64_t hold_only_gaps_{0};
   msg::HealthMode health_mode_{msg::HealthMode::HEALTH_OK};
   std::string health_reason_;
   // velocity schedule publication

@@ -52,6 +52,18 @@ struct ImpactRecord {
   double peak_force{0.0};  // N
 };
 
+/// Realtime: one loss of the JointCommand stream long enough for the plant to damp the joints
+/// (older than realtime.command_deadline_ms + grace_period_s): the controller died, hung or was
+/// cut off (docs/reliability.md "The whole-body controller killed").
+struct CommandGapRecord {
+  double held_from{0.0};     // s of sim time: the last command missed its deadline (held)
+  double damping_from{0.0};  // s: the hold ended, joint damping from here
+  double back_at{-1.0};      // s: the first command after the gap (-1: none came)
+  double wall_s{-1.0};       // s of wall time from the last command before the gap to the first
+                             // after it (-1: none came)
+  std::uint64_t damping_ticks{0};
+};
+
 struct RunSummary {
   std::string scenario;
   std::string mode;
@@ -73,8 +85,10 @@ struct RunSummary {
   std::map<std::string, uint64_t> saturation_per_joint;
   std::map<std::string, uint64_t> deadline_misses;  // per topic
   uint64_t hold_ticks{0};                           // realtime: ticks run on a held (stale) command
-  uint64_t damping_ticks{0};     // realtime: ticks run on the joint-damping fallback
-  uint64_t invalid_commands{0};  // rejected (non-finite or mis-sized) commands
+  uint64_t damping_ticks{0};                   // realtime: ticks run on the joint-damping fallback
+  uint64_t invalid_commands{0};                // rejected (non-finite or mis-sized) commands
+  std::vector<CommandGapRecord> command_gaps;  // realtime: the gaps that reached damping
+  uint64_t hold_only_gaps{0};  // realtime: late commands that came back within the grace period
   // walking (the plant's ground truth)
   double max_abs_pitch_after_1s{0.0}, max_abs_roll_after_1s{0.0};  // rad
   double initial_torso_height{0.0};

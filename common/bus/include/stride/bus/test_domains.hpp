@@ -50,6 +50,9 @@ inline constexpr int kBenchBusLatency = 223;         // stride-bench-bus-latency
 inline constexpr int kTestSharedMulticast = 70;  // Fast DDS writer + two Cyclone readers, canary
 inline constexpr int kTestMixFirst = 71;         // the eight plant/mpc/wbc vendor mixes: 71..78
 inline constexpr int kTestRogue = 79;            // the rogue participant (hostile input)
+// services killed mid-walk (tests/integration/test_service_kill.cpp, #16 §1): 185, 186 of kWbc;
+// 187..189 and 165..169 (kPlant) are kept for more kill cases
+inline constexpr int kTestServiceKillFirst = 185;
 // shared memory (tests/conformance/shm, CMake arguments: keep in step)
 inline constexpr int kTestShmConformance = 136;  // conformance_shm.* (and 137 for `domains`)
 inline constexpr int kTestShmNoLoss = 138;       // shm_no_loss.*
@@ -64,6 +67,7 @@ static_assert(kBench.contains(kBenchBusLatency));
 static_assert(kReliability.contains(kTestSharedMulticast) &&
               kReliability.contains(kTestMixFirst + 7) && kReliability.contains(kTestRogue) &&
               kTestMixFirst + 7 < kTestRogue);
+static_assert(kWbc.contains(kTestServiceKillFirst) && kWbc.contains(kTestServiceKillFirst + 1));
 static_assert(kBusShm.contains(kTestShmConformance + 1) && kBusShm.contains(kTestShmNoLoss));
 
 }  // namespace stride::bus::test_domains
