@@ -62,9 +62,18 @@ PlantNode::PlantNode(const Scenario& scenario, const model::RobotModel& robot)
   damping_ = run_.plant().makeCommand();
   damping_.pd_enabled = true;
   damping_.kd.setConstant(scenario_.realtime.fallback_damping);
+  // the run records, bounded: allocated and their pages touched here, so that neither the memory
+  // nor a page fault comes in a tick (the soak saw the plant's RSS rise by 200 kB/min while they
+  // filled: docs/reliability.md "Soak")
   touchdowns_.reserve(4096);
   gaps_.reserve(1024);
   plans_.reserve(1 << 14);
+  touchdowns_.resize(touchdowns_.capacity());
+  touchdowns_.clear();
+  gaps_.resize(gaps_.capacity());
+  gaps_.clear();
+  plans_.resize(plans_.capacity());
+  plans_.clear();
 }
 
 void PlantNode::say(const std::string& line) const {

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <string_view>
 
 #include "stride/math/rotation.hpp"
 
@@ -16,6 +17,11 @@ ScenarioRun::ScenarioRun(const Scenario& scenario, const PlantModel& model)
       plant_(std::make_unique<Plant>(model, *terrain_)),
       scanner_(scenario.height_scan) {
   plant_->reset(initialConfiguration(scenario_, *plant_), initialVelocity(scenario_, *plant_));
+  // the impacts record: bounded, allocated and touched here, not in a tick (docs/reliability.md
+  // "Soak": a record filled tick by tick grew the plant's RSS)
+  impacts_.reserve(1 << 14);
+  impacts_.resize(impacts_.capacity());
+  impacts_.clear();
   if (scenario_.log.enabled) {
     std::error_code ec;
     std::filesystem::create_directories(scenario_.log.folder, ec);
@@ -166,7 +172,7 @@ void ScenarioRun::updateMetrics(const PlantState& s) {
     if (ft.in_window) {
       ft.peak = std::max(ft.peak, fc.normal_force);
       if (s.time - ft.onset >= kImpactWindow) {
-        impacts_.push_back({f, ft.onset, ft.peak});
+        if (impacts_.size() < impacts_.capacity()) impacts_.push_back({f, ft.onset, ft.peak});
         ft.in_window = false;
       }
     }
@@ -406,7 +412,7 @@ std::string ScenarioRun::writeSummary(const RunSummary& r) const {
     uint64_t not_solved = 0, degraded = 0;
     for (const PlanRecord& p : r.plans) {
       solve.push_back(p.solve_time_us);
-      not_solved += p.status != "solved";
+      not_solved += std::string_view(p.status) != "solved";
       degraded += p.degraded;
     }
     std::sort(solve.begin(), solve.end());
@@ -439,8 +445,7 @@ std::string ScenarioRun::writeSummary(const RunSummary& r) const {
     for (const PlanRecord& p : r.plans) {
       char line[256];
       std::snprintf(line, sizeof(line), "%.6f,%s,%s,%d,%.3f,%.3f,%d\n", p.time, p.source.c_str(),
-                    p.status.c_str(), p.iterations, p.solve_time_us, p.total_time_us,
-                    p.degraded ? 1 : 0);
+                    p.status, p.iterations, p.solve_time_us, p.total_time_us, p.degraded ? 1 : 0);
       pl << line;
     }
     std::ofstream im(base.string() + "_impacts.csv");

@@ -37,7 +37,7 @@ struct TouchdownRecord {
 struct PlanRecord {
   double time{0.0};  // s, the observation it was solved from
   std::string source;
-  std::string status;
+  const char* status{""};  // a literal (the plant node's statusName): no allocation per plan
   int iterations{0};
   double solve_time_us{0.0};
   double total_time_us{0.0};
