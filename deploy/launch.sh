@@ -485,15 +485,16 @@ fi
 
 # Wait for the first process to end (or a signal). `wait -n -p` names the pid that ended.
 status=0
-# A 1 s ticker is waited for too: `wait -n` can miss a service that ended while the launcher was
-# busy elsewhere (bash 5.2 reaped it during a command substitution: seen as a hang of a test that
-# killed a service right after its start, 2 in 17 runs), so each tick looks for services that are
-# gone by /proc and reaps them by pid, and re-checks the stop reason.
+# A 0.2 s ticker is waited for too: bash 5.2's `wait -n` misses a child that ended while the
+# launcher ran a command substitution (it then waits for the next one: a test that killed a service
+# right after its start hung in 2 of 17 runs; a restart's back-off timer or --duration's can end
+# likewise), so each tick looks, by pid in /proc, for a service or timer that is gone and handles
+# it as if `wait -n` had named it, and re-checks the stop reason.
 ticker_pid=""
 while [[ -z "$stop_reason" ]]; do
   done_pid=""
   if [[ -z "$ticker_pid" ]]; then
-    sleep 1 &
+    sleep 0.2 &
     ticker_pid=$!
   fi
   wait -n -p done_pid "${!service_of[@]}" ${timer_pid:+"$timer_pid"} "${!restart_timer_of[@]}" "$ticker_pid"
@@ -503,8 +504,8 @@ while [[ -z "$stop_reason" ]]; do
     continue # interrupted without a pid: re-check the stop reason
   fi
   if [[ "$done_pid" == "$ticker_pid" ]]; then
-    ticker_pid=""
-    for pid in "${!service_of[@]}"; do
+    ticker_pid="" done_pid=""
+    for pid in "${!service_of[@]}" ${timer_pid:+"$timer_pid"} "${!restart_timer_of[@]}"; do
       if ! stride_is_running "$pid"; then
         done_pid="$pid"
         wait "$pid" 2>/dev/null
@@ -512,7 +513,7 @@ while [[ -z "$stop_reason" ]]; do
         break
       fi
     done
-    [[ "$done_pid" == "$ticker_pid" || -z "${service_of[$done_pid]:-}" ]] && continue
+    [[ -z "$done_pid" ]] && continue
   fi
   if [[ "$done_pid" == "$timer_pid" ]]; then
     timer_pid=""

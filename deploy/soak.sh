@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A soak run (issue #16 §4, docs/reliability.md "Soak"): a long realtime walk with every service,
+# A soak run (issue #16 §4, docs/reliability.md "The soak"): a long realtime walk with every service,
 # sampling each process's resident memory and each service's deadline-miss counter over time, then
 # a plot and a verdict. A command, not a CI test (10 minutes of wall time by default).
 #

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The plot and the verdict of a soak run (deploy/soak.sh; docs/reliability.md "Soak").
+"""The plot and the verdict of a soak run (deploy/soak.sh; docs/reliability.md "The soak").
 
     deploy/soak_report.py DIR [--warmup-min W] [--launch-status S]
 
@@ -117,7 +117,9 @@ def main():
             per.append(max(inside) - last)
             last = max(inside)
         rates[svc] = per
-        judged = [(m, r) for m, r in enumerate(per) if r is not None and m >= a.warmup_min]
+        # whole minutes after the warm-up (the last, partial minute would lower the second half)
+        judged = [(m, r) for m, r in enumerate(per)
+                  if r is not None and m >= a.warmup_min and m + 1 <= end_min]
         if len(judged) < 2:
             lines.append(f"  {svc}: too few minutes: {per}")
             continue

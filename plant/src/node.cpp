@@ -64,7 +64,7 @@ PlantNode::PlantNode(const Scenario& scenario, const model::RobotModel& robot)
   damping_.kd.setConstant(scenario_.realtime.fallback_damping);
   // the run records, bounded: allocated and their pages touched here, so that neither the memory
   // nor a page fault comes in a tick (the soak saw the plant's RSS rise by 200 kB/min while they
-  // filled: docs/reliability.md "Soak")
+  // filled: docs/reliability.md "The soak")
   touchdowns_.reserve(4096);
   gaps_.reserve(1024);
   plans_.reserve(1 << 14);

@@ -18,7 +18,7 @@ ScenarioRun::ScenarioRun(const Scenario& scenario, const PlantModel& model)
       scanner_(scenario.height_scan) {
   plant_->reset(initialConfiguration(scenario_, *plant_), initialVelocity(scenario_, *plant_));
   // the impacts record: bounded, allocated and touched here, not in a tick (docs/reliability.md
-  // "Soak": a record filled tick by tick grew the plant's RSS)
+  // "The soak": a record filled tick by tick grew the plant's RSS)
   impacts_.reserve(1 << 14);
   impacts_.resize(impacts_.capacity());
   impacts_.clear();

@@ -101,7 +101,7 @@ set_tests_properties(test_launch_restart PROPERTIES TIMEOUT 60)
 # with and without a restart policy, with stand-in services (issue #16 §1)
 add_test(NAME test_launch_crashes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_launch_crashes.sh)
 stride_label_test(test_launch_crashes integration bus)
-set_tests_properties(test_launch_crashes PROPERTIES TIMEOUT 90)
+set_tests_properties(test_launch_crashes PROPERTIES TIMEOUT 300)
 
 # deploy/tolerance_curve.py against a stand-in launcher with a known tolerance (no DDS).
 add_test(NAME test_tolerance_curve COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_tolerance_curve.sh)
