@@ -4,7 +4,8 @@ add_library(stride_mpc
   src/mpc.cpp
   src/reference.cpp
   src/settings.cpp
-  src/srb_model.cpp)
+  src/srb_model.cpp
+  src/warm_start.cpp)
 add_library(stride::mpc ALIAS stride_mpc)
 target_include_directories(stride_mpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(stride_mpc PUBLIC stride::math stride::qp stride::app Eigen3::Eigen)

@@ -23,9 +23,15 @@ constexpr auto kDomains = stride::bus::test_domains::kRemote;
 
 struct LaunchResult {
   ts::LaunchRun launch;
-  std::string wbc_log, plant_log, launch_log;
+  std::string command, wbc_log, plant_log, launch_log;
   ts::CsvTable csv;
 };
+
+// The launcher ended cleanly (asserted by each test where it judges the run: a realtime run that
+// fell before the kill, or ran too slowly, is made again or skipped, and its exit says nothing).
+void expectCleanExit(const LaunchResult& r) {
+  EXPECT_EQ(r.launch.exit_status, 0) << r.command << "\n" << r.launch_log;
+}
 
 // deploy/launch.sh with the given arguments in the background; kill_after_s of wall time after the
 // controller started tracking plans (the walk began; 0: never) the MPC's process gets SIGKILL.
@@ -55,7 +61,7 @@ LaunchResult launchAndKill(const std::string& tag, int domain, const std::string
   }
   r.launch.exit_status = std::system(cmd.c_str());
   r.launch_log = ts::readFile((logs / "launch.log").string());
-  EXPECT_EQ(r.launch.exit_status, 0) << cmd << "\n" << r.launch_log;
+  r.command = cmd;
   r.wbc_log = ts::readFile((logs / "wbc.log").string());
   r.plant_log = ts::readFile((logs / "plant.log").string());
   const fs::path summary = r.launch.runFile("_summary.json");
@@ -140,6 +146,7 @@ TEST(PlanLoss, RealtimeMpcKilledMidWalkTheRobotStandsAndWalksAgainAfterItsRestar
   if (rtf < 0.85)
     GTEST_SKIP() << "the plant kept only " << rtf << " of real time (machine load): realtime "
                  << "cannot be judged; deadline misses " << s["deadline_misses"].dump();
+  expectCleanExit(r);
   EXPECT_FALSE(s["fell"].get<bool>()) << s.dump(2);
   EXPECT_EQ(s["end_reason"].get<std::string>(), "duration");
   // the launcher saw the kill and restarted the MPC once
@@ -173,6 +180,7 @@ TEST(PlanLoss, LockstepMpcKilledThePlantStepsOnWithoutItsAckAndTheRobotStands) {
                                        "--arg plant=--duration=16 --arg wbc=--plan-wait-timeout=1 "
                                        "--restart mpc=on-failure:1 --restart-backoff 8:8",
                                        2.0);
+  expectCleanExit(r);
   const auto& s = r.launch.summary;
   ASSERT_FALSE(s.is_null());
   EXPECT_FALSE(s["fell"].get<bool>()) << s.dump(2);
@@ -208,6 +216,7 @@ TEST(PlanLink, WalksWithTheMpcBehindTwentyMillisecondsAndTenPercentLoss) {
       "--arg plant=--duration=8 --faults 'stride/locomotion_plan: {delay_ms: 20, loss: 0.1, "
       "seed: 1}'",
       0.0);
+  expectCleanExit(r);
   const auto& s = r.launch.summary;
   ASSERT_FALSE(s.is_null());
   EXPECT_FALSE(s["fell"].get<bool>()) << s.dump(2);
@@ -234,6 +243,7 @@ TEST(PlanLink, BeyondThePlanTimeoutTheRobotStandsAndSaysWhy) {
   const LaunchResult r = launchAndKill(
       "plan_link_outside", kDomains.first + 3, scenario,
       "--arg plant=--duration=8 --faults 'stride/locomotion_plan: {delay_ms: 200}'", 0.0);
+  expectCleanExit(r);
   const auto& s = r.launch.summary;
   ASSERT_FALSE(s.is_null());
   EXPECT_FALSE(s["fell"].get<bool>()) << s.dump(2);

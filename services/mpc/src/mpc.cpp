@@ -8,6 +8,7 @@
 #include <string>
 
 #include "stride/math/rotation.hpp"
+#include "stride/mpc/warm_start.hpp"
 #include "stride/qp/problem_file.hpp"
 
 namespace stride::mpc {
@@ -338,6 +339,7 @@ MpcWorkspace::MpcWorkspace(const MpcSettings& settings, const MpcModel& model) {
     }
   }
   previous.valid = false;
+  resizeWarmPoint(layout, warm.point);
 }
 
 void assembleMpcQp(const MpcSettings& settings, const MpcModel& model, const MpcInput& input,
@@ -466,7 +468,22 @@ MpcStatus runMpc(const MpcSettings& s, const MpcModel& model, const MpcInput& in
   }
   updateDisturbanceObserver(s, in, ws);
   assembleMpcQp(s, model, in, ws);
+  const bool touchdown = ws.warm.valid && in.gait.stance_start != ws.warm.stance_start;
+  // the warm start's policy (docs/mpc.md): from the previous answer moved onto this QP's stages,
+  // except on the tick after a touchdown, where it stalls and the cold start needs 4 fewer
+  // iterations (bench_mpc's BM_MpcWalkingSequenceWarm)
+  const bool warm = s.warm_start && ws.warm.valid && !ws.warm.touchdown && in.time > ws.warm.time;
+  ws.solver.settings().warm_start = warm;
+  if (warm) {
+    shiftPreviousSolution(ws.layout, ws.solver.result(), (in.time - ws.warm.time) / s.T_s,
+                          touchdown, ws.warm.point);
+    ws.solver.setWarmStart(ws.warm.point.x, ws.warm.point.y_eq, ws.warm.point.z_ineq);
+  }
   const qp::QpStatus qs = ws.solver.solve(ws.qp);
+  ws.warm.valid = qs == qp::QpStatus::kSolved;
+  ws.warm.time = in.time;
+  ws.warm.stance_start = in.gait.stance_start;
+  ws.warm.touchdown = touchdown;
   const qp::QpResult& res = ws.solver.result();
 
   MpcStatus status = MpcStatus::kSolved;

@@ -34,3 +34,8 @@ stride_add_test(NAME test_mpc_delay_compensation
   SOURCES test_delay_compensation.cpp
   LIBS stride::mpc_sim stride::test_support
   KIND unit AREA mpc TIMEOUT 60)
+
+stride_add_test(NAME test_mpc_warm_start
+  SOURCES test_warm_start.cpp
+  LIBS stride::mpc
+  KIND unit AREA mpc TIMEOUT 30)

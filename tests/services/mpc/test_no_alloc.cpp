@@ -15,11 +15,8 @@ using stride::test_support::g_allocations;
 namespace stride::mpc {
 namespace {
 
-TEST(MpcNoAllocation, IterationsAfterSetupDoNotAllocate) {
-  if (!stride::test_support::kCountsAllocations)
-    GTEST_SKIP() << "malloc counting is not possible under AddressSanitizer";
+void expectIterationsDoNotAllocate(const MpcSettings& s) {
   const MpcModel model = testing::testModel();
-  const MpcSettings s;
   MpcWorkspace ws(s, model);
   MpcPlan plan;
   MpcInput in = testing::midStanceInput(model);
@@ -34,12 +31,27 @@ TEST(MpcNoAllocation, IterationsAfterSetupDoNotAllocate) {
   for (int i = 0; i < 20; ++i) {
     in.time += 0.02;  // walk through the stance: the touchdown moves through the horizon
     in.x(state::kPos) += 0.008;
+    if (i == 10) in.gait.stance_start = in.time;  // a touchdown: the warm start's other branch
     const long before = g_allocations.load();
     const MpcStatus st = runMpc(s, model, in, ws, plan);
     allocations += g_allocations.load() - before;
     EXPECT_EQ(st, MpcStatus::kSolved) << i;
   }
   EXPECT_EQ(allocations, 0) << "heap allocations in 20 MPC iterations";
+}
+
+TEST(MpcNoAllocation, IterationsAfterSetupDoNotAllocate) {
+  if (!stride::test_support::kCountsAllocations)
+    GTEST_SKIP() << "malloc counting is not possible under AddressSanitizer";
+  expectIterationsDoNotAllocate(MpcSettings{});
+}
+
+TEST(MpcNoAllocation, WarmStartedIterationsDoNotAllocate) {
+  if (!stride::test_support::kCountsAllocations)
+    GTEST_SKIP() << "malloc counting is not possible under AddressSanitizer";
+  MpcSettings s;
+  s.warm_start = true;  // deploy/config/mpc.yaml's setting: the moved previous answer
+  expectIterationsDoNotAllocate(s);
 }
 
 }  // namespace

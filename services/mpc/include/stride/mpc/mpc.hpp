@@ -99,6 +99,12 @@ struct QpLayout {
   }
 };
 
+/// A primal-dual starting point of the interior point in the QP's variables and rows (the
+/// caller's units): x, then the multipliers of the equalities and of the inequalities.
+struct WarmPoint {
+  Eigen::VectorXd x, y_eq, z_ineq;
+};
+
 /// Fills a sparse matrix of fixed pattern: the pattern pass records (row, col) in call order; each
 /// value pass writes the same sequence of entries straight into the value array.
 class SparseFiller {
@@ -138,7 +144,14 @@ class MpcWorkspace {
   qp::SparseQpProblem qp{};
   qp::SparseQpSolver solver{};
   SparseFiller fill_P{}, fill_A{}, fill_G{};
-  MpcPlan previous{};                           // the last plan returned
+  MpcPlan previous{};  // the last plan returned
+  struct WarmStart {
+    bool valid{false};         // the last QP was solved: its answer can start the next one
+    double time{0.0};          // input time of that solve
+    double stance_start{0.0};  // its stance's start: a change means a touchdown in between
+    bool touchdown{false};     // that solve was the first after a touchdown
+    WarmPoint point{};         // the answer moved onto the next QP (warm_start.hpp)
+  } warm{};
   std::array<bool, kMaxFootsteps> step_used{};  // δc_j in the horizon this iteration
   // disturbance observer (MpcSettings::disturbance_gain): unmodeled accelerations of ṗ_c and Θ̇
   Vec3 unmodeled_linear_accel{Vec3::Zero()};

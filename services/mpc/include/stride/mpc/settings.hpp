@@ -97,8 +97,9 @@ struct MpcSettings {
   QpSolverKind qp_solver{QpSolverKind::kRiccati};
   int qp_max_iterations{50};
   double qp_tolerance{1e-6};
-  bool warm_start{false};  // off: saves 7–42 % of the median solve but costs 5–8 iterations at
-                           // p99 (the ticks after a touchdown); docs/mpc.md, docs/qp.md
+  // the interior point starts from the previous answer moved onto the new stages, cold on the
+  // tick after a touchdown (runMpc, warm_start.hpp); deploy/config/mpc.yaml turns it on
+  bool warm_start{false};
   std::string failure_dump_dir{};  // where failed QPs are written ("" = the temp directory)
   int max_failure_dumps{5};
 
