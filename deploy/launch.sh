@@ -376,6 +376,16 @@ plant_ack_from() {
   printf '%s' "$list"
 }
 
+# The planners: they publish LocomotionPlan. When one runs, the whole-body controller waits in
+# lockstep for its first plan (stride-wbc --await-first-plan: no earlier plan announces it, and
+# across hosts it can reach the controller after the plant's first states; docs/gait.md).
+PLANNERS=(mpc wmg hlip)
+starts_planner() {
+  local svc
+  for svc in "${PLANNERS[@]}"; do [[ -n "${is_service[$svc]:-}" ]] && return 0; done
+  return 1
+}
+
 # Builds the command and environment of one service into the arrays cmd and env_list.
 compose() {
   local svc="$1" vendor="${vendor_of[$1]}" arg
@@ -385,6 +395,9 @@ compose() {
     local acks
     acks="$(plant_ack_from)"
     [[ -n "$acks" ]] && cmd+=(--ack-from "$acks")
+  fi
+  if [[ "$svc" == wbc && "${extra_args[wbc]:-}" != *--await-first-plan* ]] && starts_planner; then
+    cmd+=(--await-first-plan)
   fi
   if [[ -n "${extra_args[$svc]:-}" ]]; then
     local IFS=$'\x1f'

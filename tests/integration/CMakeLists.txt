@@ -106,3 +106,21 @@ if(TARGET stride-perception)
     set_tests_properties(terrain_walking.${case} PROPERTIES TIMEOUT 600)
   endforeach()
 endif()
+
+# The walking stack across hosts (issue #14 §1) and the secure walk (issue #17): the MPC on another
+# emulated host (deploy/launch.sh --place), mixed vendors, lockstep; domains 144-146 (kRemote)
+add_executable(test_remote_walking test_remote_walking.cpp)
+target_link_libraries(test_remote_walking PRIVATE stride::bus stride::test_support GTest::gtest
+                                                  GTest::gtest_main)
+target_compile_definitions(test_remote_walking PRIVATE STRIDE_SOURCE_DIR="${STRIDE_SOURCE_DIR}"
+                                                       STRIDE_BINARY_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(test_remote_walking stride-plant stride-mpc stride-wbc stride-security-policy)
+foreach(case IN ITEMS TheMpcOnAnotherHostMixedVendorsWalksAsOnOneHost
+                      LockstepAcrossHostsIsByteIdenticalToOneHost
+                      TheSecureWalkWithTheMpcOnAnotherHost)
+  add_test(NAME remote_walking.${case} COMMAND test_remote_walking --gtest_filter=RemoteWalking.${case})
+  set_tests_properties(remote_walking.${case} PROPERTIES TIMEOUT 300)
+endforeach()
+stride_label_test(remote_walking.TheMpcOnAnotherHostMixedVendorsWalksAsOnOneHost integration mpc)
+stride_label_test(remote_walking.LockstepAcrossHostsIsByteIdenticalToOneHost integration mpc)
+stride_label_test(remote_walking.TheSecureWalkWithTheMpcOnAnotherHost integration security)

@@ -3,6 +3,7 @@
 #   files.hpp           readFile
 #   run_log.hpp         a plant run's CSV log and JSON summary (readCsv, readJson), launch() of
 #                       services through deploy/launch.sh
+#   walk_checks.hpp     the walking criteria (expectWalks, expectNoControllerFailures, WalkChecks)
 #   wait.hpp            waitUntil (polling, with a deadline)
 #   robot.hpp           robotModel(): the real URDF, loaded once; needs stride::model
 #   robot_messages.hpp  nominalRobotState(), the joint-PD stand-in as a JointCommand; needs

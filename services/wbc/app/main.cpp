@@ -4,11 +4,15 @@
 //
 //   stride-wbc [--dds fast|cyclone|inproc] [--domain N] [--config deploy/config/tsc.yaml]
 //              [--gait deploy/config/gait.yaml] [--model URDF] [--duration SECONDS]
-//              [--scenario FILE] [--faults TEXT]... [--plan-wait-timeout S] [--quiet]
+//              [--scenario FILE] [--faults TEXT]... [--plan-wait-timeout S] [--await-first-plan]
+//              [--quiet]
 //
 // --scenario and --faults (or $STRIDE_LINK_FAULTS) give link faults on the plans it reads
 // (docs/bus.md "Link faults"); --plan-wait-timeout bounds, in lockstep, the wait for a plan the
-// planner announced (default 2 s, below the plant's 5 s lockstep timeout; then it stops waiting until a plan comes: docs/reliability.md).
+// planner announced (default 2 s, below the plant's 5 s lockstep timeout; then it stops waiting
+// until a plan comes: docs/reliability.md).
+// --await-first-plan (lockstep, a planner in the stack; deploy/launch.sh passes it when it starts
+// one) waits the same way for the first plan, which no earlier plan announces (docs/gait.md).
 //
 // Exit codes (stride/app/exit_codes.hpp): 0 stopped, 2 bad configuration, model, argument or DDS
 // vendor (one line naming the file, key and value).
@@ -25,13 +29,15 @@
 
 int main(int argc, char** argv) {
   using namespace stride;
-  app::CommandLine cli("stride-wbc",
-                       "[--dds fast|cyclone|inproc] [--domain N] [--config FILE] [--gait FILE]\n"
-                       "                  [--model URDF] [--duration S] [--scenario FILE]\n"
-                       "                  [--faults TEXT] [--plan-wait-timeout S] [--quiet]");
+  app::CommandLine cli(
+      "stride-wbc",
+      "[--dds fast|cyclone|inproc] [--domain N] [--config FILE] [--gait FILE]\n"
+      "                  [--model URDF] [--duration S] [--scenario FILE]\n"
+      "                  [--faults TEXT] [--plan-wait-timeout S] [--await-first-plan]\n"
+      "                  [--quiet]");
   cli.option("dds").option("domain").option("config").option("gait").option("model");
   cli.option("duration").option("scenario").option("faults").option("plan-wait-timeout");
-  cli.flag("quiet");
+  cli.flag("quiet").flag("await-first-plan");
   if (!cli.parse(argc, argv)) return cli.exitCode();
   const app::StopFlag stop;
 
@@ -56,6 +62,7 @@ int main(int argc, char** argv) {
     return app::kExitBadInput;
   }
   options.quiet = cli.has("quiet");
+  options.await_first_plan = cli.has("await-first-plan");
   options.stop = stop.flag();
   std::cerr << "stride-wbc: running on " << bus::toString(participant->vendor()) << ", domain "
             << participant->domainId() << ", config " << config_path << "\n";

@@ -35,6 +35,8 @@ struct RunOptions {
   // lockstep: bound on waiting for an announced plan; below the plant's lockstep.timeout_s (5 s by
   // default), which bounds its wait for this controller's answer
   double plan_wait_timeout_s{2.0};
+  // lockstep: a planner is in the stack; wait for its first plan too (WbcNode::awaitFirstPlan)
+  bool await_first_plan{false};
   bus::LinkFaultSet faults{};              // link faults (stride::bus::loadLinkFaults)
   const std::atomic<bool>* stop{nullptr};  // ends the loop when set
   double duration_s{0.0};                  // wall-clock limit, 0: none

@@ -178,10 +178,17 @@ void WbcNode::buildFallbackPlan(const ifc::GaitState& gait, ifc::TimeNs t) {
 }
 
 bool WbcNode::planMissingFor(const msg::RobotState& state) const {
-  return lockstep() && plan_schedule_.missingFor(state.tick);
+  if (!lockstep()) return false;
+  // the first plan: the one solved from tick 0, which this controller answered
+  if (await_first_plan_ && !plan_schedule_.any() && answered_ && state_.tick == 0 && state.tick > 0)
+    return true;
+  return plan_schedule_.missingFor(state.tick);
 }
 
-void WbcNode::planWaitTimedOut() { plan_schedule_.reset(); }
+void WbcNode::planWaitTimedOut() {
+  plan_schedule_.reset();
+  await_first_plan_ = false;
+}
 
 bool WbcNode::updatePlanFreshness(ifc::TimeNs t) {
   const bool current = has_plan_ && t <= plan_.horizonEnd();

@@ -210,4 +210,35 @@ TEST(WbcNode, InLockstepAnAnnouncedPlanIsAwaitedAndOlderPlansAreRejected) {
   EXPECT_FALSE(rt.planMissingFor(standingState(100)));
 }
 
+TEST(WbcNode, InLockstepWithAPlannerTheFirstPlanIsAwaitedAfterTickZero) {
+  const Eigen::Vector3d com = robotModel().nominalConfiguration().head<3>();
+  WbcNode node = makeNode();
+  node.onSimClock(clock(true));
+  node.awaitFirstPlan(true);
+  EXPECT_FALSE(node.planMissingFor(standingState(1))) << "tick 0 is answered without a plan";
+  node.onRobotState(standingState(1), kMs);
+  EXPECT_TRUE(node.planMissingFor(standingState(2))) << "tick 1 needs the plan of tick 0";
+  node.onPlan(standingPlan(com, 0, 20));
+  EXPECT_FALSE(node.planMissingFor(standingState(2)));
+  // the planner never came: after the app's bounded wait nothing is awaited until a plan comes
+  WbcNode lost = makeNode();
+  lost.onSimClock(clock(true));
+  lost.awaitFirstPlan(true);
+  lost.onRobotState(standingState(1), kMs);
+  ASSERT_TRUE(lost.planMissingFor(standingState(2)));
+  lost.planWaitTimedOut();
+  EXPECT_FALSE(lost.planMissingFor(standingState(2)));
+  // a controller that joins a run later (restarted) does not wait for a plan of tick 0
+  WbcNode late = makeNode();
+  late.onSimClock(clock(true));
+  late.awaitFirstPlan(true);
+  late.onRobotState(standingState(501), kMs);
+  EXPECT_FALSE(late.planMissingFor(standingState(502)));
+  // without a planner (the standing stack) nothing is awaited
+  WbcNode alone = makeNode();
+  alone.onSimClock(clock(true));
+  alone.onRobotState(standingState(1), kMs);
+  EXPECT_FALSE(alone.planMissingFor(standingState(2)));
+}
+
 }  // namespace

@@ -71,6 +71,12 @@ class WbcNode {
   /// Lockstep only: the app waited its bound for an announced plan that did not come (the planner
   /// died). No plan is awaited again until one arrives; the plans-lost path takes over.
   void planWaitTimedOut();
+  /// Lockstep, with a planner in the stack (`stride-wbc --await-first-plan`): the first plan,
+  /// solved from tick 0, is announced by no earlier plan; once tick 0 is answered, planMissingFor
+  /// is true until it arrives. Across hosts the planner's plans can reach this controller later
+  /// than the plant's first states (DDS discovery), and a walk that started on a later tick made
+  /// two lockstep runs differ. Only a run this controller joined at tick 0 waits.
+  void awaitFirstPlan(bool on) { await_first_plan_ = on; }
 
   /// A RobotState arrived at wall time now_ns. Always produces the command that answers it
   /// (state_seq = state.header.seq), also when the state is rejected; gaitState() is the gait
@@ -165,7 +171,8 @@ class WbcNode {
   ServiceMode mode_{ServiceMode::kStarting};
   std::string reason_{"no RobotState yet"};
   msg::JointCommand command_{};
-  bool answered_{false};  // command_ answers the tick of state_ (lockstep repeats)
+  bool answered_{false};          // command_ answers the tick of state_ (lockstep repeats)
+  bool await_first_plan_{false};  // awaitFirstPlan
   msg::GaitState gait_msg_{};
   Eigen::VectorXd q_, v_;
   std::int64_t last_state_wall_ns_{0};

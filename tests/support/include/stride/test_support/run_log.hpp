@@ -102,6 +102,9 @@ struct LaunchOptions {
   // run launch.sh in a network namespace of its own (unshare -n, root only; otherwise on
   // `domain`): for tests beyond the fixed domains of their range
   bool own_network{false};
+  // a command that runs the launcher, `RUNNER launch.sh ARGS...` (e.g. a packet capture around
+  // it: tests/integration/capture_host.sh); empty: launch.sh itself
+  std::string runner{};
 };
 
 /// Whether this process may make network namespaces (root and unshare -n work).
@@ -130,6 +133,7 @@ inline LaunchRun launch(const LaunchOptions& o) {
                     o.scenario + ".yaml --arg plant=--log-dir=" + (run.folder / "run").string();
   if (o.sim_seconds > 0.0) cmd += " --arg plant=--duration=" + std::to_string(o.sim_seconds);
   for (const std::string& e : o.extra) cmd += " " + e;
+  if (!o.runner.empty()) cmd = o.runner + " " + cmd;
   if (o.own_network && canMakeNetworkNamespace())
     cmd = "unshare --net sh -c 'ip link set lo up && exec \"$0\" \"$@\"' " + cmd;
   cmd += " > " + (run.folder / "launch.out").string() + " 2>&1";
