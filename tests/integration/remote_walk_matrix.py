@@ -41,12 +41,12 @@ def stopped_count(log, service, what):
     lines = [l for l in log.splitlines() if l.startswith(f"stride-{service}: stopped:")]
     if not lines:
         return None
-    words = lines[-1].split(" ")
+    words = [w.rstrip(",") for w in lines[-1].split(" ")]
     target = what.split(" ")
     for i in range(1, len(words)):
         if words[i:i + len(target)] == target:
             try:
-                return int(words[i - 1].rstrip(","))
+                return int(words[i - 1])
             except ValueError:
                 return None
     return None

@@ -148,15 +148,28 @@ TEST(RemoteWalking, TheMpcOnAnotherHostMixedVendorsWalksAsOnOneHost) {
 }
 
 // Lockstep across hosts depends on the messages only: two runs with the vendors swapped, and the
-// same walk on one host, give byte-identical logs and touchdown records.
+// same walk on one host, give byte-identical logs and touchdown records. The scenario stands for
+// 1 s before it walks (start_stop): a velocity command due at tick 0, as walk_forward's, can reach
+// the controller a few ticks late while the plant's writers are still being discovered (seen in 2
+// of 20 runs across hosts, the walk then starts at tick 3); the plant sends a command 0.1 s ahead
+// of its time, so one due at 1 s is in long before it applies (docs/deploy.md).
 TEST(RemoteWalking, LockstepAcrossHostsIsByteIdenticalToOneHost) {
   SKIP_WITHOUT_HOSTS();
-  const auto a = walkAcrossHosts("fast,mpc=cyclone", kFirstDomain + 1, "remote_walk_det_a", 4.0);
-  const auto b = walkAcrossHosts("cyclone,mpc=fast", kFirstDomain + 1, "remote_walk_det_b", 4.0);
+  auto across = [](const std::string& dds, const std::string& tag) {
+    return ts::launch({.services = kServices,
+                       .dds = dds,
+                       .domain = kFirstDomain + 1,
+                       .scenario = "start_stop",
+                       .sim_seconds = 4.0,
+                       .tag = tag,
+                       .extra = {"--place", kPlace}});
+  };
+  const auto a = across("fast,mpc=cyclone", "remote_walk_det_a");
+  const auto b = across("cyclone,mpc=fast", "remote_walk_det_b");
   const auto one = ts::launch({.services = kServices,
                                .dds = "fast",
                                .domain = kFirstDomain + 1,
-                               .scenario = "walk_forward",
+                               .scenario = "start_stop",
                                .sim_seconds = 4.0,
                                .tag = "remote_walk_det_one",
                                .extra = {}});
