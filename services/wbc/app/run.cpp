@@ -25,7 +25,7 @@ int runWbcService(const RunOptions& options, const model::RobotModel& robot,
   // lost): the controller takes what the link has released by each tick's sim time, so such a run
   // depends on the DDS timing too (docs/reliability.md)
   const bool await_plans = !plan_in.faulty();
-  node.awaitFirstPlan(await_plans && options.await_first_plan);
+  node_ptr->awaitFirstPlan(await_plans && options.await_first_plan);
   bus::Reader<msg::VelocityCommand> command_in(participant, topics::kVelocityCommand);
   bus::Reader<msg::SimClock> clock_in(participant, topics::kSimClock);
   bus::Writer<msg::JointCommand> command_out(participant, topics::kJointCommand);
@@ -69,6 +69,7 @@ int runWbcService(const RunOptions& options, const model::RobotModel& robot,
                   << plant_runs.previousTick() << " and " << plant_runs.silenceS()
                   << " s without a RobotState): starting over\n";
         node_ptr = std::make_unique<WbcNode>(robot, options.settings, options.gait);
+        node_ptr->awaitFirstPlan(await_plans && options.await_first_plan);
         last_mode = node_ptr->mode();
         ++plant_restarts;
       }
