@@ -50,7 +50,7 @@ use_external_wrench_estimate: true
 qp_solver: riccati   # Newton systems by a Riccati recursion over the stages; sparse_ldl: the earlier sparse LDLᵀ (docs/qp.md)
 qp_max_iterations: 50
 qp_tolerance: 1.0e-6
-warm_start: true     # from the previous answer moved onto the new stages, cold on the tick after a touchdown (docs/mpc.md)
+warm_start: false    # true: from the previous answer moved onto the new stages, cold on the tick after a touchdown (docs/mpc.md: off, it changes the wave walk)
 failure_dump_dir: ""   # "" = <temp>/stride-mpc
 max_failure_dumps: 5
 

@@ -96,9 +96,10 @@ run() {
   if [[ "$security" == on ]]; then
     ((doubles == 0 && strings == 0)) && ok || fail "$tag: the pattern is in clear on the wire ($doubles, $strings times)"
   else
-    # the search finds the pattern in clear: the 150 samples the readers counted, less what the
-    # capture itself drops under load (a CI run saw 147 of them)
-    ((doubles >= 120 && strings >= 120)) && ok || fail "$tag: the open run shows the pattern only $doubles/$strings times"
+    # the open control only has to show the pattern in clear: the readers counted 150 samples, and
+    # the capture itself drops packets under load (CI runs saw 147, and 116 strings with 446
+    # doubles), so 50 (one topic's worth) is enough
+    ((doubles >= 50 && strings >= 50)) && ok || fail "$tag: the open run shows the pattern only $doubles/$strings times"
   fi
 }
 

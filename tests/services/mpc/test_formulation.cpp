@@ -441,7 +441,7 @@ TEST(MpcSettingsFile, DeployConfigHoldsTheTableIDefaults) {
   EXPECT_DOUBLE_EQ(file.disturbance_gain, 0.0);
   EXPECT_TRUE(file.use_external_wrench_estimate);
   EXPECT_DOUBLE_EQ(file.F_z_max, 500.0);
-  EXPECT_TRUE(file.warm_start);
+  EXPECT_FALSE(file.warm_start);
 }
 
 TEST(MpcSettingsFile, BadValuesNameFileKeyAndValue) {

@@ -98,7 +98,7 @@ struct MpcSettings {
   int qp_max_iterations{50};
   double qp_tolerance{1e-6};
   // the interior point starts from the previous answer moved onto the new stages, cold on the
-  // tick after a touchdown (runMpc, warm_start.hpp); deploy/config/mpc.yaml turns it on
+  // tick after a touchdown (runMpc, warm_start.hpp); off: it changes the wave walk (docs/mpc.md)
   bool warm_start{false};
   std::string failure_dump_dir{};  // where failed QPs are written ("" = the temp directory)
   int max_failure_dumps{5};
